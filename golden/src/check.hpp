@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+// Parameter checks shared by the golden units: each throws std::invalid_argument naming the field.
+#pragma once
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace sm::detail {
+
+template <typename T>
+void check_range(const char* field, T value, T lo, T hi, const char* extra = "") {
+  if (!(value >= lo && value <= hi)) {
+    std::ostringstream os;
+    os << field << " = " << value << " is out of range [" << lo << ", " << hi << "]" << extra;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+inline void check_odd(const char* field, int value) {
+  if (value % 2 == 0) {
+    throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
+                                " must be odd");
+  }
+}
+
+}  // namespace sm::detail

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+// Compressor: LoG response to a 4-bit code through 15 programmable ascending thresholds.
+#include <cmath>
+#include <string>
+
+#include "check.hpp"
+#include "sm/golden/pipeline.hpp"
+
+namespace sm {
+
+void CompressTable::validate() const {
+  for (int k = 1; k < limits::kNumThresholds; ++k) {
+    if (threshold[static_cast<std::size_t>(k)] <= threshold[static_cast<std::size_t>(k - 1)]) {
+      throw std::invalid_argument("compress threshold[" + std::to_string(k) + "] = " +
+                                  std::to_string(threshold[static_cast<std::size_t>(k)]) +
+                                  " must exceed threshold[" + std::to_string(k - 1) + "] = " +
+                                  std::to_string(threshold[static_cast<std::size_t>(k - 1)]));
+    }
+  }
+}
+
+CompressTable make_compress_table(int scale) {
+  detail::check_range("compress_scale", scale, 1, limits::kMaxCompressScale);
+  CompressTable t;
+  const int mid = limits::kCodeZero - 1;  // index 7 holds the zero threshold
+  t.threshold[static_cast<std::size_t>(mid)] = 0;
+  std::int32_t last = 1;  // t[8] >= 2 keeps t[6] = 1 - t[8] below t[7] = 0
+  for (int k = 1; k <= mid; ++k) {
+    const double r = 8.0 * scale * std::atanh(k / 8.0);
+    std::int32_t v = static_cast<std::int32_t>(std::lround(r));
+    if (v <= last) v = last + 1;  // keep strictly ascending for tiny scales
+    last = v;
+    t.threshold[static_cast<std::size_t>(mid + k)] = v;
+    t.threshold[static_cast<std::size_t>(mid - k)] = 1 - v;
+  }
+  t.validate();
+  return t;
+}
+
+std::uint8_t compress_one(std::int32_t response, const CompressTable& table) {
+  std::uint8_t code = 0;
+  for (std::int32_t t : table.threshold) code = static_cast<std::uint8_t>(code + (response >= t));
+  return code;
+}
+
+GreyImage compress(const Image<std::int32_t>& response, const CompressTable& table) {
+  GreyImage out(response.width(), response.height());
+  for (std::size_t i = 0; i < response.size(); ++i) {
+    out.data()[i] = compress_one(response.data()[i], table);
+  }
+  return out;
+}
+
+}  // namespace sm

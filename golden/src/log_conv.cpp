@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// LoG convolver: integer kernel from sigma (zero sum) and the convolution with replicated borders.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "check.hpp"
+#include "sm/golden/pipeline.hpp"
+
+namespace sm {
+
+int LogKernel::positive_sum() const {
+  int sum = 0;
+  for (std::int16_t c : coef) sum += c > 0 ? c : 0;
+  return sum;
+}
+
+LogKernel make_log_kernel(int size, double sigma) {
+  detail::check_range("log_size", size, limits::kMinLogSize, limits::kMaxLogSize);
+  detail::check_odd("log_size", size);
+  detail::check_range("log_sigma", sigma, limits::kMinLogSigma, limits::kMaxLogSigma);
+  const int r = size / 2;
+  const std::size_t n = static_cast<std::size_t>(size * size);
+  std::vector<double> k(n);
+  double mean = 0.0;
+  for (int y = -r; y <= r; ++y) {
+    for (int x = -r; x <= r; ++x) {
+      const double q = (x * x + y * y) / (2.0 * sigma * sigma);
+      const double v = (1.0 - q) * std::exp(-q);  // -LoG up to a positive factor
+      k[static_cast<std::size_t>((y + r) * size + (x + r))] = v;
+      mean += v;
+    }
+  }
+  mean /= static_cast<double>(n);
+  double pos = 0.0;
+  for (double& v : k) {
+    v -= mean;
+    pos += v > 0 ? v : 0.0;
+  }
+  LogKernel kernel;
+  kernel.size = size;
+  kernel.coef.resize(n);
+  const std::size_t centre = static_cast<std::size_t>(r * size + r);
+  int others = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == centre) continue;
+    const long c = std::lround(k[i] * limits::kLogPosSum / pos);
+    kernel.coef[i] = static_cast<std::int16_t>(c);
+    others += static_cast<int>(c);
+  }
+  kernel.coef[centre] = static_cast<std::int16_t>(-others);
+  const int lim = (1 << (limits::kLogCoefBits - 1)) - 1;
+  for (std::int16_t c : kernel.coef) {
+    detail::check_range("LoG coefficient", static_cast<int>(c), -lim - 1, lim);
+  }
+  detail::check_range("255 * LoG positive sum", 255 * kernel.positive_sum(), 0,
+                      (1 << (limits::kLogRespBits - 1)) - 1);
+  return kernel;
+}
+
+Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
+  const int w = in.width();
+  const int h = in.height();
+  const int r = kernel.size / 2;
+  // Replicated border: a padded copy with coordinates clamped into the image.
+  const int pw = w + 2 * r;
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2 * r));
+  for (int py = 0; py < h + 2 * r; ++py) {
+    const std::uint8_t* src = in.row(std::clamp(py - r, 0, h - 1));
+    std::uint8_t* dst = padded.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(pw);
+    for (int px = 0; px < pw; ++px) dst[px] = src[std::clamp(px - r, 0, w - 1)];
+  }
+  Image<std::int32_t> out(w, h);
+  for (int y = 0; y < h; ++y) {
+    std::int32_t* acc = out.row(y);
+    for (int ky = 0; ky < kernel.size; ++ky) {
+      const std::uint8_t* src =
+          padded.data() + static_cast<std::size_t>(y + ky) * static_cast<std::size_t>(pw);
+      for (int kx = 0; kx < kernel.size; ++kx) {
+        const std::int32_t c = kernel.at(kx, ky);
+        if (c == 0) continue;
+        const std::uint8_t* s = src + kx;
+        for (int x = 0; x < w; ++x) acc[x] += c * static_cast<std::int32_t>(s[x]);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace sm

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+// Image I/O (OpenCV) and conversions between OpenCV and the golden model's image types.
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "sm/golden/image.hpp"
+
+namespace sm::io {
+
+/// Reads any image OpenCV reads (PNG, PPM, PGM, JPEG ...) as 8-bit RGB. Throws std::runtime_error
+/// naming the file and the role ("camera 2") when it cannot be read.
+RgbImage read_rgb(const std::string& path, const std::string& role);
+/// Reads a ground-truth disparity image (8 or 16 bit, single channel) unchanged.
+Image<std::uint16_t> read_gt(const std::string& path);
+
+cv::Mat to_mat(const RgbImage& img);        ///< CV_8UC3, BGR
+cv::Mat to_mat(const GreyImage& img);       ///< CV_8UC1
+cv::Mat to_mat(const Image<std::uint16_t>& img);  ///< CV_16UC1
+RgbImage rgb_from_mat(const cv::Mat& bgr);  ///< CV_8UC3 or CV_8UC1 input
+
+/// Area-averaged downscale by an integer factor (1 = unchanged), as cv::resize INTER_AREA.
+RgbImage downscale(const RgbImage& img, int factor);
+
+/// Writes an image atomically: to a temporary file beside path, then renamed over it.
+void write_png(const std::string& path, const cv::Mat& img);
+
+/// Colour map for people: disparity in 1/16 px, 0..max16 mapped through TURBO, invalid black.
+cv::Mat colorize_disparity(const Image<std::uint16_t>& disp16, int max16);
+
+}  // namespace sm::io
