@@ -23,9 +23,7 @@ add_executable(test_sw
   sw/test_render.cpp
   sw/test_cli.cpp)
 target_link_libraries(test_sw PRIVATE sm_test_main sm_sw sm_warnings)
-target_compile_definitions(test_sw PRIVATE
-  SM_CLI="$<TARGET_FILE:stereomachine>"
-  SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(test_sw PRIVATE SM_CLI="$<TARGET_FILE:stereomachine>")
 add_dependencies(test_sw stereomachine)
 catch_discover_tests(test_sw PROPERTIES LABELS sw)
 

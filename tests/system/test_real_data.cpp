@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "../common/data.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/eval.hpp"
 #include "sm/sw/io.hpp"
@@ -68,7 +69,7 @@ sm::eval::Scores evaluate(const Case& c, bool subpixel) {
   return s;
 }
 
-const std::string kTsukuba = std::string(SM_SHARED_DATA) + "/tsukuba/";
+const std::string kTsukuba = sm::test::shared_data() + "/tsukuba/";
 const std::string kOpenCv = std::string(SM_OPENCV_DATA) + "/";
 
 Case tsukuba(int cameras) {
