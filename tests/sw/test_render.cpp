@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include "sm/golden/pipeline.hpp"
+#include "sm/sw/eval.hpp"
+#include "sm/sw/lut.hpp"
+#include "sm/sw/post.hpp"
 #include "sm/sw/render.hpp"
 
 TEST_CASE("ground truth is f B / z of the surface hit", "[render][sw]") {
@@ -58,4 +61,27 @@ TEST_CASE("rig parameters are validated", "[render][sw]") {
   rig = sm::render::default_rig();
   rig.supersample = 9;
   REQUIRE_THROWS_WITH(rig.validate(), Catch::Contains("supersample = 9"));
+}
+
+TEST_CASE("an L-shaped trinocular rig renders and matches end to end", "[render][sw]") {
+  // Base, one camera to the right (1, 0) and one below (0, 1): the vertical pair sees the boxes'
+  // horizontal edges that a line rig cannot.
+  sm::render::Rig rig = sm::render::default_rig();
+  rig.cameras = {sm::lut::Baseline{1, 0}, sm::lut::Baseline{0, 1}};
+  rig.width = 192;
+  rig.height = 144;
+  rig.focal_px = 200;
+  const auto r = sm::render::render(sm::render::default_scene(), rig);
+  sm::PipelineParams p;
+  p.num_cameras = 3;
+  p.width = rig.width;
+  p.height = rig.height;
+  p.disparities = 16;
+  const auto cfg = sm::PipelineConfig::make(
+      p, sm::lut::rectified_table(p.width, p.height, rig.cameras, p.disparities));
+  const auto disp = sm::post::to_disparity16(sm::run_pipeline(cfg, r.images), {});
+  const auto s = sm::eval::score(disp, r.gt16, 16, 8);
+  INFO("bad>1 " << s.bad1);
+  CHECK(s.known > 15000);
+  CHECK(s.bad1 < 0.08);
 }
