@@ -6,28 +6,24 @@ include(Catch)
 add_library(sm_test_main OBJECT test_main.cpp)
 target_link_libraries(sm_test_main PUBLIC Catch2::Catch2)
 
-add_executable(test_golden
-  golden/test_digitizer.cpp
-  golden/test_log.cpp
-  golden/test_compress.cpp
-  golden/test_gc.cpp
-  golden/test_sad_ssad.cpp
-  golden/test_min_find.cpp
-  golden/test_pipeline.cpp)
+# One executable per folder; every test_*.cpp in it is part of it.
+file(GLOB SM_TEST_GOLDEN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_*.cpp)
+file(GLOB SM_TEST_SW CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sw/test_*.cpp)
+file(GLOB SM_TEST_SYSTEM CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.cpp)
+
+add_executable(test_golden ${SM_TEST_GOLDEN})
 target_link_libraries(test_golden PRIVATE sm_test_main sm_golden sm_warnings)
 catch_discover_tests(test_golden PROPERTIES LABELS golden)
 
-add_executable(test_sw
-  sw/test_lut.cpp
-  sw/test_post.cpp
-  sw/test_render.cpp
-  sw/test_cli.cpp)
+add_executable(test_sw ${SM_TEST_SW})
 target_link_libraries(test_sw PRIVATE sm_test_main sm_sw sm_warnings)
-target_compile_definitions(test_sw PRIVATE SM_CLI="$<TARGET_FILE:stereomachine>")
+target_compile_definitions(test_sw PRIVATE SM_CLI="$<TARGET_FILE:stereomachine>"
+  SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 add_dependencies(test_sw stereomachine)
 catch_discover_tests(test_sw PROPERTIES LABELS sw)
 
-add_executable(test_system system/test_real_data.cpp)
+add_executable(test_system ${SM_TEST_SYSTEM})
 target_link_libraries(test_system PRIVATE sm_test_main sm_sw sm_warnings)
 target_compile_definitions(test_system PRIVATE
   SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -92,6 +93,20 @@ void write_png(const std::string& path, const cv::Mat& img) {
   if (!cv::imwrite(tmp.string(), img)) {
     std::remove(tmp.string().c_str());
     throw std::runtime_error("cannot write '" + path + "'");
+  }
+  std::filesystem::rename(tmp, target);
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp = target.parent_path() / (target.filename().string() + ".tmp");
+  {
+    std::ofstream os(tmp);
+    os << text;
+    if (!os) {
+      std::remove(tmp.string().c_str());
+      throw std::runtime_error("cannot write '" + path + "'");
+    }
   }
   std::filesystem::rename(tmp, target);
 }

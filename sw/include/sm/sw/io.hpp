@@ -27,6 +27,9 @@ RgbImage downscale(const RgbImage& img, int factor);
 /// Writes an image atomically: to a temporary file beside path, then renamed over it.
 void write_png(const std::string& path, const cv::Mat& img);
 
+/// Writes a text file atomically (temporary file beside path, then renamed).
+void write_text_atomic(const std::string& path, const std::string& text);
+
 /// Colour map for people: disparity in 1/16 px, 0..max16 mapped through TURBO, invalid black.
 cv::Mat colorize_disparity(const Image<std::uint16_t>& disp16, int max16);
 

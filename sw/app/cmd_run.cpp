@@ -1,22 +1,16 @@
 // SPDX-License-Identifier: MIT
-// stereomachine: command line of the stereo-machine tools.
-//   run     golden pipeline on N camera images (or the built-in scene): disparity PNGs + JSON report
-//   render  the built-in synthetic scene: camera images and exact ground-truth disparity
-// Exit codes: 0 success, 2 bad input (nothing written), 1 internal error.
+// stereomachine run: the golden pipeline on N camera images (base first) or, with no images, on the
+// built-in synthetic scene; writes the disparity PNGs and a JSON report (docs/formats.md).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <opencv2/core/utility.hpp>
 
+#include "command.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/eval.hpp"
 #include "sm/sw/io.hpp"
@@ -28,13 +22,9 @@ namespace {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
+using sm::cli::InputError;
 
-/// Bad input: reported as "error: ..." with exit code 2 and nothing written.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
-constexpr int kExitBadInput = 2;
 
 sm::lut::Baseline parse_baseline(const std::string& text, std::size_t index) {
   std::istringstream is(text);
@@ -46,16 +36,6 @@ sm::lut::Baseline parse_baseline(const std::string& text, std::size_t index) {
                      "' is not of the form bx,by (e.g. 1,0)");
   }
   return b;
-}
-
-void write_text_atomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.parent_path() / (path.filename().string() + ".tmp");
-  {
-    std::ofstream os(tmp);
-    os << text;
-    if (!os) throw std::runtime_error("cannot write '" + path.string() + "'");
-  }
-  fs::rename(tmp, path);
 }
 
 /// Ground truth downscaled by an integer factor: the sample nearest the block centre, value / f.
@@ -213,7 +193,7 @@ int cmd_run(const RunOptions& o) {
   if (o.images.empty()) {
     sm::io::write_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(cams[0]));
   }
-  write_text_atomic(f_rep, report.dump(2) + "\n");
+  sm::io::write_text_atomic(f_rep.string(), report.dump(2) + "\n");
 
   std::printf("stereomachine run: %d cameras, %dx%d, %d disparities, window %d\n", p.num_cameras,
               p.width, p.height, p.disparities, p.window);
@@ -227,115 +207,45 @@ int cmd_run(const RunOptions& o) {
   return 0;
 }
 
-int cmd_render(const std::string& out_dir, int width, int height) {
-  sm::render::Rig rig = sm::render::default_rig();
-  rig.width = width;
-  rig.height = height;
-  const sm::render::Rendered r = sm::render::render(sm::render::default_scene(), rig);
-  const fs::path dir(out_dir);
-  fs::create_directories(dir);
-  json cams = json::array();
-  for (std::size_t i = 0; i < r.images.size(); ++i) {
-    const fs::path f = dir / ("cam" + std::to_string(i) + ".png");
-    sm::io::write_png(f.string(), sm::io::to_mat(r.images[i]));
-    const sm::lut::Baseline b = i == 0 ? sm::lut::Baseline{} : rig.cameras[i - 1];
-    cams.push_back({{"file", f.string()}, {"baseline", {b.bx, b.by}}});
-  }
-  sm::io::write_png((dir / "gt_disparity16.png").string(), sm::io::to_mat(r.gt16));
-  const json scene{{"tool", "stereomachine render"},
-                   {"width", rig.width},
-                   {"height", rig.height},
-                   {"focal_px", rig.focal_px},
-                   {"baseline_m", rig.baseline_m},
-                   {"cameras", cams},
-                   {"ground_truth", (dir / "gt_disparity16.png").string()},
-                   {"gt_scale", sm::limits::kSubpix},
-                   {"max_disparity_px", r.max_disparity}};
-  write_text_atomic(dir / "scene.json", scene.dump(2) + "\n");
-  std::printf("wrote %zu camera images, gt_disparity16.png (1/16 px, 0 = unknown) and scene.json "
-              "to %s (max disparity %.1f px)\n",
-              r.images.size(), dir.c_str(), r.max_disparity);
-  std::printf("try: stereomachine run %s/cam0.png %s/cam1.png %s/cam2.png --baseline 1,0 "
-              "--baseline -1,0 --disparities 32 --ground-truth %s/gt_disparity16.png "
-              "--gt-scale 16\n",
-              dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str());
-  return 0;
-}
+
+const sm::cli::Registrar kRun(
+    "run",
+    "Run the golden pipeline on N camera images (base first) or, with no images, on the built-in "
+    "synthetic scene; writes PREFIX_disparity16.png (1/16 px, 65535 = invalid), "
+    "PREFIX_disparity_color.png and PREFIX_report.json",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<RunOptions>();
+      RunOptions& ro = *o;
+      ro.params.disparities = 32;
+    sub.add_option("images", ro.images, "camera images, base first (2..6)");
+    sub.add_option("-b,--baseline", ro.baselines,
+                    "baseline bx,by of each non-base image in order, in unit baselines: a point at x "
+                    "in the base appears at x - bx*d (repeat the option)");
+    sub.add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
+        ->capture_default_str();
+    sub.add_option("--min-disparity", ro.min_disparity, "disparity of plane 0, px")
+        ->capture_default_str();
+    sub.add_option("-w,--window", ro.params.window, "odd SSAD window side, 1..13")
+        ->capture_default_str();
+    sub.add_option("--log-size", ro.params.log_size, "odd LoG kernel side, 3..15")
+        ->capture_default_str();
+    sub.add_option("--log-sigma", ro.params.log_sigma, "LoG sigma, px, 0.5..4")
+        ->capture_default_str();
+    sub.add_option("--compress-scale", ro.params.compress_scale,
+                    "LoG response per 4-bit code step near zero")
+        ->capture_default_str();
+    sub.add_flag("--subpixel", ro.subpixel, "parabola sub-pixel interpolation");
+    sub.add_option("--uniqueness", ro.uniqueness,
+                    "percent; invalid where (C2 - C1) * 100 < uniqueness * C1 (0 = off)")
+        ->capture_default_str();
+    sub.add_option("--downscale", ro.downscale, "integer area downscale of the inputs, 1..8")
+        ->capture_default_str();
+    sub.add_option("--ground-truth", ro.ground_truth, "ground-truth disparity image, 0 = unknown");
+    sub.add_option("--gt-scale", ro.gt_scale, "ground-truth value per pixel of disparity")
+        ->capture_default_str();
+    sub.add_option("-o,--out", ro.out_dir, "output directory")->capture_default_str();
+    sub.add_option("--prefix", ro.prefix, "output file prefix")->capture_default_str();
+      return [o] { return cmd_run(*o); };
+    });
 
 }  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"stereomachine: golden model and host tools of a multi-baseline stereo machine"};
-  app.require_subcommand(1);
-
-  RunOptions ro;
-  ro.params.disparities = 32;
-  CLI::App* run = app.add_subcommand(
-      "run", "Run the golden pipeline on N camera images (base first) or, with no images, on the "
-             "built-in synthetic scene; writes PREFIX_disparity16.png (1/16 px, 65535 = invalid), "
-             "PREFIX_disparity_color.png and PREFIX_report.json");
-  run->add_option("images", ro.images, "camera images, base first (2..6)");
-  run->add_option("-b,--baseline", ro.baselines,
-                  "baseline bx,by of each non-base image in order, in unit baselines: a point at x "
-                  "in the base appears at x - bx*d (repeat the option)");
-  run->add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
-      ->capture_default_str();
-  run->add_option("--min-disparity", ro.min_disparity, "disparity of plane 0, px")
-      ->capture_default_str();
-  run->add_option("-w,--window", ro.params.window, "odd SSAD window side, 1..13")
-      ->capture_default_str();
-  run->add_option("--log-size", ro.params.log_size, "odd LoG kernel side, 3..15")
-      ->capture_default_str();
-  run->add_option("--log-sigma", ro.params.log_sigma, "LoG sigma, px, 0.5..4")
-      ->capture_default_str();
-  run->add_option("--compress-scale", ro.params.compress_scale,
-                  "LoG response per 4-bit code step near zero")
-      ->capture_default_str();
-  run->add_flag("--subpixel", ro.subpixel, "parabola sub-pixel interpolation");
-  run->add_option("--uniqueness", ro.uniqueness,
-                  "percent; invalid where (C2 - C1) * 100 < uniqueness * C1 (0 = off)")
-      ->capture_default_str();
-  run->add_option("--downscale", ro.downscale, "integer area downscale of the inputs, 1..8")
-      ->capture_default_str();
-  run->add_option("--ground-truth", ro.ground_truth, "ground-truth disparity image, 0 = unknown");
-  run->add_option("--gt-scale", ro.gt_scale, "ground-truth value per pixel of disparity")
-      ->capture_default_str();
-  run->add_option("-o,--out", ro.out_dir, "output directory")->capture_default_str();
-  run->add_option("--prefix", ro.prefix, "output file prefix")->capture_default_str();
-
-  std::string render_out = "out/scene";
-  int rw = 384, rh = 288;
-  CLI::App* render = app.add_subcommand(
-      "render", "Render the built-in synthetic scene: camN.png, gt_disparity16.png, scene.json");
-  render->add_option("-o,--out", render_out, "output directory")->capture_default_str();
-  render->add_option("--width", rw, "image width, px")->capture_default_str();
-  render->add_option("--height", rh, "image height, px")->capture_default_str();
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kExitBadInput;
-  }
-  try {
-    if (run->parsed()) return cmd_run(ro);
-    if (render->parsed()) return cmd_render(render_out, rw, rh);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "internal error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
-}
