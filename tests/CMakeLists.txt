@@ -10,6 +10,7 @@ target_link_libraries(sm_test_main PUBLIC Catch2::Catch2)
 file(GLOB SM_TEST_GOLDEN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_*.cpp)
 file(GLOB SM_TEST_SW CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sw/test_*.cpp)
 file(GLOB SM_TEST_SYSTEM CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.cpp)
+file(GLOB SM_TEST_SLOW CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slow/test_*.cpp)
 
 add_executable(test_golden ${SM_TEST_GOLDEN})
 target_link_libraries(test_golden PRIVATE sm_test_main sm_golden sm_warnings)
@@ -21,7 +22,7 @@ target_compile_definitions(test_sw PRIVATE SM_CLI="$<TARGET_FILE:stereomachine>"
   SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 add_dependencies(test_sw stereomachine)
-catch_discover_tests(test_sw PROPERTIES LABELS sw)
+catch_discover_tests(test_sw PROPERTIES LABELS sw SKIP_REGULAR_EXPRESSION "SKIPPED:")
 
 add_executable(test_system ${SM_TEST_SYSTEM})
 target_link_libraries(test_system PRIVATE sm_test_main sm_sw sm_warnings)
@@ -29,3 +30,13 @@ target_compile_definitions(test_system PRIVATE
   SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 catch_discover_tests(test_system PROPERTIES LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+# Long sweeps: label slow, left out of scripts/test (run them with scripts/test -L slow).
+if(SM_TEST_SLOW)
+  add_executable(test_slow ${SM_TEST_SLOW})
+  target_link_libraries(test_slow PRIVATE sm_test_main sm_sw sm_warnings)
+  target_compile_definitions(test_slow PRIVATE
+    SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
+  catch_discover_tests(test_slow PROPERTIES LABELS slow SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()
