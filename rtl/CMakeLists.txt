@@ -47,9 +47,10 @@ function(sm_rtl_lint file)
   set_tests_properties(lint_${stem} PROPERTIES LABELS "rtl;lint")
 endfunction()
 
-# sm_rtl_test(<name> SOURCES <cpp...>): a Catch2 testbench linked to the models and golden model.
+# sm_rtl_test(<name> SOURCES <cpp...> [LABELS <extra labels, e.g. slow>]): a Catch2 testbench
+# linked to the models, the golden model and sw/.
 function(sm_rtl_test name)
-  cmake_parse_arguments(T "" "" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LABELS" ${ARGN})
   if(NOT TARGET sm_test_main)
     return()
   endif()
@@ -60,7 +61,7 @@ function(sm_rtl_test name)
     SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data"
     SM_TEST_TMP="${PROJECT_BINARY_DIR}/rtl_tmp")
-  catch_discover_tests(${name} PROPERTIES LABELS rtl SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  catch_discover_tests(${name} PROPERTIES LABELS "rtl;${T_LABELS}" SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endfunction()
 
 add_test(NAME lint_sm_pkg
