@@ -7,6 +7,7 @@ add_library(sm_golden
   src/compress.cpp
   src/gc.cpp
   src/match.cpp
-  src/pipeline.cpp)
+  src/pipeline.cpp
+  src/compact.cpp)
 target_include_directories(sm_golden PUBLIC include)
 target_link_libraries(sm_golden PRIVATE sm_warnings)

@@ -1,0 +1,407 @@
+// SPDX-License-Identifier: MIT
+// stereomachine lut: geometry-compensation tables from a calibrated rig file, from plane
+// homographies (parallel planes or the ground-plane scheme) or from an existing table file; writes
+// the full table (binary, $readmemh hex per camera and memory), the compact form (binary, hex) and
+// a JSON report; --report prints sizes and compact-form errors and draws the error map and the
+// seed's Figure 4. docs/lut.md describes every file.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "command.hpp"
+#include "sm/golden/compact.hpp"
+#include "sm/sw/compact_report.hpp"
+#include "sm/sw/homography.hpp"
+#include "sm/sw/lut.hpp"
+#include "sm/sw/lut_io.hpp"
+#include "sm/sw/rig.hpp"
+
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+using sm::cli::InputError;
+
+struct LutOptions {
+  std::string rig;
+  std::string homographies;
+  std::string table;
+  std::vector<std::string> cameras;
+  int disparities = 64;
+  int min_disparity = 0;
+  double tolerance = 0.5;
+  int grid_shift = -1;
+  int segment_shift = -1;
+  std::vector<std::string> write{"table", "compact"};
+  bool report = false;
+  int plot_column = -1;
+  int plot_camera = 1;
+  std::string out_dir = "out/lut";
+  std::string prefix = "lut";
+};
+
+Eigen::Matrix3d yaml_matrix(const YAML::Node& n, const std::string& where) {
+  if (!n || n.IsNull()) throw InputError(where + " is missing");
+  std::vector<double> v;
+  try {
+    for (const auto& row : n) {
+      if (row.IsSequence()) {
+        for (const auto& x : row) v.push_back(x.as<double>());
+      } else {
+        v.push_back(row.as<double>());
+      }
+    }
+  } catch (const YAML::Exception&) {
+    throw InputError(where + " is not a 3x3 matrix of numbers");
+  }
+  if (v.size() != 9) {
+    throw InputError(where + " has " + std::to_string(v.size()) + " numbers, expected 9 (3x3)");
+  }
+  Eigen::Matrix3d m;
+  m << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+  return m;
+}
+
+double yaml_distance(const YAML::Node& n, const std::string& where) {
+  if (!n || n.IsNull()) throw InputError(where + " is missing");
+  const std::string s = n.Scalar();
+  if (s == "inf" || s == ".inf" || s == "infinity") return std::numeric_limits<double>::infinity();
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where + " = '" + s + "' is not a number or inf");
+  }
+}
+
+int yaml_int(const YAML::Node& n, const std::string& where) {
+  if (!n || n.IsNull()) throw InputError(where + " is missing");
+  try {
+    return n.as<int>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where + " = '" + n.Scalar() + "' is not an integer");
+  }
+}
+
+/// A homography scheme file (docs/lut.md): planes (H1, H2, z1, z2) or ground (H_ground, H_infinity).
+std::unique_ptr<sm::lut::Mapping> load_homographies(const std::string& path, const LutOptions& o,
+                                                    std::string& scheme, json& info) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError("homography file '" + path + "' cannot be read");
+  } catch (const YAML::Exception& e) {
+    throw InputError("homography file '" + path + "' is not valid YAML: " + e.what());
+  }
+  if (!root.IsMap() || !root["scheme"]) throw InputError(path + ": scheme is missing (planes or ground)");
+  scheme = root["scheme"].as<std::string>();
+  const int w = yaml_int(root["width"], path + ": width");
+  const int h = yaml_int(root["height"], path + ": height");
+  const YAML::Node cams = root["cameras"];
+  if (!cams || !cams.IsSequence() || cams.size() == 0) {
+    throw InputError(path + ": cameras is missing (one entry per non-base camera)");
+  }
+  std::vector<Eigen::Matrix3d> a, b;
+  int i = 0;
+  for (const auto& c : cams) {
+    ++i;
+    const std::string where = path + ": camera #" + std::to_string(i) + " ";
+    if (!c || !c.IsMap()) throw InputError(where + "is missing (empty list item)");
+    if (scheme == "planes") {
+      a.push_back(yaml_matrix(c["H1"], where + "H1"));
+      b.push_back(yaml_matrix(c["H2"], where + "H2"));
+    } else if (scheme == "ground") {
+      a.push_back(yaml_matrix(c["H_ground"], where + "H_ground"));
+      b.push_back(yaml_matrix(c["H_infinity"], where + "H_infinity"));
+    } else {
+      throw InputError(path + ": scheme = '" + scheme + "' is not planes or ground");
+    }
+  }
+  if (scheme == "planes") {
+    sm::homography::PlanesScheme s;
+    s.width = w;
+    s.height = h;
+    s.z1 = yaml_distance(root["z1"], path + ": z1");
+    s.z2 = yaml_distance(root["z2"], path + ": z2");
+    s.h1 = a;
+    s.h2 = b;
+    s.disparities = o.disparities;
+    s.min_disparity = o.min_disparity;
+    auto m = std::make_unique<sm::homography::PlanesMapping>(s);
+    json depths = json::array();
+    for (int k = 0; k < o.disparities; ++k) {
+      const double z = m->depth_of(k);
+      depths.push_back(std::isinf(z) ? json("inf") : json(z));
+    }
+    info["plane_depths"] = depths;
+    info["centre_displacement_px"] = m->centre_displacement();
+    return m;
+  }
+  sm::homography::GroundScheme s;
+  s.width = w;
+  s.height = h;
+  s.ground = a;
+  s.infinity = b;
+  s.disparities = o.disparities;
+  s.min_disparity = o.min_disparity;
+  auto m = std::make_unique<sm::homography::GroundMapping>(s);
+  const Eigen::Vector3d hz = m->horizon();
+  info["horizon_line"] = {hz.x(), hz.y(), hz.z()};
+  return m;
+}
+
+std::string png_bytes(const cv::Mat& img) {
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
+  return std::string(buf.begin(), buf.end());
+}
+
+int cmd_lut(const LutOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const int sources = !o.rig.empty() + !o.homographies.empty() + !o.table.empty();
+  if (sources != 1) {
+    throw InputError("give exactly one of --rig, --homographies, --table (got " +
+                     std::to_string(sources) + ")");
+  }
+  bool want_table = false, want_hex = false, want_compact = false;
+  for (const auto& w : o.write) {
+    if (w == "table") want_table = true;
+    else if (w == "hex") want_hex = true;
+    else if (w == "compact") want_compact = true;
+    else if (w != "none") throw InputError("--write = '" + w + "' is not table, hex, compact or none");
+  }
+  if (!(o.tolerance > 0)) throw InputError("--tolerance = " + std::to_string(o.tolerance) + " must be > 0");
+  if (o.grid_shift != -1 && (o.grid_shift < sm::compact::kMinGridShift || o.grid_shift > sm::compact::kMaxGridShift)) {
+    throw InputError("--grid-shift = " + std::to_string(o.grid_shift) + " is out of range [2, 6]");
+  }
+  if (o.segment_shift != -1 && (o.segment_shift < 0 || o.segment_shift > sm::compact::kMaxSegmentShift)) {
+    throw InputError("--segment-shift = " + std::to_string(o.segment_shift) + " is out of range [0, 8]");
+  }
+
+  // ---- the mapping and the full table; everything is checked before anything is written
+  std::unique_ptr<sm::lut::Mapping> mapping;
+  json source;
+  std::vector<std::string> names;
+  std::string title;
+  if (!o.rig.empty()) {
+    const sm::rig::Rig rig = sm::rig::load(o.rig).select(o.cameras);
+    auto m = std::make_unique<sm::rig::RigMapping>(rig, o.disparities, o.min_disparity);
+    const auto& r = m->rectification();
+    json base = json::array();
+    for (const auto& b : r.baseline) base.push_back({b.x(), b.y(), b.z()});
+    source = {{"rig", o.rig},
+              {"name", rig.name},
+              {"rectified_focal_px", r.K(0, 0)},
+              {"rectified_principal_point", {r.K(0, 2), r.K(1, 2)}},
+              {"unit_baseline", r.unit_baseline},
+              {"baselines", base}};
+    for (const auto& c : rig.cameras) names.push_back(c.name);
+    title = "rig '" + rig.name + "'";
+    mapping = std::move(m);
+  } else if (!o.homographies.empty()) {
+    std::string scheme;
+    json info;
+    mapping = load_homographies(o.homographies, o, scheme, info);
+    source = {{"homographies", o.homographies}, {"scheme", scheme}};
+    source.update(info);
+    title = scheme + " scheme '" + o.homographies + "'";
+  } else {
+    sm::GcTable t = sm::lut_io::read_table(o.table);
+    source = {{"table", o.table}};
+    title = "table '" + o.table + "'";
+    mapping = std::make_unique<sm::lut::TableMapping>(std::move(t));
+  }
+  for (int c = static_cast<int>(names.size()); c < mapping->num_cameras(); ++c) {
+    names.push_back("camera" + std::to_string(c));
+  }
+  if (o.report && (o.plot_camera < 1 || o.plot_camera >= mapping->num_cameras())) {
+    throw InputError("--plot-camera = " + std::to_string(o.plot_camera) + " is out of range [1, " +
+                     std::to_string(mapping->num_cameras() - 1) + "]");
+  }
+  const int column = o.plot_column >= 0 ? o.plot_column : mapping->width() / 2;
+  if (o.report && column >= mapping->width()) {
+    throw InputError("--plot-column = " + std::to_string(column) + " is out of range [0, " +
+                     std::to_string(mapping->width() - 1) + "]");
+  }
+  sm::lut::TableStats stats;
+  const auto* as_table = dynamic_cast<const sm::lut::TableMapping*>(mapping.get());
+  const sm::GcTable table =
+      as_table ? as_table->table() : sm::lut::table_from_mapping(*mapping, &stats);
+  table.validate();
+  const auto t1 = Clock::now();
+  const sm::compact_report::Choice choice =
+      sm::compact_report::choose(*mapping, o.tolerance, o.grid_shift, o.segment_shift);
+  const auto t2 = Clock::now();
+
+  // ---- report
+  const int w = table.width(), h = table.height();
+  std::uint64_t full_bytes = 0;
+  for (int c = 0; c < table.num_cameras(); ++c) {
+    full_bytes += std::uint64_t{4} * static_cast<std::uint64_t>(table.planes_of(c)) *
+                  static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+  }
+  const std::uint64_t compact_bytes = choice.table.bytes();
+  const double ratio = static_cast<double>(full_bytes) / static_cast<double>(compact_bytes);
+  json cams = json::array();
+  for (int c = 0; c < table.num_cameras(); ++c) {
+    const auto& e = choice.evaluation.cameras[static_cast<std::size_t>(c)];
+    cams.push_back({{"camera", c},
+                    {"name", names[static_cast<std::size_t>(c)]},
+                    {"max_error16", e.max16},
+                    {"mean_error16", e.mean16},
+                    {"worst", {{"x", e.worst_x}, {"y", e.worst_y}, {"plane", e.worst_plane}}},
+                    {"entries", e.entries},
+                    {"entries_differing_from_full", e.entries_differing},
+                    {"max_entry_difference16", e.max_entry_diff16},
+                    {"behind_camera", e.non_finite}});
+  }
+  json cand = json::array();
+  for (const auto& c : choice.candidates) {
+    cand.push_back({{"grid_px", 1 << c.grid_shift}, {"segment_disparities", 1 << c.segment_shift},
+                    {"bytes", c.bytes}, {"max_error16", c.max16},
+                    {"measured_on", c.measured ? "all rows" : "every 8th row"}});
+  }
+  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  json report{{"tool", "stereomachine lut"},
+              {"source", source},
+              {"width", w},
+              {"height", h},
+              {"cameras", table.num_cameras()},
+              {"disparities", table.disparities()},
+              {"min_disparity", o.min_disparity},
+              {"full_bytes", full_bytes},
+              {"compact",
+               {{"bytes", compact_bytes},
+                {"ratio", ratio},
+                {"grid_shift", choice.table.grid_shift()},
+                {"segment_shift", choice.table.segment_shift()},
+                {"tolerance16", o.tolerance},
+                {"tolerance_met", choice.tolerance_met},
+                {"cameras", cams},
+                {"candidates", cand}}},
+              {"table_entries",
+               {{"saturated", stats.saturated}, {"behind_camera", stats.non_finite},
+                {"outside_image", stats.outside}}},
+              {"timings_ms", {{"table", ms(t0, t1)}, {"compact", ms(t1, t2)}}}};
+
+  // ---- write: every file to a temporary name, renamed only when all are written
+  const fs::path dir(o.out_dir);
+  const std::string base = (dir / o.prefix).string();
+  fs::create_directories(dir);
+  sm::lut_io::OutputSet out;
+  if (want_table) out.add(base + ".smgc", sm::lut_io::table_bytes(table));
+  if (want_hex) {
+    for (int c = 0; c < table.num_cameras(); ++c) {
+      out.add(sm::lut_io::table_hex_name(base, c), sm::lut_io::table_hex(table, c));
+    }
+  }
+  if (want_compact) {
+    out.add(base + ".smcpt", sm::lut_io::compact_bytes(choice.table));
+    for (int c = 0; c < table.num_cameras(); ++c) {
+      out.add(sm::lut_io::compact_hex_name(base, c), sm::lut_io::compact_hex(choice.table, c));
+    }
+  }
+  if (o.report) {
+    out.add(base + "_error.png",
+            png_bytes(sm::compact_report::error_picture(choice.evaluation.worst16)));
+    out.add(base + "_fig4.png",
+            png_bytes(sm::compact_report::column_plot(table, o.plot_camera, column)));
+  }
+  json files = json::array();
+  for (const auto& p : out.paths()) files.push_back(p);
+  files.push_back(base + "_report.json");
+  report["outputs"] = files;
+  out.add(base + "_report.json", report.dump(2) + "\n");
+  out.commit();
+
+  std::printf("stereomachine lut: %s, %d cameras, %dx%d, %d disparities from %d\n", title.c_str(),
+              table.num_cameras(), w, h, table.disparities(), o.min_disparity);
+  if (o.report) {
+    std::printf("  full table    %12llu bytes  (1 + %d x %d planes of %dx%d, 4 bytes per entry)\n",
+                static_cast<unsigned long long>(full_bytes), table.num_cameras() - 1,
+                table.disparities(), w, h);
+    std::printf("  compact form  %12llu bytes  (grid %d px, segments of %d disparities)  ratio %.1fx\n",
+                static_cast<unsigned long long>(compact_bytes), 1 << choice.table.grid_shift(),
+                1 << choice.table.segment_shift(), ratio);
+    std::printf("  compact error against the exact mapping, 1/16 px (tolerance %.3f: %s):\n",
+                o.tolerance, choice.tolerance_met ? "met" : "NOT met");
+    std::printf("    camera            worst    mean   at (x, y, plane)   entries != full table\n");
+    for (int c = 0; c < table.num_cameras(); ++c) {
+      const auto& e = choice.evaluation.cameras[static_cast<std::size_t>(c)];
+      std::printf("    %d %-12s %8.4f %8.4f   (%d, %d, %d)   %llu of %llu (max %d/16 px)\n", c,
+                  names[static_cast<std::size_t>(c)].c_str(), e.max16, e.mean16, e.worst_x,
+                  e.worst_y, e.worst_plane, static_cast<unsigned long long>(e.entries_differing),
+                  static_cast<unsigned long long>(e.entries), e.max_entry_diff16);
+    }
+    std::printf("  table entries saturated into the margin %llu, behind a camera %llu, outside the image %llu\n",
+                static_cast<unsigned long long>(stats.saturated),
+                static_cast<unsigned long long>(stats.non_finite),
+                static_cast<unsigned long long>(stats.outside));
+  }
+  for (const auto& p : out.paths()) std::printf("  wrote %s\n", p.c_str());
+  return 0;
+}
+
+std::vector<std::string> split_commas(const std::vector<std::string>& in) {
+  std::vector<std::string> out;
+  for (const auto& s : in) {
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (!item.empty()) out.push_back(item);
+    }
+  }
+  return out;
+}
+
+const sm::cli::Registrar kLut(
+    "lut",
+    "Geometry-compensation tables from a rig file, plane homographies or a table file: the full "
+    "table (PREFIX.smgc, --write hex: $readmemh files), the compact form (PREFIX.smcpt, hex) and "
+    "PREFIX_report.json; --report prints sizes and compact-form errors (docs/lut.md)",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<LutOptions>();
+      sub.add_option("--rig", o->rig, "rig YAML file (cameras: K, distortion, R, t)");
+      sub.add_option("--cameras", o->cameras,
+                     "with --rig: the cameras to use by name, base first (comma separated)")
+          ->delimiter(',');
+      sub.add_option("--homographies", o->homographies,
+                     "homography scheme YAML file (scheme: planes or ground)");
+      sub.add_option("--table", o->table, "an existing binary table (.smgc) to convert and measure");
+      sub.add_option("-d,--disparities", o->disparities, "disparity planes, 1..256")
+          ->capture_default_str();
+      sub.add_option("--min-disparity", o->min_disparity,
+                     "disparity of plane 0, px (ground scheme: may be negative)")
+          ->capture_default_str();
+      sub.add_option("--tolerance", o->tolerance,
+                     "worst compact-form error allowed, 1/16 px (0.5 = 1/32 px)")
+          ->capture_default_str();
+      sub.add_option("--grid-shift", o->grid_shift, "compact grid spacing 2^G px, G in 2..6 (default: search 3..6)");
+      sub.add_option("--segment-shift", o->segment_shift,
+                     "compact segments of 2^T disparities, T in 0..8 (default: search)");
+      sub.add_option("--write", o->write, "files: table, hex, compact, none (comma separated)")
+          ->delimiter(',')
+          ->capture_default_str();
+      sub.add_flag("--report", o->report,
+                   "print sizes and errors; write PREFIX_error.png and PREFIX_fig4.png");
+      sub.add_option("--plot-column", o->plot_column, "base column of the Figure-4 plot (default W/2)");
+      sub.add_option("--plot-camera", o->plot_camera, "camera of the Figure-4 plot")
+          ->capture_default_str();
+      sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
+      sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
+      return [o] {
+        o->cameras = split_commas(o->cameras);
+        return cmd_lut(*o);
+      };
+    });
+
+}  // namespace
