@@ -41,9 +41,9 @@ module sm_stream_fifo #(
   assign push = valid_i && ready_o;
   assign pop  = valid_o && ready_i;
 
+  // Written with an assignment, not `return`: yosys 0.23 rejects return in functions.
   function automatic logic [PtrBits-1:0] next_ptr(logic [PtrBits-1:0] p);
-    if (Depth == 1) return '0;
-    return (p == PtrBits'(Depth - 1)) ? '0 : p + 1'b1;
+    next_ptr = (Depth == 1 || p == PtrBits'(Depth - 1)) ? '0 : p + 1'b1;
   endfunction
 
   always_comb begin
