@@ -24,7 +24,7 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / "sm_cli_test.log";
+  const fs::path log = fs::temp_directory_path() / ("sm_cli_test_" + std::to_string(::getpid()) + ".log");
   const std::string cmd = std::string(SM_CLI) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream is(log);

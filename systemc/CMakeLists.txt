@@ -1,0 +1,72 @@
+# SPDX-License-Identifier: MIT
+# The SystemC baseboard (docs/board.md): channel library, board configuration, cycle models, the
+# SystemC engine, Verilated-RTL wrappers, the `simulate` and `sweep` CLI commands, tests, benches.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Board configuration: yaml-cpp only (fast to test, no SystemC).
+add_library(sm_board_config STATIC src/config.cpp)
+target_include_directories(sm_board_config PUBLIC include)
+target_link_libraries(sm_board_config PUBLIC sm_golden yaml-cpp PRIVATE sm_warnings)
+
+# Cycle models, board, report: no SystemC either (the plain clock loop runs them too).
+add_library(sm_board STATIC src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp)
+target_link_libraries(sm_board PUBLIC sm_board_config sm_sw nlohmann_json::nlohmann_json
+                      PRIVATE sm_warnings)
+
+# The Verilated wrappers of the matching units (the models of rtl/match/unit.cmake).
+set(SM_BOARD_HAVE_MATCH_RTL OFF)
+if(SM_RTL_UNITS STREQUAL "" OR "match" IN_LIST SM_RTL_UNITS)
+  set(SM_BOARD_HAVE_MATCH_RTL ON)
+endif()
+if(SM_BOARD_HAVE_MATCH_RTL)
+  add_library(sm_board_rtl STATIC src/rtl_units.cpp)
+  target_link_libraries(sm_board_rtl PUBLIC sm_board sm_vmodels)
+  target_include_directories(sm_board_rtl SYSTEM PUBLIC ${VERILATOR_ROOT}/include)
+  target_compile_definitions(sm_board_rtl PUBLIC SM_BOARD_HAVE_MATCH_RTL=1)
+else()
+  add_library(sm_board_rtl STATIC src/rtl_units_none.cpp)
+  target_link_libraries(sm_board_rtl PUBLIC sm_board)
+endif()
+
+# The SystemC engine: one SC_METHOD per module, channel commits in one update phase.
+add_library(sm_board_sc STATIC src/sc_engine.cpp)
+target_link_libraries(sm_board_sc PUBLIC sm_board_rtl PkgConfig::SYSTEMC PRIVATE sm_warnings)
+
+# CLI: `stereomachine simulate` and `stereomachine sweep` (they self-register).
+target_sources(stereomachine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_simulate.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_sweep.cpp)
+target_include_directories(stereomachine PRIVATE ${PROJECT_SOURCE_DIR}/sw/app)
+target_link_libraries(stereomachine PRIVATE sm_board_sc)
+
+# Benchmarks.
+file(GLOB SM_SC_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)
+foreach(src ${SM_SC_BENCH})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sm_board_sc sm_warnings)
+  target_compile_definitions(${name} PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endforeach()
+
+# Tests (label sc): config and models without SystemC in one executable, the SystemC engine in
+# another (SystemC elaborates once per process; CTest runs every case in its own process anyway).
+if(TARGET sm_test_main)
+  set(SM_SC_TESTS ${PROJECT_SOURCE_DIR}/tests/sc)
+  add_executable(test_sc ${SM_SC_TESTS}/test_config.cpp ${SM_SC_TESTS}/test_chan.cpp
+                 ${SM_SC_TESTS}/test_board.cpp ${SM_SC_TESTS}/test_rtl_agree.cpp)
+  target_link_libraries(test_sc PRIVATE sm_test_main sm_board_rtl sm_warnings)
+  target_compile_definitions(test_sc PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
+                             SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")
+  catch_discover_tests(test_sc PROPERTIES LABELS sc SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+  add_executable(test_sc_engine ${SM_SC_TESTS}/test_sc_engine.cpp)
+  target_link_libraries(test_sc_engine PRIVATE sm_test_main sm_board_sc sm_warnings)
+  target_compile_definitions(test_sc_engine PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
+                             SM_CLI="$<TARGET_FILE:stereomachine>"
+                             SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")
+  add_dependencies(test_sc_engine stereomachine)
+  catch_discover_tests(test_sc_engine PROPERTIES LABELS sc SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()

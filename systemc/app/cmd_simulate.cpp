@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// stereomachine simulate --board FILE: runs the board cycle by cycle (SystemC engine, or the plain
+// clock loop with --engine direct) on camera images or the built-in scene, and reports frame rate,
+// latency, per-module busy/stall/idle, FIFO high-water marks, link utilisation, the bottleneck
+// and whether the disparity equals the golden model bit for bit (docs/board.md).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "sim_common.hpp"
+#include "sm/golden/pipeline.hpp"
+#include "sm/sw/post.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sm::cli::InputError;
+
+struct SimOptions {
+  std::string board;
+  std::vector<std::string> images, baselines, sets;
+  int frames = 0;
+  std::string engine = "systemc";
+  std::string trace;
+  std::string out_dir = "out";
+  std::string prefix = "sim";
+  bool no_progress = false;
+};
+
+int cmd_simulate(const SimOptions& o) {
+  sm::board::Board b = sm::board::app::load(o.board, sm::board::app::parse_sets(o.sets));
+  if (o.frames != 0) {
+    b.frames = o.frames;
+    sm::board::validate(b);
+  }
+  if (o.engine != "systemc" && o.engine != "systemc-fused" && o.engine != "direct") {
+    throw InputError("--engine = '" + o.engine + "' is not 'systemc', 'systemc-fused' or 'direct'");
+  }
+  if (!o.trace.empty() && o.engine == "direct") {
+    throw InputError("--trace needs a SystemC engine");
+  }
+  const sm::board::BoardInput in = sm::board::app::inputs(b, o.images, o.baselines);
+  const sm::PipelineConfig config = sm::board::make_config(b, in);
+  sm::board::install_rtl_units();
+  sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
+  const bool progress = !o.no_progress && isatty(2);
+  if (!o.trace.empty() && fs::path(o.trace).has_parent_path()) {
+    fs::create_directories(fs::path(o.trace).parent_path());
+  }
+  sm::board::Report r;
+  try {
+    if (o.engine != "direct") {
+      sm::board::ScOptions so;
+      so.fused = o.engine == "systemc-fused";
+      so.trace = o.trace;
+      so.progress = progress;
+      r = sm::board::run_systemc(sim, so);
+    } else {
+      r = sim.run_direct([&](std::uint64_t now, int done) {
+        if (progress) {
+          std::fprintf(stderr, "\r  frame %d/%d, %.1f M cycles", done, b.frames, double(now) / 1e6);
+        }
+      });
+      if (progress) std::fprintf(stderr, "\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "simulation failed: %s\n", e.what());
+    return 1;
+  }
+  // outputs
+  const fs::path dir(o.out_dir);
+  fs::create_directories(dir);
+  const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
+  const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
+  const fs::path f_rep = dir / (o.prefix + "_report.json");
+  sm::post::DisparityOptions dopt;
+  dopt.min_disparity = b.min_disparity;
+  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim.sink().last_frame(), dopt);
+  sm::io::write_png(f_disp.string(), sm::io::to_mat(disp));
+  sm::io::write_png(f_col.string(),
+                    sm::io::colorize_disparity(disp, sm::limits::kSubpix *
+                                                         (b.min_disparity + b.params.disparities - 1)));
+  nlohmann::json j = r.to_json();
+  j["tool"] = "stereomachine simulate";
+  j["input"] = in.description;
+  j["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
+                  {"report", f_rep.string()}};
+  if (!o.trace.empty()) j["trace"] = sm::board::trace_note();
+  sm::io::write_text_atomic(f_rep.string(), j.dump(2) + "\n");
+  std::printf("stereomachine simulate: %s\n%s", in.description.c_str(), r.to_table().c_str());
+  if (!o.trace.empty()) std::printf("  %s\n", sm::board::trace_note().c_str());
+  std::printf("  wrote %s, %s, %s\n", f_disp.c_str(), f_col.c_str(), f_rep.c_str());
+  return r.bit_exact ? 0 : 1;
+}
+
+const sm::cli::Registrar kSimulate(
+    "simulate",
+    "Simulate a board configuration (YAML, docs/board.md) cycle by cycle on camera images (base "
+    "first) or the built-in scene: frame rate, latency, per-module activity, FIFO high-water "
+    "marks, link use, bottleneck, and a bit-exact check against the golden model",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto o = std::make_shared<SimOptions>();
+      sub.add_option("--board", o->board, "board configuration file (configs/*.yaml)")->required();
+      sub.add_option("images", o->images, "camera images, base first (default: built-in scene)");
+      sub.add_option("-b,--baseline", o->baselines, "baseline bx,by of each non-base image");
+      sub.add_option("--frames", o->frames, "frames to simulate (overrides board.frames)");
+      sub.add_option("--set", o->sets, "override a field, e.g. --set cameras.width=128 (repeat)");
+      sub.add_option("--engine", o->engine, "systemc (an SC_METHOD per module), systemc-fused (one SC_METHOD for all) or direct (plain loop)")
+          ->capture_default_str();
+      sub.add_option("--trace", o->trace, "waveform file FILE.fst / FILE.vcd (systemc engine)");
+      sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
+      sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
+      sub.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
+      return [o] { return cmd_simulate(*o); };
+    });
+
+}  // namespace

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// Shared by `simulate` and `sweep`: board loading with --set overrides, inputs, one run.
+#pragma once
+
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "command.hpp"
+#include "sm/board/board.hpp"
+#include "sm/board/sc_engine.hpp"
+#include "sm/sw/io.hpp"
+
+namespace sm::board::app {
+
+inline std::vector<std::pair<std::string, std::string>> parse_sets(
+    const std::vector<std::string>& sets) {
+  std::vector<std::pair<std::string, std::string>> kv;
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw cli::InputError("--set '" + s + "' is not of the form key=value");
+    }
+    kv.push_back({s.substr(0, eq), s.substr(eq + 1)});
+  }
+  return kv;
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw cli::InputError("--board = '" + path + "' cannot be read");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+inline Board load(const std::string& path,
+                  const std::vector<std::pair<std::string, std::string>>& kv) {
+  std::string text = read_text(path);
+  if (!kv.empty()) text = apply_overrides(text, kv);
+  return parse_board(text, path);
+}
+
+inline lut::Baseline parse_baseline(const std::string& text, std::size_t index) {
+  std::istringstream is(text);
+  lut::Baseline b;
+  char comma = 0;
+  std::string rest;
+  if (!(is >> b.bx >> comma >> b.by) || comma != ',' || (is >> rest)) {
+    throw cli::InputError("--baseline #" + std::to_string(index + 1) + " = '" + text +
+                          "' is not of the form bx,by (e.g. 1,0)");
+  }
+  return b;
+}
+
+inline BoardInput inputs(const Board& b, const std::vector<std::string>& images,
+                         const std::vector<std::string>& baselines) {
+  if (images.empty()) {
+    if (!baselines.empty()) throw cli::InputError("--baseline given without images");
+    return builtin_input(b);
+  }
+  if (static_cast<int>(images.size()) != b.cameras) {
+    throw cli::InputError("images: " + std::to_string(images.size()) +
+                          " given but the board has cameras.count = " + std::to_string(b.cameras));
+  }
+  if (baselines.size() + 1 != images.size()) {
+    throw cli::InputError("--baseline: expected " + std::to_string(images.size() - 1) +
+                          " (one per non-base image) but got " + std::to_string(baselines.size()));
+  }
+  BoardInput in;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    in.cams.push_back(io::read_rgb(images[i], i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i)));
+    if (i > 0) in.baselines.push_back(parse_baseline(baselines[i - 1], i - 1));
+  }
+  in.description = images[0] + " + " + std::to_string(images.size() - 1) + " more";
+  return in;
+}
+
+}  // namespace sm::board::app

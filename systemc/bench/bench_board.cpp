@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: MIT
+// Simulation speed of the board (simulated cycles per wall-clock second):
+//   1. the default board (configs/default.yaml), cycle models, SystemC engine and plain loop;
+//   2. the matching chain SAD -> SSAD -> min-finder at 40 x 24, 16 disparities, 8 lanes, 6 cameras
+//      (the size of the Verilated models): plain Verilator (the three units of sm_match_bench_p8
+//      wired in a C++ loop), the same RTL in the board's SystemC wrappers, and the cycle models.
+// SystemC elaborates once per process, so every SystemC figure is measured in a forked child.
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sm/board/board.hpp"
+#include "sm/board/sc_engine.hpp"
+
+#ifdef SM_BOARD_HAVE_MATCH_RTL
+#include "Vsm_match_bench_p8.h"
+#include "sm/board/rtl_units.hpp"
+#include "verilated.h"
+#endif
+
+using namespace sm::board;
+
+namespace {
+
+/// Runs f in a child process and returns the double it writes back.
+double forked(const std::function<double()>& f) {
+  int fd[2];
+  if (pipe(fd) != 0) return -1;
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    double v = -1;
+    try {
+      v = f();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+    }
+    std::fflush(stdout);
+    if (write(fd[1], &v, sizeof v) != sizeof v) _exit(1);
+    _exit(0);
+  }
+  close(fd[1]);
+  double v = -1;
+  if (read(fd[0], &v, sizeof v) != sizeof v) v = -1;
+  close(fd[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return v;
+}
+
+std::unique_ptr<BoardSim> make(const Board& b) {
+  const BoardInput in = builtin_input(b);
+  return std::make_unique<BoardSim>(b, make_config(b, in), sm::digitize(in.cams));
+}
+
+std::string chain_board(const std::string& impl, int frames) {
+  return "name: chain\nboard: {clock_mhz: 100, frames: " + std::to_string(frames) +
+         "}\ncameras: {count: 6, width: 40, height: 24, pixel_clock_mhz: 100}\n"
+         "pipeline: {disparities: 16, window: 13}\n"
+         "crossbar:\n  link_width: 512\n  routes:\n"
+         "    - {from: dig.out, to: front.in}\n    - {from: front.out, to: gc0.in}\n"
+         "    - {from: gc0.out, to: sad0.in}\n    - {from: sad0.out, to: ssad0.in}\n"
+         "    - {from: ssad0.out, to: mf0.in}\n    - {from: mf0.out, to: link.in}\n"
+         "slots:\n  - {name: dig, module: digitizer}\n  - {name: front, module: front}\n"
+         "  - {name: gc0, module: gc, lanes: 8}\n"
+         "  - {name: sad0, module: sad, impl: " + impl + "}\n"
+         "  - {name: ssad0, module: ssad, impl: " + impl + "}\n"
+         "  - {name: mf0, module: min_find, impl: " + impl + "}\n"
+         "  - {name: link, module: dsp_link}\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string cfg = argc > 1 ? argv[1] : std::string(SM_CONFIGS) + "/default.yaml";
+  install_rtl_units();
+  std::printf("bench_board: simulated cycles per wall-clock second (2-core machine, shared)\n");
+  {
+    Board b = load_board(cfg);
+    const double sc = forked([&] {
+      auto sim = make(b);
+      const Report r = run_systemc(*sim, {});
+      std::printf("  %-44s %8.2f M cycles/s  (%llu cycles, %d frames, %.2f frames/s simulated, bit-exact %s)\n",
+                  ("board '" + b.name + "', SystemC engine").c_str(), r.cycles_per_s / 1e6,
+                  static_cast<unsigned long long>(r.cycles), r.frames, r.fps, r.bit_exact ? "yes" : "no");
+      return r.cycles_per_s;
+    });
+    forked([&] {
+      auto sim = make(b);
+      ScOptions so;
+      so.fused = true;
+      const Report r = run_systemc(*sim, so);
+      std::printf("  %-44s %8.2f M cycles/s\n", ("board '" + b.name + "', SystemC fused").c_str(),
+                  r.cycles_per_s / 1e6);
+      return r.cycles_per_s;
+    });
+    auto sim = make(b);
+    const Report r = sim->run_direct();
+    std::printf("  %-44s %8.2f M cycles/s\n", ("board '" + b.name + "', plain loop").c_str(),
+                r.cycles_per_s / 1e6);
+    (void)sc;
+  }
+#ifdef SM_BOARD_HAVE_MATCH_RTL
+  // ---- the matching chain: plain Verilator
+  {
+    const int frames = 200;
+    Board b = parse_board(chain_board("model", 1));
+    const BoardInput in = builtin_input(b);
+    FrameData data(make_config(b, in), sm::digitize(in.cams));
+    data.prepare();
+    const int W = 40, H = 24, P = 8, G = 2, N = 6;
+    // the GC beats of one frame, packed once
+    std::vector<std::array<std::uint32_t, 11>> gcw;
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        for (int g = 0; g < G; ++g) {
+          std::array<std::uint32_t, 11> w{};
+          auto put = [&](int lsb, int width, std::uint64_t v) {
+            for (int i = 0; i < width; ++i) {
+              const int bit = lsb + i;
+              if ((v >> i) & 1u) w[bit / 32] |= 1u << (bit % 32);
+            }
+          };
+          const int S = 8 * P * (N - 1);
+          put(S + 10, 1, x == 0 && y == 0 && g == 0);
+          put(S + 9, 1, g == G - 1 && x == W - 1);
+          put(S + 8, 1, g == G - 1);
+          put(S, 8, data.base_sample(x, y));
+          for (int l = 0; l < P; ++l) {
+            for (int c = 1; c < N; ++c) put(8 * (l * (N - 1) + c - 1), 8, data.sample(c, g * P + l, x, y));
+          }
+          gcw.push_back(w);
+        }
+      }
+    }
+    VerilatedContext ctx;
+    Vsm_match_bench_p8 m(&ctx, "chain");
+    m.ssad_cfg_width_i = W;
+    m.ssad_cfg_height_i = H;
+    m.ssad_cfg_disp_i = 16;
+    m.ssad_cfg_window_i = 13;
+    m.mf_cfg_disp_i = 16;
+    m.rst_ni = 0;
+    for (int i = 0; i < 3; ++i) {
+      m.clk_i = 0;
+      m.eval();
+      m.clk_i = 1;
+      m.eval();
+    }
+    m.rst_ni = 1;
+    std::size_t next = 0, total = gcw.size() * frames, outs = 0;
+    std::uint64_t cycles = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (outs < std::size_t(W) * H * frames) {
+      m.sad_in_valid_i = next < total;
+      if (next < total) {
+        const auto& w = gcw[next % gcw.size()];
+        for (int i = 0; i < 11; ++i) m.sad_in_data_i[i] = w[static_cast<std::size_t>(i)];
+      }
+      m.mf_out_ready_i = 1;
+      m.clk_i = 0;
+      m.eval();
+      // registered boundaries: a copy per cycle is a wire
+      m.ssad_in_valid_i = m.sad_out_valid_o;
+      for (int i = 0; i < 3; ++i) m.ssad_in_data_i[i] = m.sad_out_data_o[i];
+      m.sad_out_ready_i = m.ssad_in_ready_o;
+      m.mf_in_valid_i = m.ssad_out_valid_o;
+      for (int i = 0; i < 5; ++i) m.mf_in_data_i[i] = m.ssad_out_data_o[i];
+      m.ssad_out_ready_i = m.mf_in_ready_o;
+      m.eval();
+      if (m.sad_in_valid_i && m.sad_in_ready_o) ++next;
+      if (m.mf_out_valid_o) ++outs;
+      m.clk_i = 1;
+      m.eval();
+      ++cycles;
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  %-44s %8.2f M cycles/s  (%llu cycles, %d frames 40x24x16, 8 lanes)\n",
+                "match chain RTL, plain Verilator loop", double(cycles) / s / 1e6,
+                static_cast<unsigned long long>(cycles), frames);
+    m.final();
+  }
+  for (const char* impl : {"rtl", "model"}) {
+    const std::string text = chain_board(impl, 200);
+    forked([&] {
+      Board b = parse_board(text);
+      auto sim = make(b);
+      const Report r = run_systemc(*sim, {});
+      std::printf("  %-44s %8.2f M cycles/s  (board of 7 modules, bit-exact %s)\n",
+                  (std::string("match chain ") + impl + ", SystemC board").c_str(),
+                  r.cycles_per_s / 1e6, r.bit_exact ? "yes" : "no");
+      return r.cycles_per_s;
+    });
+  }
+#endif
+  return 0;
+}

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: MIT
+// Board configuration (docs/board.md): board clock, cameras and their timing, the pipeline
+// parameters, the module in each slot with its parameters, FIFO depths and the crossbar routes.
+// Parsing and validation need only yaml-cpp (no SystemC); every error is a std::invalid_argument
+// that names the field and its value.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sm/golden/pipeline.hpp"
+
+namespace sm::board {
+
+/// The stream kinds that travel between modules (docs/rtl.md payloads).
+enum class Stream { Pixels, Codes, Gc, Sad, Ssad, MinFind };
+const char* stream_name(Stream s);
+
+enum class Kind { Digitizer, Front, Gc, Sad, Ssad, MinFind, Merge, DspLink };
+const char* kind_name(Kind k);
+
+/// \brief One slot: a module and its parameters.
+struct Slot {
+  std::string name;
+  Kind kind = Kind::Sad;
+  std::string impl = "model";  ///< "model" (SystemC cycle model) or "rtl" (Verilated RTL)
+  int fifo_depth = 0;          ///< depth of each input FIFO of this slot (0: board default)
+  // matching modules (gc, sad, ssad, min_find): resolved along the routes from the gc
+  int lanes = 0;               ///< disparities per beat, 1..16
+  int d0 = -1, d1 = -1;        ///< disparity sub-range [d0, d1)
+  int y0 = -1, y1 = -1;        ///< image stripe (output rows) [y0, y1)
+  int table_ports = 0;         ///< gc: table-memory reads per cycle, 0 = as many as needed
+  // dsp_link
+  std::int64_t stall_after = -1;  ///< dsp_link: stop reading after this many beats (-1: never)
+  double link_mbytes_s = 0;       ///< dsp_link: host link bandwidth, MB/s, 0 = unlimited
+};
+
+/// \brief One crossbar route: an output port to one or more input ports (multicast).
+struct Route {
+  std::string from_slot, from_port;
+  std::vector<std::pair<std::string, std::string>> to;  ///< (slot, port)
+};
+
+struct Board {
+  std::string name;
+  std::string source;         ///< file it was read from
+  double clock_mhz = 100.0;   ///< board clock
+  int frames = 3;             ///< frames to simulate
+  std::uint64_t watchdog_cycles = 0;  ///< 0: automatic (4 camera frame periods, >= 1 M cycles)
+  // cameras
+  int cameras = 2;
+  int width = 0, height = 0;
+  double pixel_clock_mhz = 0;
+  int h_blank = 0;            ///< pixel clocks per line outside the active pixels
+  int v_blank = 0;            ///< lines per frame outside the active lines
+  std::string camera_mode = "trigger";  ///< trigger: a frame starts when the board can take it
+  // pipeline
+  PipelineParams params;
+  int min_disparity = 0;
+  // interconnect
+  int fifo_depth = 4;         ///< default depth of every input FIFO, beats
+  int link_width = 512;       ///< crossbar link width, bits
+  int link_latency = 0;       ///< crossbar cycles on top of the FIFO's own register
+  std::vector<Slot> slots;
+  std::vector<Route> routes;
+
+  const Slot& slot(const std::string& name) const;
+  int slot_index(const std::string& name) const;  ///< -1 if absent
+  /// The disparity range is split across several min-finders (a merge stage combines them).
+  bool split() const;
+  /// Camera frame period in pixel clocks.
+  std::int64_t camera_frame_clocks() const {
+    return std::int64_t{width + h_blank} * (height + v_blank);
+  }
+};
+
+/// Input and output ports of a module kind, with their streams.
+std::vector<std::pair<std::string, Stream>> input_ports(Kind k);
+std::vector<std::pair<std::string, Stream>> output_ports(Kind k);
+
+/// Bits of one beat of a stream on a board (docs/rtl.md layouts; min-finder beats of a split
+/// board carry the 4 extra sub-range values, docs/board.md "Merge").
+int beat_bits(Stream s, int cameras, int lanes, bool split);
+
+/// Parses and validates; throws std::invalid_argument naming field and value.
+Board parse_board(const std::string& yaml_text, const std::string& source = "<string>");
+Board load_board(const std::string& path);
+/// Checks everything (called by parse_board; call again after editing a Board in code).
+void validate(Board& b);
+
+/// Applies "key=value" overrides (dotted paths like cameras.width, slots.gc0.lanes,
+/// board.clock_mhz) to the YAML text before parsing: the sweep's way to vary one parameter.
+std::string apply_overrides(const std::string& yaml_text,
+                            const std::vector<std::pair<std::string, std::string>>& kv);
+
+}  // namespace sm::board

@@ -1,0 +1,600 @@
+// SPDX-License-Identifier: MIT
+// Cycle models of the board's modules; see models.hpp and the RTL unit headers they follow.
+#include "sm/board/models.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sm::board {
+namespace {
+
+int groups(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
+
+}  // namespace
+
+std::string Unit::waiting_for() const {
+  if (out_ != nullptr) {
+    if (const BeatBuffer* f = out_->first_full()) {
+      return "stalled: its output FIFO '" + f->name() + "' is full (" +
+             std::to_string(f->level()) + "/" + std::to_string(f->capacity()) + ")";
+    }
+  }
+  for (const auto& [port, in] : ins_) {
+    if (!in->Valid()) return "waiting for input on FIFO '" + in->buffer()->name() + "' (empty)";
+  }
+  return "running";
+}
+
+// ------------------------------------------------------------------------------------ digitizer
+DigitizerModel::DigitizerModel(const std::string& name, const Board& b, const FrameData& data,
+                               FrameGate* gate)
+    : Unit(name, Kind::Digitizer),
+      data_(data),
+      gate_(gate),
+      W_(b.width),
+      H_(b.height),
+      hb_(b.h_blank),
+      frames_(b.frames),
+      live_(b.camera_mode == "live"),
+      ratio_(b.clock_mhz / b.pixel_clock_mhz) {
+  period_ = static_cast<std::uint64_t>(std::ceil(double(b.camera_frame_clocks()) * ratio_ - 1e-9));
+  out_ = &out;
+}
+
+void DigitizerModel::tick(std::uint64_t now) {
+  // output register -> FIFO
+  const bool out_fire = reg_.cnt > 0 && out.Ready();
+  if (out_fire) out.PushNB(reg_.head());
+  bool push = false;
+  Beat b;
+  bool waiting = false;
+  if (!active_ && frame_ < frames_) {
+    if (live_) {
+      if (now >= live_next_) {  // a camera frame begins
+        live_next_ += period_;
+        if (gate_->available()) {
+          gate_->take();
+          active_ = true;
+        } else {
+          ++dropped_;
+        }
+      }
+    } else if (now >= next_allowed_) {
+      if (gate_->available()) {
+        gate_->take();
+        active_ = true;
+      } else {
+        waiting = true;
+      }
+    }
+    if (active_) {
+      start_ = now;
+      starts_.push_back(now);
+      k_ = 0;
+      next_pixel_ = now;
+      next_allowed_ = now + period_;
+    }
+  }
+  if (active_ && now >= next_pixel_) {
+    const int x = k_ % W_, y = k_ / W_;
+    b.frame = static_cast<std::uint32_t>(frame_);
+    b.x = static_cast<std::uint16_t>(x);
+    b.y = static_cast<std::uint16_t>(y);
+    b.sof = k_ == 0;
+    b.eol = x == W_ - 1;
+    for (int c = 0; c < data_.cameras(); ++c) {
+      b.v[static_cast<std::size_t>(c)] = data_.grey()[static_cast<std::size_t>(c)].at(x, y);
+    }
+    if (reg_.full()) {
+      throw chan::ChannelError("overflow: camera pixel (" + std::to_string(x) + ", " +
+                               std::to_string(y) + ") of frame " + std::to_string(frame_) +
+                               " lost: digitizer '" + name() + "' output register is full and FIFO '" +
+                               out.buffers().front()->name() + "' is full (" +
+                               std::to_string(out.buffers().front()->level()) + " beats)");
+    }
+    push = true;
+    ++k_;
+    if (k_ == W_ * H_) {
+      active_ = false;
+      ++frame_;
+    } else {
+      const std::uint64_t t = std::uint64_t(k_ / W_) * std::uint64_t(W_ + hb_) + std::uint64_t(k_ % W_);
+      next_pixel_ = start_ + static_cast<std::uint64_t>(std::floor(double(t) * ratio_ + 1e-9));
+    }
+  }
+  reg_.apply(out_fire, push, b);
+  const bool in_frame = !starts_.empty() && now < starts_.back() + period_;
+  mark(in_frame || active_, waiting);
+}
+
+std::string DigitizerModel::waiting_for() const {
+  if (!active_ && frame_ < frames_ && !gate_->available()) {
+    return "waiting for a free frame buffer in every gc (frame " + std::to_string(frame_) + ")";
+  }
+  return Unit::waiting_for();
+}
+
+// ---------------------------------------------------------------------------------------- front
+FrontModel::FrontModel(const std::string& name, const Board& b, const FrameData& data)
+    : Unit(name, Kind::Front), data_(data), W_(b.width), H_(b.height), R_(b.params.log_size / 2) {
+  cap_ = std::uint64_t(W_) * std::uint64_t(R_ + 1) + std::uint64_t(R_) + 16;
+  arrival_.assign(static_cast<std::size_t>(cap_ + 64), 0);
+  ins_ = {{"in", &in}};
+  out_ = &out;
+}
+
+std::uint64_t FrontModel::frame_cycles() const { return std::uint64_t(W_) * std::uint64_t(H_); }
+
+void FrontModel::tick(std::uint64_t now) {
+  const bool out_fire = reg_.cnt > 0 && out.Ready();
+  if (out_fire) out.PushNB(reg_.head());
+  const std::size_t ring = arrival_.size();
+  // input
+  const bool take = in.Valid() && n_in_ - n_out_ < cap_;
+  if (take) {
+    Beat ib;
+    in.PopNB(ib);
+    arrival_[in_slot_] = now;
+    in_slot_ = in_slot_ + 1 == ring ? 0 : in_slot_ + 1;
+    ++n_in_;
+  }
+  // output in raster order once its last input has been in the window for 8 cycles
+  bool push = false;
+  Beat b;
+  if (!reg_.full() && n_out_ < n_in_) {
+    // the input this output waits for: (min(x + R, W - 1), min(y + R, H - 1)) of its frame
+    const std::uint64_t dep = frame_base_ + std::uint64_t(std::min(oy_ + R_, H_ - 1)) * std::uint64_t(W_) +
+                              std::uint64_t(std::min(ox_ + R_, W_ - 1));
+    if (dep + (take ? 1 : 0) < n_in_ && arrival_[static_cast<std::size_t>(dep % ring)] + 8 <= now) {
+      b.frame = frame_;
+      b.x = static_cast<std::uint16_t>(ox_);
+      b.y = static_cast<std::uint16_t>(oy_);
+      b.sof = ox_ == 0 && oy_ == 0;
+      b.eol = ox_ == W_ - 1;
+      for (int c = 0; c < data_.cameras(); ++c) {
+        b.v[static_cast<std::size_t>(c)] = data_.codes()[static_cast<std::size_t>(c)].at(ox_, oy_);
+      }
+      push = true;
+      ++n_out_;
+      if (++ox_ == W_) {
+        ox_ = 0;
+        if (++oy_ == H_) {
+          oy_ = 0;
+          ++frame_;
+          frame_base_ += std::uint64_t(W_) * std::uint64_t(H_);
+        }
+      }
+    }
+  }
+  reg_.apply(out_fire, push, b);
+  mark(take || push, in.Valid() && !take);
+}
+
+// ------------------------------------------------------------------------------------------- gc
+GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGate* gate)
+    : Unit(name, Kind::Gc), gate_(gate), W_(b.width), H_(b.height), G_(groups(s)) {
+  const int r = b.params.window / 2;
+  ye0_ = std::max(0, s.y0 - r);
+  ye1_ = std::min(H_, s.y1 + r);
+  iy_ = ye0_;
+  if (s.table_ports > 0) {
+    const int reads = 1 + s.lanes * (b.cameras - 1);
+    ii_ = static_cast<unsigned>((reads + s.table_ports - 1) / s.table_ports);
+  }
+  if (gate_ != nullptr) gate_id_ = gate_->add();
+  ins_ = {{"in", &in}};
+  out_ = &out;
+}
+
+std::uint64_t GcModel::frame_cycles() const {
+  return std::uint64_t(W_) * std::uint64_t(ye1_ - ye0_) * std::uint64_t(G_) * ii_;
+}
+
+void GcModel::tick(std::uint64_t now) {
+  constexpr int kFifoDepth = 6;
+  // ---- combinational decisions from the registered state
+  const bool in_take = in.Valid() && !slice_.full();
+  const bool in_pop = slice_.cnt > 0 && st_[static_cast<std::size_t>(wsel_)] == Buf::Free;
+  const bool wr_done = in_pop && wx_ == W_ - 1 && wy_ == H_ - 1;
+  const bool go = active_ || st_[static_cast<std::size_t>(rsel_)] == Buf::Stored;
+  const bool port_ok = ii_ == 1 || !issued_once_ || now - last_issue_ >= ii_;
+  const bool issue = go && cnt_ != kFifoDepth && port_ok;
+  const bool out_pop = fcnt_ > 0 && out.Ready();
+  const bool eop = g_ == G_ - 1;
+  const bool eol = eop && ix_ == W_ - 1;
+  const bool last = eol && iy_ == ye1_ - 1;
+  // ---- outputs
+  if (out_pop) out.PushNB(fifo_[static_cast<std::size_t>(frd_)]);
+  Beat ib;
+  if (in_take) in.PopNB(ib);
+  // ---- next state
+  const Stage s3 = pipe_[3];
+  const Stage s2 = pipe_[2];
+  std::array<Buf, 2> st = st_;
+  if (wr_done) {
+    st[static_cast<std::size_t>(wsel_)] = Buf::Stored;
+  }
+  Stage s0;
+  if (issue) {
+    if (!active_) {
+      st[static_cast<std::size_t>(rsel_)] = Buf::Busy;
+      if (ix_ == 0 && iy_ == ye0_ && g_ == 0) ++frame_no_;
+    }
+    s0.v = true;
+    s0.last = last;
+    s0.buf = rsel_;
+    s0.b.frame = frame_no_ - 1;
+    s0.b.x = static_cast<std::uint16_t>(ix_);
+    s0.b.y = static_cast<std::uint16_t>(iy_);
+    s0.b.g = static_cast<std::uint16_t>(g_);
+    s0.b.sof = ix_ == 0 && iy_ == ye0_ && g_ == 0;
+    s0.b.eol = eol;
+    s0.b.eop = eop;
+    last_issue_ = now;
+    issued_once_ = true;
+  }
+  if (s2.v && s2.last) {
+    st[static_cast<std::size_t>(s2.buf)] = Buf::Free;
+    if (gate_ != nullptr) gate_->release(gate_id_);
+  }
+  // writer
+  if (in_pop) {
+    if (wx_ == W_ - 1) {
+      wx_ = 0;
+      wy_ = wy_ == H_ - 1 ? 0 : wy_ + 1;
+    } else {
+      ++wx_;
+    }
+  }
+  if (wr_done) wsel_ ^= 1;
+  // issue position
+  if (issue) {
+    active_ = true;
+    if (eop) {
+      g_ = 0;
+      if (ix_ == W_ - 1) {
+        ix_ = 0;
+        iy_ = last ? ye0_ : iy_ + 1;
+      } else {
+        ++ix_;
+      }
+    } else {
+      ++g_;
+    }
+    if (last) {
+      active_ = false;
+      rsel_ ^= 1;
+    }
+  }
+  st_ = st;
+  // output FIFO: push the beat leaving S3, pop the head
+  if (s3.v) {
+    if (fcnt_ == kFifoDepth) throw chan::ChannelError("gc '" + name() + "': output FIFO overflow");
+    fifo_[static_cast<std::size_t>((frd_ + fcnt_) % 8)] = s3.b;
+  }
+  if (out_pop) frd_ = (frd_ + 1) % 8;
+  fcnt_ += int(s3.v) - int(out_pop);
+  cnt_ += int(issue) - int(out_pop);
+  pipe_[3] = pipe_[2];
+  pipe_[2] = pipe_[1];
+  pipe_[1] = pipe_[0];
+  pipe_[0] = s0;
+  // input slice
+  slice_.apply(in_pop, in_take, ib);
+  mark(issue, go && !issue);
+}
+
+std::string GcModel::waiting_for() const {
+  if (active_ || st_[static_cast<std::size_t>(rsel_)] == Buf::Stored) return Unit::waiting_for();
+  return "waiting for a complete frame in its frame store; " + Unit::waiting_for();
+}
+
+// ------------------------------------------------------------------------------------------ sad
+SadModel::SadModel(const std::string& name, const Board& b, const Slot& s)
+    : Unit(name, Kind::Sad) {
+  const int r = b.params.window / 2;
+  const int rows = std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
+  beats_ = std::uint64_t(b.width) * std::uint64_t(rows) * std::uint64_t(groups(s));
+  ins_ = {{"in", &in}};
+  out_ = &out;
+}
+
+void SadModel::tick(std::uint64_t) {
+  const bool out_fire = reg_.cnt > 0 && out.Ready();
+  if (out_fire) out.PushNB(reg_.head());
+  const bool valid = in.Valid();
+  const bool fire = valid && !reg_.full();
+  Beat b;
+  if (fire) in.PopNB(b);
+  reg_.apply(out_fire, fire, b);
+  mark(fire, valid && !fire);
+}
+
+// ----------------------------------------------------------------------------------------- ssad
+SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int rows,
+                     int y_offset)
+    : Unit(name, Kind::Ssad),
+      W_(b.width),
+      H_(rows),
+      G_(groups(s)),
+      r_(b.params.window / 2),
+      yoff_(y_offset) {
+  ins_ = {{"in", &in}};
+  out_ = &out;
+}
+
+std::uint64_t SsadModel::frame_cycles() const {
+  return (std::uint64_t(W_) * std::uint64_t(H_) + std::uint64_t(r_) * std::uint64_t(W_ + H_)) *
+         std::uint64_t(G_);
+}
+
+void SsadModel::tick(std::uint64_t) {
+  const bool out_fire = reg_.cnt > 0 && out.Ready();
+  if (out_fire) out.PushNB(reg_.head());
+  const bool ff_ready = !reg_.full();
+  const bool en = !(v1_ && out1_) || ff_ready;
+  const bool needs_input = start_ || (y_ < H_ && x_ < W_);
+  const bool valid = in.Valid();
+  const bool fire = en && (!needs_input || valid);
+  const bool push = v1_ && out1_ && ff_ready;
+  const Beat pushed = b1_;
+  Beat ib;
+  if (fire && needs_input) in.PopNB(ib);
+  if (en) v1_ = fire;
+  if (fire) {
+    if (start_ && needs_input) frame_no_ = ib.frame;
+    const bool last_grp = g_ == G_ - 1;
+    const int row_end = y_ < r_ ? W_ - 1 : W_ + r_ - 1;
+    const bool last_col = x_ == row_end;
+    const bool last_row = y_ == H_ + r_ - 1;
+    out1_ = y_ >= r_ && x_ >= r_;
+    b1_.frame = frame_no_;
+    b1_.x = static_cast<std::uint16_t>(x_ - r_);
+    b1_.y = static_cast<std::uint16_t>(y_ - r_ + yoff_);
+    b1_.g = static_cast<std::uint16_t>(g_);
+    b1_.sof = y_ == r_ && x_ == r_ && g_ == 0;
+    b1_.eol = last_grp && last_col;
+    b1_.eop = last_grp;
+    start_ = false;
+    if (!last_grp) {
+      ++g_;
+    } else {
+      g_ = 0;
+      if (!last_col) {
+        ++x_;
+      } else {
+        x_ = 0;
+        if (!last_row) {
+          ++y_;
+        } else {
+          y_ = 0;
+          start_ = true;
+        }
+      }
+    }
+  }
+  reg_.apply(out_fire, push, pushed);
+  mark(fire, !en);
+}
+
+// ------------------------------------------------------------------------------------- min-find
+MinFindModel::MinFindModel(const std::string& name, const Board& b, const Slot& s,
+                           const FrameData& data)
+    : Unit(name, Kind::MinFind), data_(data), d0_(s.d0), d1_(s.d1) {
+  const int r = b.params.window / 2;
+  const int rows = std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
+  beats_ = std::uint64_t(b.width) * std::uint64_t(rows) * std::uint64_t(groups(s));
+  ins_ = {{"in", &in}};
+  out_ = &out;
+}
+
+void MinFindModel::tick(std::uint64_t) {
+  const bool out_fire = reg_.cnt > 0 && out.Ready();
+  if (out_fire) out.PushNB(reg_.head());
+  const bool ff_ready = !reg_.full();
+  const bool s1_take = v1_ && (!eop1_ || ff_ready);
+  const bool ready = !v1_ || s1_take;
+  const bool valid = in.Valid();
+  const bool in_fire = valid && ready;
+  const bool push = s1_take && eop1_;
+  Beat pb;
+  if (push) {
+    pb = b1_;
+    pb.eop = 0;
+    pb.g = 0;
+    pb.mf = data_.sub(d0_, d1_, b1_.x, b1_.y);
+  }
+  if (in_fire) {
+    Beat ib;
+    in.PopNB(ib);
+    // sof of the pixel's first group, eol of its last group
+    if (!v1_ || s1_take) {
+      const bool first_group = ib.g == 0;
+      const std::uint8_t sof = first_group ? ib.sof : b1_.sof;
+      b1_ = ib;
+      b1_.sof = sof;
+    }
+    v1_ = true;
+    eop1_ = ib.eop;
+  } else if (s1_take) {
+    v1_ = false;
+  }
+  reg_.apply(out_fire, push, pb);
+  mark(in_fire, valid && !in_fire);
+}
+
+// ---------------------------------------------------------------------------------------- merge
+MergeModel::MergeModel(const std::string& name, const Board& b, std::vector<Input> inputs)
+    : Unit(name, Kind::Merge), inputs_(std::move(inputs)), W_(b.width), H_(b.height) {
+  in.resize(inputs_.size());
+  for (std::size_t i = 0; i < inputs_.size(); ++i) {
+    const Input& p = inputs_[i];
+    auto it = std::find_if(groups_.begin(), groups_.end(),
+                           [&](const Group& g) { return g.y0 == p.y0 && g.y1 == p.y1; });
+    if (it == groups_.end()) {
+      groups_.push_back(Group{p.y0, p.y1, {}, {}});
+      it = groups_.end() - 1;
+    }
+    it->inputs.push_back(i);
+  }
+  for (Group& g : groups_) {
+    std::sort(g.inputs.begin(), g.inputs.end(),
+              [&](std::size_t a, std::size_t c) { return inputs_[a].d0 < inputs_[c].d0; });
+    for (std::size_t i : g.inputs) g.n.push_back(inputs_[i].d1 - inputs_[i].d0);
+  }
+  std::sort(groups_.begin(), groups_.end(), [](const Group& a, const Group& c) { return a.y0 < c.y0; });
+  for (std::size_t i = 0; i < inputs_.size(); ++i) ins_.push_back({inputs_[i].port, &in[i]});
+  out_ = &out;
+}
+
+std::uint64_t MergeModel::frame_cycles() const { return std::uint64_t(W_) * std::uint64_t(H_); }
+
+void MergeModel::tick(std::uint64_t) {
+  const bool out_fire = reg_.cnt > 0 && out.Ready();
+  if (out_fire) out.PushNB(reg_.head());
+  auto all_valid = [&](const Group& g) {
+    for (std::size_t i : g.inputs) {
+      if (!in[i].Valid()) return false;
+    }
+    return true;
+  };
+  // with several stripes a group is granted a whole line at a time, once each of its inputs holds
+  // the line (line buffers): a stripe never holds the output while its chain computes the line
+  auto line_ready = [&](const Group& g) {
+    if (groups_.size() == 1) return all_valid(g);
+    for (std::size_t i : g.inputs) {
+      if (in[i].buffer()->level() < static_cast<unsigned>(W_) || !in[i].Valid()) return false;
+    }
+    return true;
+  };
+  int gi = locked_;
+  if (gi < 0) {
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+      const std::size_t c = (rr_ + k) % groups_.size();
+      if (line_ready(groups_[c])) {
+        gi = static_cast<int>(c);
+        break;
+      }
+    }
+  }
+  bool take = false, push = false, stalled = false;
+  Beat pb;
+  if (gi >= 0) {
+    const Group& g = groups_[static_cast<std::size_t>(gi)];
+    if (all_valid(g)) {
+      const Beat& h = in[g.inputs.front()].Peek();
+      const bool core = h.y >= g.y0 && h.y < g.y1;
+      if (!core || !reg_.full()) {
+        std::vector<Beat> got(g.inputs.size());
+        std::vector<const MfExt*> parts;
+        for (std::size_t j = 0; j < g.inputs.size(); ++j) {
+          in[g.inputs[j]].PopNB(got[j]);
+          if (got[j].x != h.x || got[j].y != h.y) {
+            throw chan::ChannelError("merge '" + name() + "': inputs out of step at (" +
+                                     std::to_string(h.x) + ", " + std::to_string(h.y) + ")");
+          }
+          parts.push_back(&got[j].mf);
+        }
+        take = true;
+        if (core) {
+          pb = h;
+          pb.sof = h.x == 0 && h.y == 0;
+          pb.mf = MfExt{};
+          pb.mf.mf = g.inputs.size() == 1 ? got[0].mf.mf : merge_subranges(parts, g.n);
+          push = true;
+        }
+        if (h.eol) {
+          locked_ = -1;
+          rr_ = static_cast<std::size_t>(gi + 1) % groups_.size();
+        } else {
+          locked_ = gi;
+        }
+      } else {
+        stalled = true;
+      }
+    }
+  }
+  reg_.apply(out_fire, push, pb);
+  mark(take, stalled);
+}
+
+std::string MergeModel::waiting_for() const {
+  if (locked_ >= 0) {
+    for (std::size_t i : groups_[static_cast<std::size_t>(locked_)].inputs) {
+      if (!in[i].Valid()) {
+        return "waiting for input on FIFO '" + in[i].buffer()->name() + "' (empty)";
+      }
+    }
+  }
+  return Unit::waiting_for();
+}
+
+// ------------------------------------------------------------------------------------- dsp link
+DspLinkModel::DspLinkModel(const std::string& name, const Board& b, const Slot& s,
+                           const FrameData& data)
+    : Unit(name, Kind::DspLink),
+      data_(data),
+      W_(b.width),
+      H_(b.height),
+      stall_after_(s.stall_after) {
+  beats_per_cycle_ = 0;
+  if (s.link_mbytes_s > 0) {
+    const double bytes = (82 + 7) / 8;
+    beats_per_cycle_ = s.link_mbytes_s / (bytes * b.clock_mhz);
+  }
+  ins_ = {{"in", &in}};
+}
+
+void DspLinkModel::tick(std::uint64_t now) {
+  bool allowed = stall_after_ < 0 || std::int64_t(beats_) < stall_after_;
+  bool serializing = false;
+  if (beats_per_cycle_ > 0) {
+    tokens_ = std::min(1.0, tokens_ + beats_per_cycle_);
+    serializing = tokens_ < 1.0 - 1e-9;
+    allowed = allowed && !serializing;
+  }
+  const bool valid = in.Valid();
+  const bool take = valid && allowed;
+  if (take) {
+    Beat b;
+    in.PopNB(b);
+    if (beats_per_cycle_ > 0) tokens_ -= 1.0;
+    ++beats_;
+    auto it = open_.find(b.frame);
+    if (it == open_.end()) {
+      it = open_.emplace(b.frame, Partial{Image<MinFindOut>(W_, H_),
+                                          std::vector<std::uint8_t>(std::size_t(W_) * std::size_t(H_), 0), 0})
+               .first;
+      first_.push_back(now);
+    }
+    Partial& p = it->second;
+    const std::size_t i = std::size_t(b.y) * std::size_t(W_) + b.x;
+    if (b.x >= W_ || b.y >= H_ || p.seen[i]) {
+      throw chan::ChannelError("dsp link '" + name() + "': pixel (" + std::to_string(b.x) + ", " +
+                               std::to_string(b.y) + ") of frame " + std::to_string(b.frame) +
+                               " received twice or outside the image");
+    }
+    p.seen[i] = 1;
+    p.img.at(b.x, b.y) = b.mf.mf;
+    if (b.mf.mf != data_.golden().at(b.x, b.y)) {
+      if (mismatches_ == 0) first_x_ = b.x, first_y_ = b.y;
+      ++mismatches_;
+    }
+    if (++p.count == std::uint64_t(W_) * std::uint64_t(H_)) {
+      done_.push_back(now);
+      last_ = std::move(p.img);
+      open_.erase(it);
+    }
+  }
+  mark(take || (serializing && beats_ > 0), valid && !take);
+}
+
+std::string DspLinkModel::waiting_for() const {
+  if (stall_after_ >= 0 && std::int64_t(beats_) >= stall_after_) {
+    return "stalled: the host stopped reading after " + std::to_string(beats_) + " beats (stall_after)";
+  }
+  return Unit::waiting_for();
+}
+
+}  // namespace sm::board

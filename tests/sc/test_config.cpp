@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: MIT
+// Board configuration: the shipped boards parse, and every kind of bad board file is rejected
+// with an error naming the field and value.
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "board_text.hpp"
+#include "sm/board/config.hpp"
+
+using sm::board::parse_board;
+using sm::board::test::small_board;
+
+namespace {
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+void require_error(const std::string& text, const std::string& needle) {
+  try {
+    parse_board(text);
+  } catch (const std::invalid_argument& e) {
+    INFO("error: " << e.what());
+    CHECK(std::string(e.what()).find(needle) != std::string::npos);
+    return;
+  }
+  FAIL("accepted a bad board; expected an error containing '" << needle << "'");
+}
+
+}  // namespace
+
+TEST_CASE("shipped boards parse and validate", "[sc][config]") {
+  for (const char* f : {"default", "cmu1996", "scaled", "scaled_stripes"}) {
+    INFO(f);
+    const auto b = sm::board::load_board(std::string(SM_CONFIGS) + "/" + f + ".yaml");
+    CHECK(b.name == f);
+  }
+  const auto s = sm::board::load_board(std::string(SM_CONFIGS) + "/scaled.yaml");
+  CHECK(s.split());
+  CHECK(s.slot("gc3").d0 == 48);
+  CHECK(s.slot("mf3").d1 == 64);
+}
+
+TEST_CASE("the small board parses, matching parameters flow down the chain", "[sc][config]") {
+  const auto b = parse_board(small_board());
+  CHECK(b.slot("mf0").lanes == 4);
+  CHECK(b.slot("ssad0").d1 == 16);
+  CHECK(b.slot("sad0").y1 == 24);
+  CHECK_FALSE(b.split());
+}
+
+TEST_CASE("bad board files give clear errors", "[sc][config]") {
+  const std::string ok = small_board();
+  SECTION("unknown module") {
+    require_error(replace(ok, "module: sad}", "module: sadd}"), "'sadd' is not a known module");
+  }
+  SECTION("unknown field") {
+    require_error(replace(ok, "fifo_depth: 4", "fifo_dept: 4"), "fifo_dept is not a known field");
+  }
+  SECTION("route to a missing port") {
+    require_error(replace(ok, "to: sad0.in}", "to: sad0.inp}"), "no input port 'inp'");
+  }
+  SECTION("route to a missing slot") {
+    require_error(replace(ok, "to: sad0.in}", "to: sad9.in}"), "no slot 'sad9'");
+  }
+  SECTION("route from a missing port") {
+    require_error(replace(ok, "from: gc0.out", "from: gc0.output"), "no output port 'output'");
+  }
+  SECTION("two drivers on one input") {
+    require_error(replace(ok, "{from: sad0.out, to: ssad0.in}", "{from: sad0.out, to: ssad0.in}\n    - {from: dig.out, to: ssad0.in}"),
+                  "routed twice");
+    std::string t = replace(ok, "{from: gc0.out, to: sad0.in}", "{from: gc0.out, to: [sad0.in, sadb.in]}");
+    t = replace(t, "    - {from: mf0.out, to: link.in}", "    - {from: mf0.out, to: link.in}\n    - {from: sadb.out, to: ssad0.in}");
+    t = replace(t, "  - {name: link, module: dsp_link}", "  - {name: link, module: dsp_link}\n  - {name: sadb, module: sad}");
+    require_error(t, "'ssad0.in' has two drivers: 'sad0.out' and 'sadb.out'");
+  }
+  SECTION("an input without driver") {
+    require_error(replace(ok, "    - {from: sad0.out, to: ssad0.in}\n", ""), "'sad0.out' is not routed");
+  }
+  SECTION("wrong stream kind") {
+    require_error(replace(ok, "{from: gc0.out, to: sad0.in}", "{from: gc0.out, to: ssad0.in}"),
+                  "carries gc beats but 'ssad0.in' takes sad beats");
+  }
+  SECTION("a route to a slot that does not exist, further down a chain") {
+    std::string t = replace(ok, "  - {name: link, module: dsp_link}",
+                            "  - {name: link, module: dsp_link}\n  - {name: sa, module: sad, lanes: 4, "
+                            "disparities: [0, 16], stripe: [0, 24]}\n  - {name: sb, module: ssad}");
+    t = replace(t, "    - {from: mf0.out, to: link.in}",
+                "    - {from: mf0.out, to: link.in}\n    - {from: sa.out, to: sb.in}\n    - {from: sb.out, to: mfx.in}");
+    require_error(t, "no slot 'mfx'");
+  }
+  SECTION("a link too narrow for its stream") {
+    require_error(replace(ok, "link_width: 512", "link_width: 40"),
+                  "crossbar.link_width = 40 bits is too narrow for the gc stream of 'gc0.out' (75 bits");
+  }
+  SECTION("disparity range not covered exactly once") {
+    require_error(replace(ok, "lanes: 4}", "lanes: 4, disparities: [0, 12]}"),
+                  "disparity 12 of row 0 is covered by 0 min_find modules");
+  }
+  SECTION("inconsistent chain") {
+    require_error(replace(ok, "{name: ssad0, module: ssad}", "{name: ssad0, module: ssad, lanes: 2}"),
+                  "slots.ssad0.lanes = 2 differs from its input 'sad0' (4)");
+  }
+  SECTION("pixel clock above the board clock") {
+    require_error(replace(ok, "pixel_clock_mhz: 100", "pixel_clock_mhz: 150"),
+                  "cameras.pixel_clock_mhz = 150 is above board.clock_mhz = 100");
+  }
+  SECTION("out-of-range values") {
+    require_error(replace(ok, "count: 3", "count: 7"), "cameras.count = 7 is out of range [2, 6]");
+    require_error(replace(ok, "window: 5", "window: 4"), "pipeline:");
+    require_error(replace(ok, "lanes: 4}", "lanes: 17}"), "slots.gc0.lanes = 17 is out of range");
+    require_error(replace(ok, "fifo_depth: 4", "fifo_depth: 0"), "fifo_depth = 0 is out of range");
+  }
+  SECTION("missing pieces") {
+    require_error(replace(ok, "  - {name: link, module: dsp_link}\n", ""), "exactly one dsp_link");
+    require_error(replace(ok, "board: {clock_mhz: 100, frames: 2}\n", ""), "board is required");
+    require_error("a: [", "not valid YAML");
+  }
+  SECTION("the shorthand checks its chain count") {
+    std::string t = sm::board::test::chains_board(17, "disparity");
+    require_error(t, "matching.chains = 17 is out of range");
+  }
+}
+
+TEST_CASE("a real loop is found", "[sc][config]") {
+  // a merge that feeds one of its own chains: slots/routes written out
+  const std::string t =
+      "board: {clock_mhz: 100}\n"
+      "cameras: {count: 2, width: 16, height: 8, pixel_clock_mhz: 10}\n"
+      "pipeline: {disparities: 4, window: 3}\n"
+      "crossbar:\n"
+      "  routes:\n"
+      "    - {from: dig.out, to: front.in}\n"
+      "    - {from: front.out, to: gc0.in}\n"
+      "    - {from: gc0.out, to: sad0.in}\n"
+      "    - {from: sad0.out, to: ssad0.in}\n"
+      "    - {from: ssad0.out, to: mf0.in}\n"
+      "    - {from: mf0.out, to: [m.in0, link.in]}\n"
+      "    - {from: m.out, to: m.in1}\n"
+      "slots:\n"
+      "  - {name: dig, module: digitizer}\n"
+      "  - {name: front, module: front}\n"
+      "  - {name: gc0, module: gc, lanes: 2}\n"
+      "  - {name: sad0, module: sad}\n"
+      "  - {name: ssad0, module: ssad}\n"
+      "  - {name: mf0, module: min_find}\n"
+      "  - {name: m, module: merge}\n"
+      "  - {name: link, module: dsp_link}\n";
+  require_error(t, "the routes form a loop: m -> m");
+}
+
+TEST_CASE("overrides edit a board before it is parsed", "[sc][config]") {
+  const std::string t =
+      sm::board::apply_overrides(small_board(), {{"cameras.width", "32"}, {"slots.gc0.lanes", "2"}});
+  const auto b = parse_board(t);
+  CHECK(b.width == 32);
+  CHECK(b.slot("sad0").lanes == 2);
+  const auto c = parse_board(sm::board::apply_overrides(sm::board::test::chains_board(2, "stripe"),
+                                                        {{"matching.chains", "3"}}));
+  CHECK(c.slot("mf2").y0 == 16);
+}
