@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: MIT
+// Synthetic highway scenes for obstacle detection: a textured road with lane markings, optional
+// guard rails, boxes and traffic cones of given height, width and range, sky; the camera rig of the
+// seed's Figure 5 (1 m baseline, 35 mm lenses, 1/2" CCD, 2 m above the road) with three cameras in
+// a line or in an L; a moving vehicle over a sequence of frames; ground truth (disparity, obstacle
+// pixels and boxes). Also the road-plane geometry-compensation table of seed section 3.3.2.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sm/golden/pipeline.hpp"
+#include "sm/sw/confidence.hpp"
+#include "sm/sw/lut.hpp"
+#include "sm/sw/obstacle.hpp"
+#include "sm/sw/render.hpp"
+
+namespace sm::highway {
+
+/// \brief Three cameras in a line (base, then 0.5 and 1 unit baselines to the right) or in an L
+/// (base, 1 unit to the right, 0.5 unit below): the same longest horizontal baseline, the L adds a
+/// vertical one.
+enum class RigShape { kLine, kL };
+
+/// "line" or "L" (also "l"); throws std::invalid_argument naming the value otherwise.
+RigShape parse_rig_shape(const std::string& text);
+std::string to_string(RigShape shape);
+
+/// \brief The camera rig: level pinhole cameras, rectified, at camera_height_m above the road.
+struct RigSpec {
+  RigShape shape = RigShape::kLine;
+  int width = 640;               ///< px, 16..2048
+  int height = 480;              ///< px, 16..2048
+  double focal_mm = 35.0;        ///< lens focal length, 1..1000 mm
+  double sensor_width_mm = 6.4;  ///< 1/2" CCD: 6.4 x 4.8 mm; square pixels, 0.5..100 mm
+  double baseline_m = 1.0;       ///< unit baseline, 0.01..10 m
+  double camera_height_m = 2.0;  ///< above the road, 0.2..20 m
+  double noise_sigma = 1.5;      ///< grey levels of sensor noise, 0..50
+  int supersample = 2;           ///< rays per pixel per axis, 1..8
+
+  /// Throws std::invalid_argument naming the first impossible field and its value.
+  void validate() const;
+  /// f in px: focal_mm / (sensor_width_mm / width); 35 mm on a 6.4 mm, 640 px sensor = 3500 px.
+  double focal_px() const { return focal_mm * width / sensor_width_mm; }
+  double cx() const { return (width - 1) / 2.0; }
+  double cy() const { return (height - 1) / 2.0; }
+  /// The two non-base cameras in unit baselines (sm::lut convention).
+  std::vector<lut::Baseline> baselines() const;
+};
+
+enum class ObstacleKind { kBox, kCone };
+/// "box" or "cone"; throws std::invalid_argument naming the value otherwise.
+ObstacleKind parse_obstacle_kind(const std::string& text);
+
+/// \brief One obstacle on the road, placed in world coordinates at frame 0.
+struct ObstacleSpec {
+  ObstacleKind kind = ObstacleKind::kBox;
+  double range_m = 100.0;  ///< distance of its front from the vehicle at frame 0, 5..1000 m
+  double height_m = 0.2;   ///< 0.01..5 m
+  double width_m = 0.5;    ///< 0.05..10 m (a cone's base diameter)
+  double lateral_m = 0.0;  ///< centre, m to the right of the base camera
+};
+
+/// Label of guard-rail pixels in Rendered::ids (obstacles are labelled 1..N in spec order).
+inline constexpr std::uint16_t kRailId = 1000;
+
+/// \brief A whole test drive.
+struct SceneSpec {
+  RigSpec rig;
+  std::vector<ObstacleSpec> obstacles;
+  bool lane_markings = true;      ///< dashed lane lines at +-lane_width/2, solid edge lines
+  bool guard_rails = true;        ///< a W-beam rail with posts on each side
+  double lane_width_m = 3.6;      ///< 2..6 m
+  double speed_mps = 25.0;        ///< vehicle speed, 0..100 m/s (90 km/h)
+  double frame_rate = 30.0;       ///< frames/s of the sequence, 1..1000
+  double pitch_jitter_deg = 0.0;  ///< s.d. of a random per-frame rig pitch (vehicle bounce), 0..2
+  std::uint32_t seed = 1;         ///< road texture, obstacle textures, noise and pitch
+
+  /// Checks the rig and every obstacle (naming obstacle index, field and value); also rejects an
+  /// obstacle whose range the vehicle passes within `frames` frames.
+  void validate(int frames = 1) const;
+};
+
+/// \brief Ground truth of one obstacle in one frame (pixels and box from Rendered::ids).
+struct TrueObstacle {
+  std::uint16_t id = 0;  ///< 1..N
+  ObstacleSpec spec;
+  double range_m = 0.0;                  ///< distance of its front at this frame
+  int pixels = 0;                        ///< base-image pixels that see it
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  ///< inclusive bounding box, empty when pixels == 0
+};
+
+struct Frame {
+  render::Rendered views;               ///< images (base first), gt16, ids
+  std::vector<TrueObstacle> obstacles;  ///< in spec order
+  double travelled_m = 0.0;             ///< vehicle position along the road
+  double pitch_deg = 0.0;               ///< rig pitch of this frame
+  render::Rig rig;                      ///< the rig as rendered
+};
+
+/// The scene (world coordinates: x right, y down, z along the road, road at y = camera height).
+render::Scene make_scene(const SceneSpec& spec);
+/// Renders frame k (0-based): the vehicle has moved k speed / frame_rate along the road.
+Frame render_frame(const SceneSpec& spec, int frame);
+
+/// \brief Road-plane geometry compensation (seed section 3.3.2): at row y, plane k searches the
+/// disparity base(y) + k px, where base(y) = max(0, g(y) - below_px) and g(y) = B (y - cy) / h is
+/// the disparity of the level road (unit baseline B, camera height h). A road pixel then matches
+/// near plane below_px at every row, with a square window, and D planes cover heights from
+/// below the road up to about D - below_px px of disparity above it.
+struct RoadTable {
+  GcTable table;
+  std::vector<std::int32_t> row_base16;  ///< base(y) in 1/16 px, one per row
+};
+RoadTable road_plane_table(const RigSpec& rig, int disparities, int below_px);
+/// The same for any rectified rig: baselines in units of baseline_m, road camera_height_m below
+/// the camera, horizon at row cy.
+RoadTable road_plane_table(int width, int height, const std::vector<lut::Baseline>& baselines,
+                           double baseline_m, double camera_height_m, double cy, int disparities,
+                           int below_px);
+
+/// A plain rectified table (every row base min_disparity), in the same form.
+RoadTable rectified_road_table(const RigSpec& rig, int disparities);
+RoadTable rectified_road_table(int width, int height, const std::vector<lut::Baseline>& baselines,
+                               int disparities, int min_disparity = 0);
+
+// ---------------------------------------------------------------- the machine on a highway
+
+enum class TableKind { kRectified, kRoadPlane };
+/// "rectified" or "road"; throws std::invalid_argument naming the value otherwise.
+TableKind parse_table_kind(const std::string& text);
+std::string to_string(TableKind kind);
+
+/// \brief How the machine is configured for the road (docs/postprocessing.md explains the
+/// defaults and measures the alternative): the road-plane table of seed 3.3.2 with 48 planes from
+/// 8 px below the road, and a 7 x 7 window (a 20 cm obstacle at 100 m is 7 px tall). A rectified
+/// table needs 128 disparities to reach the bottom row (29 m) and matches the slanted road badly.
+struct MachineSpec {
+  TableKind table = TableKind::kRoadPlane;
+  int disparities = 48;  ///< 1..256; road table: the road at plane below_px, up to 39 px above it
+  int below_px = 8;      ///< road-plane table: planes below the road
+  int window = 7;        ///< odd SSAD window side 1..13
+  bool subpixel = true;
+  void validate() const;
+};
+
+/// \brief One processed frame: min-finder output, disparity, confidence, detection, timings.
+struct Processed {
+  Image<MinFindOut> mf;
+  GreyImage base;               ///< digitized base camera
+  Image<float> disparity;       ///< px, sub-pixel
+  confidence::Maps confidence;  ///< all four measures
+  obstacle::Detection detection;
+  double pipeline_ms = 0.0;  ///< golden pipeline (the machine)
+  double post_ms = 0.0;      ///< sub-pixel + confidence (combined) + detection (the DSP)
+};
+
+/// \brief The stereo machine configured for a rig, with its table built once.
+class Machine {
+ public:
+  /// The highway rig (three cameras, RigSpec geometry).
+  Machine(const RigSpec& rig, const MachineSpec& spec);
+  /// Any rectified rig of width x height images: baselines of the non-base cameras in unit
+  /// baselines, geometry of the base camera (its camera height places the road-plane table).
+  Machine(int width, int height, const std::vector<lut::Baseline>& baselines,
+          const obstacle::Geometry& geometry, const MachineSpec& spec, int min_disparity = 0);
+  const MachineSpec& spec() const { return spec_; }
+  const std::vector<std::int32_t>& row_base16() const { return row_base16_; }
+  const PipelineConfig& config() const { return config_; }
+  const obstacle::Geometry& geometry() const { return geometry_; }
+  const std::vector<lut::Baseline>& baselines() const { return baselines_; }
+  confidence::Options confidence_options() const;
+  /// Runs the pipeline on the camera images (base first) and post-processes with `method`
+  /// ("plane" or "rows").
+  Processed process(const std::vector<RgbImage>& cameras, const obstacle::DetectOptions& plane_opt,
+                    const obstacle::RowOptions& row_opt, const std::string& method) const;
+
+ private:
+  MachineSpec spec_;
+  obstacle::Geometry geometry_;
+  std::vector<lut::Baseline> baselines_;
+  PipelineConfig config_;
+  std::vector<std::int32_t> row_base16_;
+};
+
+/// \brief Detections of one frame against its ground truth. A detection hits a true obstacle
+/// when its box meets the obstacle's box grown by `grow_px` (the SSAD window fattens the
+/// foreground); one that hits none counts as structure when its box, grown alike, contains
+/// guard-rail pixels, else as a false obstacle.
+struct FrameScore {
+  int visible = 0;   ///< true obstacles with pixels in the base image
+  int detected = 0;  ///< of them hit by at least one detection
+  int false_obstacles = 0;
+  int structure = 0;                 ///< detections of the guard rails
+  std::vector<double> range_error;   ///< per detected obstacle: (range - true) / true
+  std::vector<double> height_error;  ///< per detected obstacle: height - true height, m
+};
+FrameScore score(const Frame& frame, const obstacle::Detection& det, int grow_px);
+
+}  // namespace sm::highway

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: MIT
+// Obstacle detection on the stereo machine's output (host side), as seed 000 section 3.5 does it:
+// the ground plane by a Hough vote in (column, row, disparity) space, each pixel's height above it,
+// thresholds on height and confidence, connected components into obstacles with box, range, height
+// and lateral offset, and a free-space map; plus seed 003's row-accumulation detector as an
+// alternative. Also the sub-pixel disparity in px of a run and the output pictures and JSON.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "sm/golden/pipeline.hpp"
+
+namespace sm::obstacle {
+
+/// Disparity of a pixel without a valid estimate.
+inline constexpr float kNoDisparity = -1.0f;
+
+/// Disparity in px of every pixel: row_base16[y] / 16 + disp (+ the parabola offset / 16 of
+/// sm::post::subpixel_offset16 with subpixel). row_base16 has one entry per row (the plane-0
+/// disparity of the row in 1/16 px: all equal for a rectified table, per row for the road-plane
+/// table). Throws std::invalid_argument on an empty input or a row count that differs.
+Image<float> disparity_px(const Image<MinFindOut>& mf, const std::vector<std::int32_t>& row_base16,
+                          bool subpixel);
+/// The same in 1/16 px as the machine's u16 output (kDispInvalid where kNoDisparity).
+Image<std::uint16_t> to_disparity16(const Image<float>& disp_px);
+
+/// \brief The base camera: pinhole, rectified; disparities are for the unit baseline.
+struct Geometry {
+  double focal_px = 3500.0;  ///< > 0
+  double cx = 319.5;         ///< principal point, px
+  double cy = 239.5;
+  double baseline_m = 1.0;       ///< unit baseline, > 0
+  double camera_height_m = 2.0;  ///< nominal height above the road (row accumulation), > 0
+  void validate() const;
+  double range_m(double disparity_px) const { return focal_px * baseline_m / disparity_px; }
+};
+
+/// \brief A plane in disparity space, d = a (x - cx) + b (y - cy) + c. Every world plane maps to
+/// one; for the plane n.X = h (unit normal n, camera coordinates) a = B nx / h, b = B ny / h,
+/// c = f B nz / h, so h = B / sqrt(a^2 + b^2 + (c / f)^2), and a point of disparity d at a pixel
+/// where the plane has disparity dp is h (1 - dp / d) above it.
+struct GroundPlane {
+  double a = 0.0;
+  double b = 0.0;
+  double c = 0.0;
+  double camera_height_m = 0.0;  ///< h from (a, b, c) and the geometry
+  std::int64_t samples = 0;      ///< confident samples that voted
+  std::int64_t support = 0;      ///< of them within the inlier tolerance of the final plane
+  bool found = false;
+  double disparity(double x, double y, const Geometry& g) const {
+    return a * (x - g.cx) + b * (y - g.cy) + c;
+  }
+};
+
+/// \brief The plane search: camera height, roll and pitch ranges bound the Hough space.
+struct HoughOptions {
+  int step = 5;                      ///< sample every step-th pixel in x and y, 1..32
+  float min_confidence = 0.05f;      ///< samples must be at least this confident
+  double min_camera_height_m = 1.0;  ///< searched camera heights above the road, 0 < min < max
+  double max_camera_height_m = 4.0;
+  double max_roll_deg = 3.0;   ///< 0..30
+  double max_pitch_deg = 2.0;  ///< 0..30
+  double tolerance_px = 0.75;  ///< inlier band of the least-squares refinement, > 0
+  int min_support = 200;       ///< fewer inliers: no plane found
+  void validate() const;
+};
+
+/// Hough vote for the ground plane (coarse (b, c) vote, then a fine (a, b, c) vote around the
+/// peak), refined by least squares over the inliers. Throws std::invalid_argument on an empty or
+/// mismatched input; returns found = false when too few samples support any plane.
+GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                       const HoughOptions& opt);
+
+/// \brief Thresholds of the plane detector.
+struct DetectOptions {
+  HoughOptions hough;
+  float min_confidence = 0.05f;  ///< pixels below are not processed (tinted in the picture)
+  double min_height_m = 0.08;    ///< above the road plane, > 0
+  double max_height_m = 4.0;     ///< above: not an obstacle (bridges, signs), > min_height_m
+  double min_range_m = 5.0;      ///< processed ranges, 0 < min < max
+  double max_range_m = 150.0;
+  int min_pixels = 10;         ///< smaller components are dropped, >= 1
+  double max_lateral_m = 0.0;  ///< |lateral| above is ignored; 0 = no limit
+  void validate() const;
+};
+
+/// \brief One detected obstacle.
+struct Obstacle {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< inclusive bounding box in the base image, px
+  int pixels = 0;
+  double disparity_px = 0.0;  ///< median over its pixels
+  double range_m = 0.0;       ///< f B / disparity
+  double height_m = 0.0;      ///< highest pixel above the road (90th percentile of its pixels)
+  double lateral_m = 0.0;     ///< box centre, m right of the base camera axis
+  double width_m = 0.0;       ///< box width at its range
+  double confidence = 0.0;    ///< mean over its pixels
+};
+
+/// \brief Everything a detector produces for one frame.
+struct Detection {
+  std::string method;               ///< "plane" or "rows"
+  GroundPlane plane;                ///< the plane detector's ground (found = false for rows)
+  Image<std::uint8_t> processed;    ///< 1 = valid, confident, in range
+  Image<float> height_m;            ///< above the ground, NaN where not processed
+  Image<std::int32_t> labels;       ///< 1..N = obstacle index + 1, 0 = none
+  std::vector<Obstacle> obstacles;  ///< ordered by range, nearest first
+  std::vector<float> free_range_m;  ///< per column: range of the nearest obstacle, or max range
+  Image<std::uint8_t> free_space;   ///< 1 = road free up to the nearest obstacle of the column
+};
+
+/// The seed's detector. Checks inputs (empty disparity, confidence of another size, bad options)
+/// with std::invalid_argument naming the field and value before computing anything.
+Detection detect(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                 const DetectOptions& opt);
+
+/// \brief Seed 003's row accumulation.
+struct RowOptions {
+  float min_confidence = 0.05f;
+  /// A disparity bin (1 px) holding at least this fraction of a row's processed pixels is ground,
+  /// 0 < fraction <= 1. Bins adjacent to a ground bin are ground too (sub-pixel spread).
+  double min_fraction = 0.15;
+  double min_height_m = 0.0;  ///< optional height threshold (0: the seed's rule, none), >= 0
+  double max_height_m = 4.0;  ///< > min_height_m
+  double min_range_m = 5.0;
+  double max_range_m = 150.0;
+  int min_pixels = 10;
+  double max_lateral_m = 0.0;
+  void validate() const;
+};
+/// Per row, disparities whose 1-px bin collects >= min_fraction of the row are ground; the other
+/// processed pixels nearer than the row's ground are obstacle pixels; then components as detect.
+/// Heights use the nominal camera height and the row's ground disparity.
+Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                      const RowOptions& opt);
+
+/// The obstacle image of the seed's Figure 6: the base image in grey, unprocessed pixels tinted
+/// blue, obstacle pixels red, each obstacle boxed in green with its range and height.
+cv::Mat overlay(const GreyImage& base, const Detection& det);
+/// Confidence in [0, 1] through the INFERNO colour map (clamped).
+cv::Mat confidence_image(const Image<float>& conf);
+/// Free space (green) and obstacles (black) over the base image, as seed 003's free-space map.
+cv::Mat free_space_image(const GreyImage& base, const Detection& det);
+
+/// The obstacle list and the plane as JSON (docs/postprocessing.md).
+nlohmann::json to_json(const Detection& det);
+
+}  // namespace sm::obstacle

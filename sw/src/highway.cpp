@@ -1,0 +1,455 @@
+// SPDX-License-Identifier: MIT
+// Synthetic highway scenes (road, lane markings, guard rails, boxes, cones, sky), the seed's rig,
+// moving-vehicle frames with obstacle ground truth, and the road-plane table.
+#include "sm/sw/highway.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "sm/golden/limits.hpp"
+
+namespace sm::highway {
+
+namespace {
+
+using Eigen::Vector3d;
+
+std::string num(double v) {
+  std::string s = std::to_string(v);
+  while (s.size() > 1 && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+void check_range(const std::string& field, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi)) {
+    throw std::invalid_argument(field + " = " + num(v) + " is out of range [" + num(lo) + ", " +
+                                num(hi) + "]");
+  }
+}
+
+}  // namespace
+
+RigShape parse_rig_shape(const std::string& text) {
+  if (text == "line") return RigShape::kLine;
+  if (text == "L" || text == "l") return RigShape::kL;
+  throw std::invalid_argument("rig = '" + text + "' is not one of line, L");
+}
+
+std::string to_string(RigShape shape) { return shape == RigShape::kLine ? "line" : "L"; }
+
+ObstacleKind parse_obstacle_kind(const std::string& text) {
+  if (text == "box") return ObstacleKind::kBox;
+  if (text == "cone") return ObstacleKind::kCone;
+  throw std::invalid_argument("obstacle kind = '" + text + "' is not one of box, cone");
+}
+
+void RigSpec::validate() const {
+  check_range("rig width", width, 16, limits::kMaxWidth);
+  check_range("rig height", height, 16, limits::kMaxHeight);
+  check_range("rig focal_mm", focal_mm, 1, 1000);
+  check_range("rig sensor_width_mm", sensor_width_mm, 0.5, 100);
+  check_range("rig baseline_m", baseline_m, 0.01, 10);
+  check_range("rig camera_height_m", camera_height_m, 0.2, 20);
+  check_range("rig noise_sigma", noise_sigma, 0, 50);
+  check_range("rig supersample", supersample, 1, 8);
+  check_range("rig focal_px", focal_px(), 10, 1e6);
+}
+
+std::vector<lut::Baseline> RigSpec::baselines() const {
+  if (shape == RigShape::kLine) return {lut::Baseline{0.5, 0}, lut::Baseline{1, 0}};
+  return {lut::Baseline{1, 0}, lut::Baseline{0, 0.5}};
+}
+
+void SceneSpec::validate(int frames) const {
+  rig.validate();
+  check_range("lane_width_m", lane_width_m, 2, 6);
+  check_range("speed_mps", speed_mps, 0, 100);
+  check_range("frame_rate", frame_rate, 1, 1000);
+  check_range("pitch_jitter_deg", pitch_jitter_deg, 0, 2);
+  check_range("frames", frames, 1, 100000);
+  const double travelled = (frames - 1) * speed_mps / frame_rate;
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const ObstacleSpec& o = obstacles[i];
+    const std::string p = "obstacle " + std::to_string(i) + " ";
+    check_range(p + "range_m", o.range_m, 5, 1000);
+    check_range(p + "height_m", o.height_m, 0.01, 5);
+    check_range(p + "width_m", o.width_m, 0.05, 10);
+    check_range(p + "lateral_m", o.lateral_m, -50, 50);
+    if (o.range_m - travelled < 5) {
+      throw std::invalid_argument(p + "range_m = " + num(o.range_m) +
+                                  ": the vehicle comes within " + num(o.range_m - travelled) +
+                                  " m of it by frame " + std::to_string(frames - 1) +
+                                  " (at least 5 m needed)");
+    }
+  }
+  if (obstacles.size() >= kRailId) {
+    throw std::invalid_argument("obstacles = " + std::to_string(obstacles.size()) +
+                                " is out of range [0, " + std::to_string(kRailId - 1) + "]");
+  }
+}
+
+render::Scene make_scene(const SceneSpec& spec) {
+  const double h = spec.rig.camera_height_m;
+  render::Scene s;
+  s.sky = 200.0;
+  // Asphalt: fine grain (2 cm) to patches (2.5 m), coarser octaves weigh 0.65 of the finer one.
+  render::Plane road;
+  road.point = Vector3d(0, h, 0);
+  road.normal = Vector3d(0, -1, 0);
+  road.texture =
+      render::Texture{spec.seed * 7u + 1u, 0.02, 8, 100.0, 45.0, Rgb{255, 255, 255}, 0.65};
+  if (spec.lane_markings) {
+    const double half = spec.lane_width_m / 2;
+    for (double x : {-half, half}) {  // dashed lane lines: 3 m paint, 9 m gap
+      render::Marking m;
+      m.x0 = x - 0.075;
+      m.x1 = x + 0.075;
+      m.z0 = -100;
+      m.z1 = 1e5;
+      m.dash = 3.0;
+      m.gap = 9.0;
+      road.markings.push_back(m);
+    }
+    for (double x : {-3 * half, 3 * half}) {  // solid edge lines
+      render::Marking m;
+      m.x0 = x - 0.1;
+      m.x1 = x + 0.1;
+      m.z0 = -100;
+      m.z1 = 1e5;
+      road.markings.push_back(m);
+    }
+  }
+  s.planes.push_back(road);
+  if (spec.guard_rails) {
+    const double x_in = 1.5 * spec.lane_width_m + 1.0;
+    const render::Texture steel{spec.seed * 7u + 3u, 0.05, 4, 150.0, 35.0, Rgb{255, 255, 255}, 0.5};
+    for (int side = -1; side <= 1; side += 2) {
+      render::Box beam;  // W-beam 0.5..0.8 m above the road
+      const double xa = side * x_in, xb = side * (x_in + 0.1);
+      beam.lo = Vector3d(std::min(xa, xb), h - 0.8, -50);
+      beam.hi = Vector3d(std::max(xa, xb), h - 0.5, 5000);
+      beam.texture = steel;
+      beam.id = kRailId;
+      s.boxes.push_back(beam);
+      render::Box post;  // posts behind the beam every 2 m
+      const double pa = side * (x_in + 0.1), pb = side * (x_in + 0.25);
+      post.lo = Vector3d(std::min(pa, pb), h - 0.75, -50);
+      post.hi = Vector3d(std::max(pa, pb), h, -49.85);
+      post.texture = steel;
+      post.texture.mean = 110;
+      post.id = kRailId;
+      post.repeat_count = 2000;
+      post.repeat_z = 2.0;
+      s.boxes.push_back(post);
+    }
+  }
+  for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
+    const ObstacleSpec& o = spec.obstacles[i];
+    const auto id = static_cast<std::uint16_t>(i + 1);
+    const std::uint32_t tseed = spec.seed * 7u + 101u * static_cast<std::uint32_t>(i + 1);
+    if (o.kind == ObstacleKind::kBox) {  // debris: a textured crate
+      render::Box b;
+      const double depth = std::clamp(o.width_m, 0.1, 0.5);
+      b.lo = Vector3d(o.lateral_m - o.width_m / 2, h - o.height_m, o.range_m);
+      b.hi = Vector3d(o.lateral_m + o.width_m / 2, h, o.range_m + depth);
+      b.texture = render::Texture{tseed, 0.02, 4, 130.0, 60.0, Rgb{235, 200, 160}, 0.5};
+      b.id = id;
+      s.boxes.push_back(b);
+    } else {  // traffic cone: orange, smooth, with a white collar
+      render::Cone c;
+      c.base = Vector3d(o.lateral_m, h, o.range_m + o.width_m / 2);
+      c.base_radius = o.width_m / 2;
+      c.top_radius = 0.15 * o.width_m / 2;
+      c.height = o.height_m;
+      c.texture = render::Texture{tseed, 0.01, 3, 150.0, 25.0, Rgb{255, 120, 30}, 0.5};
+      c.id = id;
+      s.cones.push_back(c);
+    }
+  }
+  return s;
+}
+
+Frame render_frame(const SceneSpec& spec, int frame) {
+  spec.validate(frame + 1);
+  if (frame < 0) throw std::invalid_argument("frame = " + std::to_string(frame) + " must be >= 0");
+  Frame f;
+  f.travelled_m = frame * spec.speed_mps / spec.frame_rate;
+  if (spec.pitch_jitter_deg > 0) {
+    std::mt19937 rng(spec.seed * 1000003u + static_cast<std::uint32_t>(frame) * 7919u + 17u);
+    std::normal_distribution<double> pitch(0.0, spec.pitch_jitter_deg);
+    f.pitch_deg = pitch(rng);
+  }
+  render::Rig& rig = f.rig;
+  rig.width = spec.rig.width;
+  rig.height = spec.rig.height;
+  rig.focal_px = spec.rig.focal_px();
+  rig.baseline_m = spec.rig.baseline_m;
+  rig.cameras = spec.rig.baselines();
+  rig.supersample = spec.rig.supersample;
+  rig.noise_sigma = spec.rig.noise_sigma;
+  rig.noise_seed = spec.seed * 2654435761u + static_cast<std::uint32_t>(frame) * 40503u + 5u;
+  rig.position = Vector3d(0, 0, f.travelled_m);
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  rig.orientation = Eigen::AngleAxisd(f.pitch_deg * kDeg, Vector3d::UnitX()).toRotationMatrix();
+  f.views = render::render(make_scene(spec), rig);
+  for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
+    TrueObstacle t;
+    t.id = static_cast<std::uint16_t>(i + 1);
+    t.spec = spec.obstacles[i];
+    t.range_m = t.spec.range_m - f.travelled_m;
+    t.x0 = rig.width;
+    t.y0 = rig.height;
+    f.obstacles.push_back(t);
+  }
+  const Image<std::uint16_t>& ids = f.views.ids;
+  for (int y = 0; y < ids.height(); ++y) {
+    for (int x = 0; x < ids.width(); ++x) {
+      const int id = ids.at(x, y);
+      if (id < 1 || id > static_cast<int>(f.obstacles.size())) continue;
+      TrueObstacle& t = f.obstacles[static_cast<std::size_t>(id - 1)];
+      ++t.pixels;
+      t.x0 = std::min(t.x0, x);
+      t.y0 = std::min(t.y0, y);
+      t.x1 = std::max(t.x1, x);
+      t.y1 = std::max(t.y1, y);
+    }
+  }
+  for (TrueObstacle& t : f.obstacles) {
+    if (t.pixels == 0) t.x0 = t.y0 = 0;
+  }
+  return f;
+}
+
+namespace {
+
+RoadTable table_with_rows(int w, int hgt, const std::vector<lut::Baseline>& baselines,
+                          int disparities, std::vector<std::int32_t> base16) {
+  RoadTable out;
+  out.table = GcTable(w, hgt, static_cast<int>(baselines.size()) + 1, disparities);  // checks sizes
+  const int m = limits::kGcMargin * limits::kSubpix;
+  const long xlo = -m, xhi = std::min(32767, (w - 1) * limits::kSubpix + m);
+  const long ylo = -m, yhi = std::min(32767, (hgt - 1) * limits::kSubpix + m);
+  for (std::size_t c = 1; c <= baselines.size(); ++c) {
+    const lut::Baseline b = baselines[c - 1];
+    for (int k = 0; k < disparities; ++k) {
+      for (int y = 0; y < hgt; ++y) {
+        const double d16 = base16[static_cast<std::size_t>(y)] + double{limits::kSubpix} * k;
+        const long dx = std::lround(b.bx * d16), dy = std::lround(b.by * d16);
+        const long ys = std::clamp<long>(long{y} * limits::kSubpix - dy, ylo, yhi);
+        GcEntry* e = out.table.row(static_cast<int>(c), k, y);
+        for (int x = 0; x < w; ++x) {
+          const long xs = std::clamp<long>(long{x} * limits::kSubpix - dx, xlo, xhi);
+          e[x] = GcEntry{static_cast<std::int16_t>(xs), static_cast<std::int16_t>(ys)};
+        }
+      }
+    }
+  }
+  out.row_base16 = std::move(base16);
+  return out;
+}
+
+void check_baselines(const std::vector<lut::Baseline>& baselines) {
+  check_range("cameras", static_cast<double>(baselines.size() + 1), limits::kMinCameras,
+              limits::kMaxCameras);
+  for (std::size_t i = 0; i < baselines.size(); ++i) {
+    if (!std::isfinite(baselines[i].bx) || !std::isfinite(baselines[i].by)) {
+      throw std::invalid_argument("baseline #" + std::to_string(i + 1) + " is not finite");
+    }
+  }
+}
+
+}  // namespace
+
+RoadTable road_plane_table(int width, int height, const std::vector<lut::Baseline>& baselines,
+                           double baseline_m, double camera_height_m, double cy, int disparities,
+                           int below_px) {
+  check_baselines(baselines);
+  check_range("road table below_px", below_px, 0, 255);
+  check_range("road table disparities", disparities, limits::kMinDisparities,
+              limits::kMaxDisparities);
+  check_range("road table baseline_m", baseline_m, 1e-3, 1e3);
+  check_range("road table camera_height_m", camera_height_m, 1e-2, 1e3);
+  check_range("road table height", height, 1, limits::kMaxHeight);
+  std::vector<std::int32_t> base16(static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    const double g = baseline_m * (y - cy) / camera_height_m;
+    base16[static_cast<std::size_t>(y)] = static_cast<std::int32_t>(
+        std::lround(limits::kSubpix * std::clamp(g - below_px, 0.0, 2048.0)));
+  }
+  return table_with_rows(width, height, baselines, disparities, std::move(base16));
+}
+
+RoadTable road_plane_table(const RigSpec& rig, int disparities, int below_px) {
+  rig.validate();
+  return road_plane_table(rig.width, rig.height, rig.baselines(), rig.baseline_m,
+                          rig.camera_height_m, rig.cy(), disparities, below_px);
+}
+
+RoadTable rectified_road_table(int width, int height, const std::vector<lut::Baseline>& baselines,
+                               int disparities, int min_disparity) {
+  check_baselines(baselines);
+  check_range("table disparities", disparities, limits::kMinDisparities, limits::kMaxDisparities);
+  check_range("min_disparity", min_disparity, 0, 1024);
+  check_range("table height", height, 1, limits::kMaxHeight);
+  return table_with_rows(
+      width, height, baselines, disparities,
+      std::vector<std::int32_t>(static_cast<std::size_t>(height), limits::kSubpix * min_disparity));
+}
+
+RoadTable rectified_road_table(const RigSpec& rig, int disparities) {
+  rig.validate();
+  return rectified_road_table(rig.width, rig.height, rig.baselines(), disparities);
+}
+
+// ---------------------------------------------------------------- machine
+
+TableKind parse_table_kind(const std::string& text) {
+  if (text == "rectified") return TableKind::kRectified;
+  if (text == "road") return TableKind::kRoadPlane;
+  throw std::invalid_argument("table = '" + text + "' is not one of rectified, road");
+}
+
+std::string to_string(TableKind kind) {
+  return kind == TableKind::kRectified ? "rectified" : "road";
+}
+
+void MachineSpec::validate() const {
+  check_range("disparities", disparities, limits::kMinDisparities, limits::kMaxDisparities);
+  check_range("below_px", below_px, 0, 255);
+  if (window < limits::kMinWindow || window > limits::kMaxWindow || window % 2 == 0) {
+    throw std::invalid_argument("window = " + std::to_string(window) +
+                                " is not an odd value in [1, 13]");
+  }
+}
+
+namespace {
+obstacle::Geometry rig_geometry(const RigSpec& rig) {
+  rig.validate();
+  obstacle::Geometry g;
+  g.focal_px = rig.focal_px();
+  g.cx = rig.cx();
+  g.cy = rig.cy();
+  g.baseline_m = rig.baseline_m;
+  g.camera_height_m = rig.camera_height_m;
+  return g;
+}
+}  // namespace
+
+Machine::Machine(const RigSpec& rig, const MachineSpec& spec)
+    : Machine(rig.width, rig.height, (rig.validate(), rig.baselines()), rig_geometry(rig), spec) {}
+
+Machine::Machine(int width, int height, const std::vector<lut::Baseline>& baselines,
+                 const obstacle::Geometry& geometry, const MachineSpec& spec, int min_disparity)
+    : spec_(spec), geometry_(geometry), baselines_(baselines) {
+  spec_.validate();
+  geometry_.validate();
+  PipelineParams p;
+  p.num_cameras = static_cast<int>(baselines_.size()) + 1;
+  p.width = width;
+  p.height = height;
+  p.disparities = spec_.disparities;
+  p.window = spec_.window;
+  p.validate();
+  RoadTable t =
+      spec_.table == TableKind::kRoadPlane
+          ? road_plane_table(width, height, baselines_, geometry_.baseline_m,
+                             geometry_.camera_height_m, geometry_.cy, spec_.disparities,
+                             spec_.below_px)
+          : rectified_road_table(width, height, baselines_, spec_.disparities, min_disparity);
+  config_ = PipelineConfig::make(p, std::move(t.table));
+  row_base16_ = std::move(t.row_base16);
+}
+
+confidence::Options Machine::confidence_options() const {
+  confidence::Options o;
+  o.sigma = config_.params.log_sigma;
+  o.size = config_.params.log_size;
+  o.window = config_.params.window;
+  o.baselines = baselines_;
+  return o;
+}
+
+Processed Machine::process(const std::vector<RgbImage>& cameras,
+                           const obstacle::DetectOptions& plane_opt,
+                           const obstacle::RowOptions& row_opt, const std::string& method) const {
+  if (method != "plane" && method != "rows") {
+    throw std::invalid_argument("method = '" + method + "' is not one of plane, rows");
+  }
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  Processed out;
+  PipelineTrace trace;
+  const auto t0 = Clock::now();
+  out.mf = run_pipeline(config_, cameras, &trace);
+  const auto t1 = Clock::now();
+  out.base = std::move(trace.grey[0]);
+  out.disparity = obstacle::disparity_px(out.mf, row_base16_, spec_.subpixel);
+  const confidence::Options co = confidence_options();
+  out.confidence.texture = confidence::texture(out.base, co);
+  out.confidence.combined = confidence::combined(out.mf, out.confidence.texture, co);
+  out.detection =
+      method == "plane"
+          ? obstacle::detect(out.disparity, out.confidence.combined, geometry_, plane_opt)
+          : obstacle::detect_rows(out.disparity, out.confidence.combined, geometry_, row_opt);
+  const auto t2 = Clock::now();
+  out.confidence.sharpness = confidence::sharpness(out.mf);
+  out.confidence.peak_ratio = confidence::peak_ratio(out.mf);
+  out.pipeline_ms = ms(t0, t1);
+  out.post_ms = ms(t1, t2);
+  return out;
+}
+
+FrameScore score(const Frame& frame, const obstacle::Detection& det, int grow_px) {
+  FrameScore s;
+  std::vector<bool> used(det.obstacles.size(), false);
+  const Image<std::uint16_t>& ids = frame.views.ids;
+  for (const TrueObstacle& t : frame.obstacles) {
+    if (t.pixels == 0) continue;
+    ++s.visible;
+    int best = -1;
+    for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
+      const obstacle::Obstacle& o = det.obstacles[i];
+      const bool meet = o.x1 >= t.x0 - grow_px && o.x0 <= t.x1 + grow_px &&
+                        o.y1 >= t.y0 - grow_px && o.y0 <= t.y1 + grow_px;
+      if (!meet) continue;
+      used[i] = true;
+      if (best < 0 || o.pixels > det.obstacles[static_cast<std::size_t>(best)].pixels) {
+        best = static_cast<int>(i);
+      }
+    }
+    if (best >= 0) {
+      ++s.detected;
+      const obstacle::Obstacle& o = det.obstacles[static_cast<std::size_t>(best)];
+      s.range_error.push_back((o.range_m - t.range_m) / t.range_m);
+      s.height_error.push_back(o.height_m - t.spec.height_m);
+    }
+  }
+  for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
+    if (used[i]) continue;
+    const obstacle::Obstacle& o = det.obstacles[i];
+    bool rail = false;
+    for (int y = std::max(0, o.y0 - grow_px);
+         y <= std::min(ids.height() - 1, o.y1 + grow_px) && !rail; ++y) {
+      for (int x = std::max(0, o.x0 - grow_px);
+           x <= std::min(ids.width() - 1, o.x1 + grow_px) && !rail; ++x) {
+        rail = ids.at(x, y) == kRailId;
+      }
+    }
+    if (rail) {
+      ++s.structure;
+    } else {
+      ++s.false_obstacles;
+    }
+  }
+  return s;
+}
+
+}  // namespace sm::highway
