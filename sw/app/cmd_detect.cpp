@@ -73,17 +73,6 @@ struct DetectCliOptions {
   std::string prefix = "detect";
 };
 
-sm::lut::Baseline parse_baseline(const std::string& text, std::size_t index) {
-  std::istringstream is(text);
-  sm::lut::Baseline b;
-  char comma = 0;
-  std::string rest;
-  if (!(is >> b.bx >> comma >> b.by) || comma != ',' || (is >> rest)) {
-    throw InputError("--baseline #" + std::to_string(index + 1) + " = '" + text +
-                     "' is not of the form bx,by (e.g. 1,0)");
-  }
-  return b;
-}
 
 /// "kind,range,height,width,lateral", e.g. "cone,50,0.3,0.3,-1.8".
 sm::highway::ObstacleSpec parse_obstacle(const std::string& text, std::size_t index) {
@@ -210,7 +199,7 @@ int cmd_detect(const DetectCliOptions& o) {
     if (o.frames != 1)
       throw InputError("--frames = " + std::to_string(o.frames) + " needs --scene");
     for (std::size_t i = 0; i < o.baselines.size(); ++i) {
-      baselines.push_back(parse_baseline(o.baselines[i], i));
+      baselines.push_back(sm::cli::parse_baseline(o.baselines[i], i));
     }
     for (std::size_t i = 0; i < o.images.size(); ++i) {
       const std::string role = i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i);

@@ -26,17 +26,6 @@ using sm::cli::InputError;
 
 
 
-sm::lut::Baseline parse_baseline(const std::string& text, std::size_t index) {
-  std::istringstream is(text);
-  sm::lut::Baseline b;
-  char comma = 0;
-  std::string rest;
-  if (!(is >> b.bx >> comma >> b.by) || comma != ',' || (is >> rest)) {
-    throw InputError("--baseline #" + std::to_string(index + 1) + " = '" + text +
-                     "' is not of the form bx,by (e.g. 1,0)");
-  }
-  return b;
-}
 
 /// Ground truth downscaled by an integer factor: the sample nearest the block centre, value / f.
 sm::Image<std::uint16_t> downscale_gt(const sm::Image<std::uint16_t>& gt, int f) {
@@ -103,7 +92,7 @@ int cmd_run(const RunOptions& o) {
                        " (one per non-base image) but got " + std::to_string(o.baselines.size()));
     }
     for (std::size_t i = 0; i < o.baselines.size(); ++i) {
-      baselines.push_back(parse_baseline(o.baselines[i], i));
+      baselines.push_back(sm::cli::parse_baseline(o.baselines[i], i));
     }
     for (std::size_t i = 0; i < o.images.size(); ++i) {
       const std::string role = i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i);

@@ -44,17 +44,6 @@ inline Board load(const std::string& path,
   return parse_board(text, path);
 }
 
-inline lut::Baseline parse_baseline(const std::string& text, std::size_t index) {
-  std::istringstream is(text);
-  lut::Baseline b;
-  char comma = 0;
-  std::string rest;
-  if (!(is >> b.bx >> comma >> b.by) || comma != ',' || (is >> rest)) {
-    throw cli::InputError("--baseline #" + std::to_string(index + 1) + " = '" + text +
-                          "' is not of the form bx,by (e.g. 1,0)");
-  }
-  return b;
-}
 
 inline BoardInput inputs(const Board& b, const std::vector<std::string>& images,
                          const std::vector<std::string>& baselines) {
@@ -73,7 +62,7 @@ inline BoardInput inputs(const Board& b, const std::vector<std::string>& images,
   BoardInput in;
   for (std::size_t i = 0; i < images.size(); ++i) {
     in.cams.push_back(io::read_rgb(images[i], i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i)));
-    if (i > 0) in.baselines.push_back(parse_baseline(baselines[i - 1], i - 1));
+    if (i > 0) in.baselines.push_back(sm::cli::parse_baseline(baselines[i - 1], i - 1));
   }
   in.description = images[0] + " + " + std::to_string(images.size() - 1) + " more";
   return in;
