@@ -188,28 +188,11 @@ int cmd_detect(const DetectCliOptions& o) {
              {"baseline_m", spec.rig.baseline_m},
              {"camera_height_m", spec.rig.camera_height_m}};
   } else {
-    if (o.images.size() < 2 || o.images.size() > 6) {
-      throw InputError("cameras = " + std::to_string(o.images.size()) +
-                       " is out of range [2, 6] (give the base image first, then 1..5 others)");
-    }
-    if (o.baselines.size() != o.images.size() - 1) {
-      throw InputError("--baseline: expected " + std::to_string(o.images.size() - 1) +
-                       " (one per non-base image) but got " + std::to_string(o.baselines.size()));
-    }
     if (o.frames != 1)
       throw InputError("--frames = " + std::to_string(o.frames) + " needs --scene");
-    for (std::size_t i = 0; i < o.baselines.size(); ++i) {
-      baselines.push_back(sm::cli::parse_baseline(o.baselines[i], i));
-    }
-    for (std::size_t i = 0; i < o.images.size(); ++i) {
-      const std::string role = i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i);
-      cams.push_back(sm::io::downscale(sm::io::read_rgb(o.images[i], role), o.downscale));
-      if (!cams[i].same_size(cams[0])) {
-        throw InputError("camera " + std::to_string(i) + " is " + std::to_string(cams[i].width()) +
-                         "x" + std::to_string(cams[i].height()) + " but the base camera is " +
-                         std::to_string(cams[0].width()) + "x" + std::to_string(cams[0].height()));
-      }
-    }
+    sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
+    cams = std::move(in.cams);
+    baselines = std::move(in.baselines);
     geo.focal_px = o.focal_px / o.downscale;
     geo.baseline_m = o.baseline_m;
     geo.camera_height_m = o.camera_height_m;

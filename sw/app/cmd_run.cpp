@@ -83,36 +83,20 @@ int cmd_run(const RunOptions& o) {
     inputs.push_back({{"file", "built-in scene"}, {"baseline", {0, 0}}});
     for (const auto& b : baselines) inputs.push_back({{"file", "built-in scene"}, {"baseline", {b.bx, b.by}}});
   } else {
-    if (o.images.size() < 2 || o.images.size() > 6) {
-      throw InputError("cameras = " + std::to_string(o.images.size()) +
-                       " is out of range [2, 6] (give the base image first, then 1..5 others)");
-    }
-    if (o.baselines.size() != o.images.size() - 1) {
-      throw InputError("--baseline: expected " + std::to_string(o.images.size() - 1) +
-                       " (one per non-base image) but got " + std::to_string(o.baselines.size()));
-    }
-    for (std::size_t i = 0; i < o.baselines.size(); ++i) {
-      baselines.push_back(sm::cli::parse_baseline(o.baselines[i], i));
-    }
+    sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
+    cams = std::move(in.cams);
+    baselines = std::move(in.baselines);
     for (std::size_t i = 0; i < o.images.size(); ++i) {
-      const std::string role = i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i);
-      cams.push_back(sm::io::downscale(sm::io::read_rgb(o.images[i], role), o.downscale));
-      json in{{"file", o.images[i]}};
-      in["baseline"] = i == 0 ? json{0, 0} : json{baselines[i - 1].bx, baselines[i - 1].by};
-      inputs.push_back(in);
+      json f{{"file", o.images[i]}};
+      f["baseline"] = i == 0 ? json{0, 0} : json{baselines[i - 1].bx, baselines[i - 1].by};
+      inputs.push_back(f);
     }
     if (!o.ground_truth.empty()) {
       gt = downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
       gt_scale = o.gt_scale * o.downscale;
     }
   }
-  for (std::size_t i = 1; i < cams.size(); ++i) {
-    if (!cams[i].same_size(cams[0])) {
-      throw InputError("camera " + std::to_string(i) + " is " + std::to_string(cams[i].width()) +
-                       "x" + std::to_string(cams[i].height()) + " but the base camera is " +
-                       std::to_string(cams[0].width()) + "x" + std::to_string(cams[0].height()));
-    }
-  }
+
   if (!gt.empty() && !gt.same_size(cams[0])) {
     throw InputError("ground truth is " + std::to_string(gt.width()) + "x" +
                      std::to_string(gt.height()) + " but the base camera is " +
