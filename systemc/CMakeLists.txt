@@ -11,10 +11,27 @@ add_library(sm_board_config STATIC src/config.cpp)
 target_include_directories(sm_board_config PUBLIC include)
 target_link_libraries(sm_board_config PUBLIC sm_golden yaml-cpp PRIVATE sm_warnings)
 
-# Cycle models, board, report: no SystemC either (the plain clock loop runs them too).
-add_library(sm_board STATIC src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp)
+# GTKWave's FST writer/reader, compiled from the copy Debian's verilator package ships (it is
+# what Verilator's own --trace-fst uses); needs zlib.
+enable_language(C)
+find_package(ZLIB REQUIRED)
+find_path(SM_FST_DIR fstapi.c HINTS ${VERILATOR_ROOT}/include/gtkwave
+          /usr/share/verilator/include/gtkwave NO_DEFAULT_PATH)
+if(NOT SM_FST_DIR)
+  message(FATAL_ERROR "fstapi.c (GTKWave's FST library) not found: install the verilator package")
+endif()
+add_library(sm_fst STATIC ${SM_FST_DIR}/fstapi.c ${SM_FST_DIR}/lz4.c ${SM_FST_DIR}/fastlz.c)
+set_target_properties(sm_fst PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(sm_fst PRIVATE FST_CONFIG_INCLUDE="fst_config.h")
+target_include_directories(sm_fst SYSTEM PUBLIC ${SM_FST_DIR})
+target_compile_options(sm_fst PRIVATE -w)
+target_link_libraries(sm_fst PUBLIC ZLIB::ZLIB)
+
+# Cycle models, board, report, waveforms: no SystemC either (the plain clock loop runs them too).
+add_library(sm_board STATIC src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp
+            src/wave.cpp)
 target_link_libraries(sm_board PUBLIC sm_board_config sm_sw nlohmann_json::nlohmann_json
-                      PRIVATE sm_warnings)
+                      PRIVATE sm_fst sm_warnings)
 
 # The Verilated wrappers of the matching units (the models of rtl/match/unit.cmake).
 set(SM_BOARD_HAVE_MATCH_RTL OFF)
@@ -63,7 +80,7 @@ if(TARGET sm_test_main)
   catch_discover_tests(test_sc PROPERTIES LABELS sc SKIP_REGULAR_EXPRESSION "SKIPPED:")
 
   add_executable(test_sc_engine ${SM_SC_TESTS}/test_sc_engine.cpp)
-  target_link_libraries(test_sc_engine PRIVATE sm_test_main sm_board_sc sm_warnings)
+  target_link_libraries(test_sc_engine PRIVATE sm_test_main sm_board_sc sm_fst sm_warnings)
   target_compile_definitions(test_sc_engine PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
                              SM_CLI="$<TARGET_FILE:stereomachine>"
                              SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")

@@ -24,7 +24,8 @@ struct SimOptions {
   std::string board;
   std::vector<std::string> images, baselines, sets;
   int frames = 0;
-  std::string engine = "systemc";
+  std::string engine = "systemc-fused";
+  unsigned quantum = sm::board::app::kDefaultQuantum;
   std::string trace;
   std::string out_dir = "out";
   std::string prefix = "sim";
@@ -37,11 +38,9 @@ int cmd_simulate(const SimOptions& o) {
     b.frames = o.frames;
     sm::board::validate(b);
   }
-  if (o.engine != "systemc" && o.engine != "systemc-fused" && o.engine != "direct") {
-    throw InputError("--engine = '" + o.engine + "' is not 'systemc', 'systemc-fused' or 'direct'");
-  }
-  if (!o.trace.empty() && o.engine == "direct") {
-    throw InputError("--trace needs a SystemC engine");
+  sm::board::app::check_engine(o.engine, o.quantum);
+  if (!o.trace.empty() && fs::path(o.trace).extension() != ".fst") {
+    throw InputError("--trace = '" + o.trace + "' must end in .fst (the waveforms are FST)");
   }
   const sm::board::BoardInput in = sm::board::app::inputs(b, o.images, o.baselines);
   const sm::PipelineConfig config = sm::board::make_config(b, in);
@@ -56,19 +55,29 @@ int cmd_simulate(const SimOptions& o) {
     if (o.engine != "direct") {
       sm::board::ScOptions so;
       so.fused = o.engine == "systemc-fused";
+      so.quantum = so.fused ? o.quantum : 1;
       so.trace = o.trace;
       so.progress = progress;
       r = sm::board::run_systemc(sim, so);
     } else {
+      std::unique_ptr<sm::board::WaveTrace> wave;
+      if (!o.trace.empty()) {
+        wave = std::make_unique<sm::board::WaveTrace>(o.trace, sim);
+        sim.set_trace(wave.get());
+      }
       r = sim.run_direct([&](std::uint64_t now, int done) {
         if (progress) {
           std::fprintf(stderr, "\r  frame %d/%d, %.1f M cycles", done, b.frames, double(now) / 1e6);
         }
       });
+      sim.set_trace(nullptr);
       if (progress) std::fprintf(stderr, "\n");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulation failed: %s\n", e.what());
+    if (!o.trace.empty() && fs::exists(o.trace)) {
+      std::fprintf(stderr, "waveforms up to the failure: %s\n", o.trace.c_str());
+    }
     return 1;
   }
   // outputs
@@ -89,10 +98,13 @@ int cmd_simulate(const SimOptions& o) {
   j["input"] = in.description;
   j["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
                   {"report", f_rep.string()}};
-  if (!o.trace.empty()) j["trace"] = sm::board::trace_note();
+  if (!o.trace.empty()) j["outputs"]["trace"] = o.trace;
   sm::io::write_text_atomic(f_rep.string(), j.dump(2) + "\n");
   std::printf("stereomachine simulate: %s\n%s", in.description.c_str(), r.to_table().c_str());
-  if (!o.trace.empty()) std::printf("  %s\n", sm::board::trace_note().c_str());
+  if (!o.trace.empty()) {
+    std::printf("  waveforms: %s (every cycle: FIFO levels, push/pop strobes, module states 0 "
+                "idle / 1 busy / 2 stalled; docs/board.md)\n", o.trace.c_str());
+  }
   std::printf("  wrote %s, %s, %s\n", f_disp.c_str(), f_col.c_str(), f_rep.c_str());
   return r.bit_exact ? 0 : 1;
 }
@@ -109,9 +121,8 @@ const sm::cli::Registrar kSimulate(
       sub.add_option("-b,--baseline", o->baselines, "baseline bx,by of each non-base image");
       sub.add_option("--frames", o->frames, "frames to simulate (overrides board.frames)");
       sub.add_option("--set", o->sets, "override a field, e.g. --set cameras.width=128 (repeat)");
-      sub.add_option("--engine", o->engine, "systemc (an SC_METHOD per module), systemc-fused (one SC_METHOD for all) or direct (plain loop)")
-          ->capture_default_str();
-      sub.add_option("--trace", o->trace, "waveform file FILE.fst / FILE.vcd (systemc engine)");
+      sm::board::app::add_engine_options(sub, o->engine, o->quantum);
+      sub.add_option("--trace", o->trace, "write every cycle's waveforms to FILE.fst (any engine)");
       sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
       sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
       sub.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");

@@ -26,7 +26,8 @@ using sm::cli::InputError;
 struct SweepOptions {
   std::vector<std::string> boards, sets;
   int frames = 0;
-  std::string engine = "systemc";
+  std::string engine = "systemc-fused";
+  unsigned quantum = sm::board::app::kDefaultQuantum;
   std::string out_dir = "out/sweep";
 };
 
@@ -36,7 +37,7 @@ struct Point {
   std::vector<std::pair<std::string, std::string>> kv;
 };
 
-json run_point(const Point& p, int frames, const std::string& engine) {
+json run_point(const Point& p, int frames, const std::string& engine, unsigned quantum) {
   sm::board::Board b = sm::board::app::load(p.board, p.kv);
   if (frames != 0) {
     b.frames = frames;
@@ -50,6 +51,7 @@ json run_point(const Point& p, int frames, const std::string& engine) {
   if (engine != "direct") {
     sm::board::ScOptions so;
     so.fused = engine == "systemc-fused";
+    if (so.fused) so.quantum = quantum;
     r = sm::board::run_systemc(sim, so);
   } else {
     r = sim.run_direct();
@@ -58,7 +60,7 @@ json run_point(const Point& p, int frames, const std::string& engine) {
 }
 
 /// Runs one point in a child process; returns its report (or {"error": ...}).
-json run_forked(const Point& p, int frames, const std::string& engine) {
+json run_forked(const Point& p, int frames, const std::string& engine, unsigned quantum) {
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("sweep: pipe() failed");
   std::fflush(stdout);
@@ -68,7 +70,7 @@ json run_forked(const Point& p, int frames, const std::string& engine) {
     close(fd[0]);
     std::string out;
     try {
-      out = run_point(p, frames, engine).dump();
+      out = run_point(p, frames, engine, quantum).dump();
     } catch (const std::exception& e) {
       out = json{{"error", e.what()}}.dump();
     }
@@ -95,9 +97,7 @@ json run_forked(const Point& p, int frames, const std::string& engine) {
 
 int cmd_sweep(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
-  if (o.engine != "systemc" && o.engine != "systemc-fused" && o.engine != "direct") {
-    throw InputError("--engine = '" + o.engine + "' is not 'systemc', 'systemc-fused' or 'direct'");
-  }
+  sm::board::app::check_engine(o.engine, o.quantum);
   std::vector<Point> points;
   std::string xlabel = "board";
   if (o.sets.empty()) {
@@ -151,8 +151,8 @@ int cmd_sweep(const SweepOptions& o) {
   table << line;
   for (const Point& p : points) {
     std::fprintf(stderr, "  sweep point %s ...\n", p.label.c_str());
-    json r = o.engine != "direct" ? run_forked(p, o.frames, o.engine)
-                                   : run_point(p, o.frames, o.engine);
+    json r = o.engine != "direct" ? run_forked(p, o.frames, o.engine, o.quantum)
+                                   : run_point(p, o.frames, o.engine, o.quantum);
     r["label"] = p.label;
     if (r.contains("error")) {
       std::snprintf(line, sizeof line, "%-20s error: %s\n", p.label.c_str(),
@@ -192,8 +192,7 @@ const sm::cli::Registrar kSweep(
           ->required();
       sub.add_option("--set", o->sets, "grid axis key=v1,v2,... (e.g. matching.chains=1,2,4)");
       sub.add_option("--frames", o->frames, "frames per point (overrides board.frames)");
-      sub.add_option("--engine", o->engine, "systemc, systemc-fused (forked per point) or direct (in-process)")
-          ->capture_default_str();
+      sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
       return [o] { return cmd_sweep(*o); };
     });

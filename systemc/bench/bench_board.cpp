@@ -5,6 +5,7 @@
 //      (the size of the Verilated models): plain Verilator (the three units of sm_match_bench_p8
 //      wired in a C++ loop), the same RTL in the board's SystemC wrappers, and the cycle models.
 // SystemC elaborates once per process, so every SystemC figure is measured in a forked child.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -59,7 +60,7 @@ std::unique_ptr<BoardSim> make(const Board& b) {
   return std::make_unique<BoardSim>(b, make_config(b, in), sm::digitize(in.cams));
 }
 
-std::string chain_board(const std::string& impl, int frames) {
+[[maybe_unused]] std::string chain_board(const std::string& impl, int frames) {
   return "name: chain\nboard: {clock_mhz: 100, frames: " + std::to_string(frames) +
          "}\ncameras: {count: 6, width: 40, height: 24, pixel_clock_mhz: 100}\n"
          "pipeline: {disparities: 16, window: 13}\n"
@@ -82,29 +83,52 @@ int main(int argc, char** argv) {
   install_rtl_units();
   std::printf("bench_board: simulated cycles per wall-clock second (2-core machine, shared)\n");
   {
+    // Each variant runs in its own forked process, kRepeats times, interleaved so that load
+    // changes hit every variant alike; the best run of each is printed (the machine is shared).
+    constexpr int kRepeats = 3;
     Board b = load_board(cfg);
-    const double sc = forked([&] {
-      auto sim = make(b);
-      const Report r = run_systemc(*sim, {});
-      std::printf("  %-44s %8.2f M cycles/s  (%llu cycles, %d frames, %.2f frames/s simulated, bit-exact %s)\n",
-                  ("board '" + b.name + "', SystemC engine").c_str(), r.cycles_per_s / 1e6,
-                  static_cast<unsigned long long>(r.cycles), r.frames, r.fps, r.bit_exact ? "yes" : "no");
-      return r.cycles_per_s;
-    });
-    forked([&] {
-      auto sim = make(b);
+    b.frames = std::max(b.frames, 8);
+    struct Variant {
+      std::string label;
+      ScOptions so;
+      bool direct = false;
+      double best = 0;
+    };
+    std::vector<Variant> vs;
+    vs.push_back({"SystemC, an SC_METHOD per module", {}, false, 0});
+    for (const unsigned q : {1u, 16u, 256u}) {
       ScOptions so;
       so.fused = true;
-      const Report r = run_systemc(*sim, so);
-      std::printf("  %-44s %8.2f M cycles/s\n", ("board '" + b.name + "', SystemC fused").c_str(),
-                  r.cycles_per_s / 1e6);
-      return r.cycles_per_s;
-    });
-    auto sim = make(b);
-    const Report r = sim->run_direct();
-    std::printf("  %-44s %8.2f M cycles/s\n", ("board '" + b.name + "', plain loop").c_str(),
-                r.cycles_per_s / 1e6);
-    (void)sc;
+      so.quantum = q;
+      vs.push_back({"SystemC fused, quantum " + std::to_string(q), so, false, 0});
+    }
+    vs.push_back({"plain loop", {}, true, 0});
+    std::uint64_t cycles = 0;
+    bool exact = true;
+    for (int rep = 0; rep < kRepeats; ++rep) {
+      for (auto& v : vs) {
+        const double c = forked([&] {
+          auto sim = make(b);
+          const Report r = v.direct ? sim->run_direct() : run_systemc(*sim, v.so);
+          if (!r.bit_exact) std::printf("  %s: NOT bit-exact\n", v.label.c_str());
+          return r.bit_exact ? r.cycles_per_s : -double(r.cycles);
+        });
+        if (c < 0) exact = false;
+        v.best = std::max(v.best, c);
+      }
+    }
+    {
+      auto sim = make(b);
+      cycles = sim->run_direct().cycles;
+    }
+    std::printf("  board '%s', %d frames, %llu cycles, bit-exact %s; best of %d runs each:\n",
+                b.name.c_str(), b.frames, static_cast<unsigned long long>(cycles),
+                exact ? "yes" : "NO", kRepeats);
+    for (const auto& v : vs) {
+      std::printf("  %-52s %8.2f M cycles/s  (%.2fx the per-module engine, %.2fx the plain loop)\n",
+                  ("board '" + b.name + "', " + v.label).c_str(), v.best / 1e6, v.best / vs.front().best,
+                  v.best / vs.back().best);
+    }
   }
 #ifdef SM_BOARD_HAVE_MATCH_RTL
   // ---- the matching chain: plain Verilator
@@ -181,7 +205,7 @@ int main(int argc, char** argv) {
       ++cycles;
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("  %-44s %8.2f M cycles/s  (%llu cycles, %d frames 40x24x16, 8 lanes)\n",
+    std::printf("  %-52s %8.2f M cycles/s  (%llu cycles, %d frames 40x24x16, 8 lanes)\n",
                 "match chain RTL, plain Verilator loop", double(cycles) / s / 1e6,
                 static_cast<unsigned long long>(cycles), frames);
     m.final();
@@ -192,7 +216,7 @@ int main(int argc, char** argv) {
       Board b = parse_board(text);
       auto sim = make(b);
       const Report r = run_systemc(*sim, {});
-      std::printf("  %-44s %8.2f M cycles/s  (board of 7 modules, bit-exact %s)\n",
+      std::printf("  %-52s %8.2f M cycles/s  (board of 7 modules, bit-exact %s)\n",
                   (std::string("match chain ") + impl + ", SystemC board").c_str(),
                   r.cycles_per_s / 1e6, r.bit_exact ? "yes" : "no");
       return r.cycles_per_s;

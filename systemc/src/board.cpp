@@ -207,13 +207,11 @@ void BoardSim::watchdog(std::uint64_t now) {
 
 Report BoardSim::run_direct(const std::function<void(std::uint64_t, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  while (!finished()) {
+  for (;;) {
     kernel_.step();
+    if (after_edge()) break;
     const std::uint64_t now = kernel_.now();
-    if ((now & 4095) == 0) {
-      watchdog(now);
-      if (progress && (now & 65535) == 0) progress(now, sink_->frames_done());
-    }
+    if (progress && (now & 65535) == 0) progress(now, sink_->frames_done());
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

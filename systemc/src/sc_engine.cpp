@@ -14,7 +14,17 @@
 namespace sm::board {
 namespace {
 
-std::string g_trace_note;
+/// The progress bar, every 256 K cycles.
+void show_progress(BoardSim& sim) {
+  const std::uint64_t now = sim.kernel().now();
+  if ((now & 262143) != 0) return;
+  const int F = sim.board().frames, done = sim.sink().frames_done();
+  const int bar = 30 * done / F;
+  std::fprintf(stderr, "\r  [%.*s%.*s] frame %d/%d, %.1f M cycles", bar,
+               "##############################", 30 - bar, "                              ", done,
+               F, double(now) / 1e6);
+  std::fflush(stderr);
+}
 
 /// The clock edge: commits every channel in the update phase, checks the end and the watchdog,
 /// and schedules the next rising edge (a timed event 1 ns later). An sc_clock would also schedule
@@ -25,7 +35,6 @@ class Committer : public sc_core::sc_prim_channel {
       : sc_core::sc_prim_channel(sc_core::sc_gen_unique_name("commit")), sim_(sim),
         progress_(progress) {}
   sc_core::sc_event edge{"edge"};
-  std::uint64_t cycle = 0;  ///< for the waveform
   void request() { request_update(); }
   std::exception_ptr error;
 
@@ -34,24 +43,12 @@ class Committer : public sc_core::sc_prim_channel {
     if (error) return;
     try {
       sim_.kernel().commit();
-      const std::uint64_t now = sim_.kernel().now();
-      cycle = now;
-      if (sim_.finished()) {
+      if (sim_.after_edge()) {
         sc_core::sc_stop();
         return;
       }
       edge.notify(1, sc_core::SC_NS);
-      if ((now & 4095) == 0) {
-        sim_.watchdog(now);
-        if (progress_ && (now & 262143) == 0) {
-          const int F = sim_.board().frames, done = sim_.sink().frames_done();
-          const int bar = 30 * done / F;
-          std::fprintf(stderr, "\r  [%.*s%.*s] frame %d/%d, %.1f M cycles", bar,
-                       "##############################", 30 - bar,
-                       "                              ", done, F, double(now) / 1e6);
-          std::fflush(stderr);
-        }
-      }
+      if (progress_) show_progress(sim_);
     } catch (...) {
       error = std::current_exception();
       sc_core::sc_stop();
@@ -90,32 +87,49 @@ class UnitWrap : public sc_core::sc_module {
   Committer* c_;
 };
 
-/// The fused form: one SC_METHOD ticks every module (same semantics: the channels are registered,
-/// so the order of the ticks within a cycle does not matter).
+/// The fused form: one SC_METHOD ticks every module and commits the edge itself (the channels are
+/// registered, so the order of the ticks within a cycle does not matter), `quantum` cycles per
+/// activation, then waits `quantum` ns: temporal decoupling as in TLM-2.0's quantum keeper. Every
+/// cycle is still evaluated; only the SystemC scheduler is entered once per quantum, so SystemC
+/// time is exact at quantum boundaries and the run stops on the exact cycle the last frame ends.
 class FusedWrap : public sc_core::sc_module {
  public:
-  FusedWrap(sc_core::sc_module_name n, BoardSim* sim, Committer* c)
-      : sc_core::sc_module(n), sim_(sim), c_(c) {
-    SC_METHOD(run);
-    sensitive << c->edge;
-    dont_initialize();
+  FusedWrap(sc_core::sc_module_name n, BoardSim* sim, unsigned quantum, bool progress)
+      : sc_core::sc_module(n), sim_(sim), quantum_(quantum), progress_(progress) {
+    SC_METHOD(run);  // runs once at initialisation: schedules the first rising edge
   }
   SC_HAS_PROCESS(FusedWrap);
+  std::exception_ptr error;
 
  private:
   void run() {
-    if (c_->error) return;
+    if (!started_) {
+      started_ = true;
+      next_trigger(1, sc_core::SC_NS);  // the first rising edge at 1 ns, as the per-module engine
+      return;
+    }
     try {
-      const std::uint64_t now = sim_->kernel().now();
-      for (const auto& u : sim_->units()) u->tick(now);
+      chan::Kernel& k = sim_->kernel();
+      for (unsigned i = 0; i < quantum_; ++i) {
+        const std::uint64_t now = k.now();
+        for (const auto& u : sim_->units()) u->tick(now);
+        k.commit();
+        if (sim_->after_edge()) {
+          sc_core::sc_stop();
+          return;
+        }
+        if (progress_) show_progress(*sim_);
+      }
+      next_trigger(quantum_, sc_core::SC_NS);
     } catch (...) {
-      c_->error = std::current_exception();
+      error = std::current_exception();
       sc_core::sc_stop();
     }
-    c_->request();
   }
   BoardSim* sim_;
-  Committer* c_;
+  unsigned quantum_;
+  bool progress_;
+  bool started_ = false;
 };
 
 /// Starts the clock: the first rising edge at 1 ns.
@@ -140,68 +154,50 @@ std::string sanitize(std::string s) {
 
 }  // namespace
 
-std::string trace_note() { return g_trace_note; }
-
 Report run_systemc(BoardSim& sim, const ScOptions& opt) {
+  if (opt.quantum < 1 || opt.quantum > kMaxQuantum) {
+    throw std::invalid_argument("--quantum = " + std::to_string(opt.quantum) + " is not in 1.." +
+                                std::to_string(kMaxQuantum));
+  }
+  if (!opt.fused && opt.quantum != 1) {
+    throw std::invalid_argument("--quantum = " + std::to_string(opt.quantum) +
+                                " needs the fused engine (one SC_METHOD per module runs 1 cycle "
+                                "per activation)");
+  }
   sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-  Committer commit(sim, opt.progress);
-  Starter start("start", &commit);
-  std::vector<std::unique_ptr<UnitWrap>> wraps;
-  std::unique_ptr<FusedWrap> fused;
+  std::unique_ptr<WaveTrace> wave;
+  if (!opt.trace.empty()) {
+    wave = std::make_unique<WaveTrace>(opt.trace, sim);
+    sim.set_trace(wave.get());
+  }
+  std::exception_ptr error;
+  double wall = 0;
   if (opt.fused) {
-    fused = std::make_unique<FusedWrap>("board", &sim, &commit);
+    FusedWrap fused("board", &sim, opt.quantum, opt.progress);
+    const auto t0 = std::chrono::steady_clock::now();
+    sc_core::sc_start();
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    error = fused.error;
   } else {
+    Committer commit(sim, opt.progress);
+    Starter start("start", &commit);
+    std::vector<std::unique_ptr<UnitWrap>> wraps;
     for (const auto& u : sim.units()) {
       wraps.push_back(std::make_unique<UnitWrap>(sanitize(u->name()).c_str(), u.get(), &sim, &commit));
     }
+    const auto t0 = std::chrono::steady_clock::now();
+    sc_core::sc_start();
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    error = commit.error;
   }
-  sc_core::sc_trace_file* tf = nullptr;
-  std::string vcd, fst;
-  if (!opt.trace.empty()) {
-    std::string base = opt.trace;
-    const auto ends = [&](const char* ext) {
-      const std::string e(ext);
-      return base.size() > e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0;
-    };
-    if (ends(".fst")) {
-      fst = base;
-      base = base.substr(0, base.size() - 4);
-    } else if (ends(".vcd")) {
-      base = base.substr(0, base.size() - 4);
-    }
-    vcd = base + ".vcd";
-    tf = sc_core::sc_create_vcd_trace_file(base.c_str());
-    tf->set_time_unit(1, sc_core::SC_NS);
-    sc_core::sc_trace(tf, commit.cycle, "cycle");
-    for (const auto& b : sim.buffers()) {
-      sc_core::sc_trace(tf, b->level_ref(), sanitize(b->name()) + "_level");
-    }
-    for (const auto& u : sim.units()) {
-      sc_core::sc_trace(tf, u->state_ref(), sanitize(u->name()) + "_state");
-    }
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  sc_core::sc_start();
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (opt.progress) std::fprintf(stderr, "\n");
-  if (tf != nullptr) {
-    sc_core::sc_close_vcd_trace_file(tf);
-    g_trace_note = "waveforms: " + vcd + " (SystemC writes VCD; FIFO levels and module states "
-                   "0 idle / 1 busy / 2 stall)";
-    if (!fst.empty()) {
-      const std::string cmd = "vcd2fst '" + vcd + "' '" + fst + "' >/dev/null 2>&1";
-      if (std::system(cmd.c_str()) == 0) {
-        g_trace_note = "waveforms: " + fst + " (converted from " + vcd + " with vcd2fst)";
-      } else {
-        g_trace_note += "; FST requested but vcd2fst (gtkwave) is not installed, so the VCD "
-                        "was kept (GTKWave opens it)";
-      }
-    }
-  }
-  if (commit.error) std::rethrow_exception(commit.error);
-  return sim.report(opt.fused ? "systemc-fused" : "systemc", wall);
+  sim.set_trace(nullptr);
+  if (wave) wave->close();
+  if (error) std::rethrow_exception(error);
+  std::string engine = opt.fused ? "systemc-fused" : "systemc";
+  if (opt.quantum > 1) engine += " (quantum " + std::to_string(opt.quantum) + ")";
+  return sim.report(engine, wall);
 }
 
 }  // namespace sm::board

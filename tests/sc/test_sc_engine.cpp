@@ -10,22 +10,213 @@
 
 using namespace sm::board;
 
-TEST_CASE("SystemC engine = plain loop, cycle for cycle", "[sc][engine]") {
-  const std::string text = test::chains_board(2, "disparity", 40, 24, 16, 4);
+namespace {
+
+/// Runs the same board on the plain loop and on `so` (one SystemC run per process: each
+/// TEST_CASE is its own process under CTest) and checks cycles, activity and high-water marks.
+void check_same_as_direct(const ScOptions& so, const std::string& split) {
+  const std::string text = test::chains_board(2, split, 40, 24, 16, 4);
   auto a = test::make_sim(text);
   auto b = test::make_sim(text);
   const Report ra = a.sim->run_direct();
-  const Report rb = run_systemc(*b.sim, {});
+  const Report rb = run_systemc(*b.sim, so);
   INFO(ra.to_table() << rb.to_table());
   CHECK(rb.bit_exact);
   CHECK(ra.cycles == rb.cycles);
   CHECK(ra.cycles_per_frame == rb.cycles_per_frame);
+  CHECK(ra.latency_cycles == rb.latency_cycles);
   REQUIRE(ra.modules.size() == rb.modules.size());
   for (std::size_t i = 0; i < ra.modules.size(); ++i) {
     CHECK(ra.modules[i].act.busy == rb.modules[i].act.busy);
     CHECK(ra.modules[i].act.stall == rb.modules[i].act.stall);
+    CHECK(ra.modules[i].act.idle == rb.modules[i].act.idle);
   }
-  for (std::size_t i = 0; i < ra.fifos.size(); ++i) CHECK(ra.fifos[i].high_water == rb.fifos[i].high_water);
+  REQUIRE(ra.fifos.size() == rb.fifos.size());
+  for (std::size_t i = 0; i < ra.fifos.size(); ++i) {
+    CHECK(ra.fifos[i].high_water == rb.fifos[i].high_water);
+    CHECK(ra.fifos[i].full_cycles == rb.fifos[i].full_cycles);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("SystemC engine, an SC_METHOD per module = plain loop, cycle for cycle", "[sc][engine]") {
+  check_same_as_direct({}, "disparity");
+}
+
+TEST_CASE("SystemC fused engine, quantum 1 = plain loop", "[sc][engine]") {
+  ScOptions so;
+  so.fused = true;
+  check_same_as_direct(so, "stripe");
+}
+
+TEST_CASE("SystemC fused engine, quantum 97 = plain loop (stops on the exact cycle)", "[sc][engine]") {
+  ScOptions so;
+  so.fused = true;
+  so.quantum = 97;  // no divisor of any frame or run length here
+  check_same_as_direct(so, "disparity");
+}
+
+TEST_CASE("SystemC engine: a bad quantum is rejected", "[sc][engine]") {
+  auto a = test::make_sim(test::small_board());
+  ScOptions so;
+  so.quantum = 4;  // per-module engine
+  CHECK_THROWS_WITH(run_systemc(*a.sim, so), Catch::Contains("--quantum = 4 needs the fused engine"));
+  so.fused = true;
+  so.quantum = 0;
+  CHECK_THROWS_WITH(run_systemc(*a.sim, so), Catch::Contains("--quantum = 0 is not in 1.."));
+}
+
+// ---------------------------------------------------------------- waveforms (FST)
+#include "fstapi.h"
+
+namespace {
+
+/// Every value change of an FST file: per signal (handle - 1), (time, value string) in order.
+struct FstDump {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::pair<std::uint64_t, std::string>>> changes;
+  std::uint64_t end_time = 0;
+  int timescale = 0;
+};
+
+FstDump read_fst(const std::string& path) {
+  FstDump d;
+  void* ctx = fstReaderOpen(path.c_str());
+  REQUIRE(ctx != nullptr);
+  d.end_time = fstReaderGetEndTime(ctx);
+  d.timescale = fstReaderGetTimescale(ctx);
+  std::string scope;
+  while (const fstHier* h = fstReaderIterateHier(ctx)) {
+    if (h->htyp == FST_HT_VAR) d.names.push_back(h->u.var.name);
+  }
+  d.changes.resize(d.names.size());
+  fstReaderSetFacProcessMaskAll(ctx);
+  fstReaderIterBlocks(
+      ctx,
+      [](void* user, std::uint64_t t, fstHandle h, const unsigned char* v) {
+        auto* dd = static_cast<FstDump*>(user);
+        dd->changes.at(h - 1).push_back({t, reinterpret_cast<const char*>(v)});
+      },
+      &d, nullptr);
+  fstReaderClose(ctx);
+  return d;
+}
+
+/// Cycles (of period_ps) during which the signal held `value`, up to the end time.
+std::uint64_t cycles_at(const FstDump& d, std::size_t sig, const std::string& value,
+                        std::uint64_t period_ps) {
+  const auto& c = d.changes.at(sig);
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::uint64_t t1 = i + 1 < c.size() ? c[i + 1].first : d.end_time + period_ps;
+    if (c[i].second == value) n += (t1 - c[i].first) / period_ps;
+  }
+  return n;
+}
+
+std::size_t index_of(const FstDump& d, const std::string& name) {
+  for (std::size_t i = 0; i < d.names.size(); ++i) {
+    if (d.names[i] == name) return i;
+  }
+  FAIL("no signal " << name);
+  return 0;
+}
+
+/// The value of signal `sig` at time t (the last change at or before t).
+std::string value_at(const FstDump& d, std::size_t sig, std::uint64_t t) {
+  std::string v;
+  for (const auto& c : d.changes.at(sig)) {
+    if (c.first > t) break;
+    v = c.second;
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("FST waveforms: cycle c shows that cycle's level, strobes and state", "[sc][trace]") {
+  const std::string path = std::string(SM_TEST_TMP) + "/wave_exact_" + std::to_string(::getpid()) + ".fst";
+  std::filesystem::create_directories(SM_TEST_TMP);
+  auto a = test::make_sim(test::small_board());
+  BoardSim& sim = *a.sim;
+  const BeatBuffer& fifo = *sim.buffers().at(2);  // gc0.out -> sad0.in: fills and stalls
+  const Unit& unit = *sim.units().at(2);           // gc0
+  std::vector<unsigned> level;                     // during cycle c
+  std::vector<int> push, state;
+  {
+    WaveTrace wave(path, sim);
+    sim.set_trace(&wave);
+    std::uint64_t pushes = 0;
+    for (;;) {
+      level.push_back(fifo.level());
+      sim.kernel().step();
+      push.push_back(fifo.pushes() != pushes);
+      pushes = fifo.pushes();
+      state.push_back(unit.state_ref());
+      if (sim.after_edge()) break;
+    }
+    sim.set_trace(nullptr);
+  }
+  const FstDump d = read_fst(path);
+  const std::uint64_t period = 10000;
+  std::string n = fifo.name();
+  for (char& ch : n) {
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  }
+  const std::size_t sl = index_of(d, n + "_level"), sp = index_of(d, n + "_push"),
+                    ss = index_of(d, unit.name() + "_state");
+  REQUIRE(level.size() == sim.kernel().now());
+  bool full_seen = false;
+  for (std::size_t c = 0; c < level.size(); ++c) {
+    INFO("cycle " << c);
+    REQUIRE(std::stoul(value_at(d, sl, c * period), nullptr, 2) == level[c]);
+    REQUIRE(std::stoi(value_at(d, sp, c * period), nullptr, 2) == push[c]);
+    REQUIRE(std::stoi(value_at(d, ss, c * period), nullptr, 2) == state[c]);
+    full_seen = full_seen || level[c] == fifo.capacity();
+  }
+  CHECK(full_seen);  // the trace covers a stall, not only a flowing FIFO
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("FST waveforms hold every cycle: strobes and states add up to the counters", "[sc][trace]") {
+  const std::string path = std::string(SM_TEST_TMP) + "/wave_" + std::to_string(::getpid()) + ".fst";
+  std::filesystem::create_directories(SM_TEST_TMP);
+  auto a = test::make_sim(test::small_board());
+  ScOptions so;
+  so.fused = true;
+  so.quantum = 64;  // the trace is sampled by the board, not by SystemC time
+  so.trace = path;
+  const Report r = run_systemc(*a.sim, so);
+  REQUIRE(r.bit_exact);
+  const FstDump d = read_fst(path);
+  const std::uint64_t period = 10000;  // 100 MHz in ps
+  CHECK(d.timescale == -12);
+  CHECK(d.end_time == (r.cycles - 1) * period);
+  CHECK(d.names.size() == 3 * a.sim->buffers().size() + a.sim->units().size() + 1);
+  for (const auto& b : a.sim->buffers()) {
+    std::string n = b->name();
+    for (char& ch : n) {
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    }
+    INFO(n);
+    CHECK(cycles_at(d, index_of(d, n + "_push"), "1", period) == b->pushes());
+    CHECK(cycles_at(d, index_of(d, n + "_pop"), "1", period) == b->pops());
+    // the level never exceeds the high-water mark and reaches it
+    unsigned hi = 0;
+    for (const auto& c : d.changes[index_of(d, n + "_level")]) hi = std::max(hi, unsigned(std::stoul(c.second, nullptr, 2)));
+    CHECK(hi == b->high_water());
+  }
+  for (const auto& u : a.sim->units()) {
+    INFO(u->name());
+    const std::size_t s = index_of(d, u->name() + "_state");
+    CHECK(cycles_at(d, s, "01", period) == u->activity().busy);
+    CHECK(cycles_at(d, s, "10", period) == u->activity().stall);
+    CHECK(cycles_at(d, s, "00", period) == u->activity().idle);
+  }
+  const auto& fd = d.changes[index_of(d, "frames_done")];
+  CHECK(std::stoul(fd.back().second, nullptr, 2) == 2u);
+  std::filesystem::remove(path);
 }
 
 // ---------------------------------------------------------------- the CLI commands
@@ -78,12 +269,14 @@ TEST_CASE("simulate: table, JSON, PNGs, bit-exact, trace", "[sc][cli]") {
   CHECK(log.find("bottleneck: ssad0") != std::string::npos);
   CHECK(fs::exists(out + "/sim_disparity16.png"));
   CHECK(fs::exists(out + "/sim_disparity_color.png"));
-  CHECK((fs::exists(out + "/w.vcd") || fs::exists(out + "/w.fst")));
+  CHECK(fs::exists(out + "/w.fst"));
   std::ifstream f(out + "/sim_report.json");
   const auto j = nlohmann::json::parse(f);
   CHECK(j["bit_exact"].get<bool>());
   CHECK(j["cycles_per_frame"].get<double>() == Approx(4352));
   CHECK(j["modules"].size() == 7);
+  CHECK(j["outputs"]["trace"].get<std::string>() == out + "/w.fst");
+  CHECK(j["engine"].get<std::string>() == "systemc-fused (quantum 256)");
 }
 
 TEST_CASE("simulate: a bad board file exits 2 and writes nothing", "[sc][cli]") {
@@ -96,6 +289,14 @@ TEST_CASE("simulate: a bad board file exits 2 and writes nothing", "[sc][cli]") 
   CHECK(cli_log().find("error: slots.sad0.module = 'sadd' is not a known module") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
   CHECK(run_cli("simulate --board /nonexistent.yaml -o " + out) == 2);
+  CHECK_FALSE(fs::exists(out));
+  const std::string good = write_board("cli_good.yaml", test::small_board());
+  CHECK(run_cli("simulate --board " + good + " -o " + out + " --trace " + out + "/w.vcd") == 2);
+  CHECK(cli_log().find("--trace = '" + out + "/w.vcd' must end in .fst") != std::string::npos);
+  CHECK(run_cli("simulate --board " + good + " -o " + out + " --engine systemc --quantum 8") == 2);
+  CHECK(cli_log().find("--quantum = 8 applies to --engine systemc-fused only") != std::string::npos);
+  CHECK(run_cli("simulate --board " + good + " -o " + out + " --quantum 0") == 2);
+  CHECK(cli_log().find("--quantum = 0 is not in 1..") != std::string::npos);
   CHECK_FALSE(fs::exists(out));
 }
 

@@ -15,6 +15,7 @@
 #include "sm/board/config.hpp"
 #include "sm/board/frame_data.hpp"
 #include "sm/board/models.hpp"
+#include "sm/board/wave.hpp"
 #include "sm/chan/chan.hpp"
 #include "sm/sw/lut.hpp"
 
@@ -85,6 +86,16 @@ class BoardSim {
   /// Called every few thousand cycles: throws std::runtime_error naming the stalled FIFO and
   /// module when no beat has moved for watchdog_cycles.
   void watchdog(std::uint64_t now);
+  /// Bookkeeping after every clock edge, whatever the engine: the waveform sample (if tracing),
+  /// the watchdog every 4096 cycles. Returns finished().
+  bool after_edge() {
+    const std::uint64_t now = kernel_.now();
+    if (trace_ != nullptr) trace_->sample(now - 1);
+    if ((now & 4095) == 0) watchdog(now);
+    return finished();
+  }
+  /// Waveforms of every following cycle go to `t` (nullptr: none). Not owned.
+  void set_trace(WaveTrace* t) { trace_ = t; }
   /// Runs on the plain clock loop (the fast engine); progress(cycle, frames_done) is called
   /// every 64 K cycles.
   Report run_direct(const std::function<void(std::uint64_t, int)>& progress = {});
@@ -105,6 +116,7 @@ class BoardSim {
   chan::Kernel kernel_;
   std::uint64_t watchdog_limit_ = 0;
   std::uint64_t last_moves_ = 0, last_move_cycle_ = 0;
+  WaveTrace* trace_ = nullptr;
 };
 
 /// Input images for a board: files (base first) or, when empty, the built-in scene rendered at
