@@ -33,16 +33,26 @@ add_library(sm_board STATIC src/frame_data.cpp src/models.cpp src/board.cpp src/
 target_link_libraries(sm_board PUBLIC sm_board_config sm_sw nlohmann_json::nlohmann_json
                       PRIVATE sm_fst sm_warnings)
 
-# The Verilated wrappers of the matching units (the models of rtl/match/unit.cmake).
+# The Verilated wrappers of the matching units (the models of rtl/match/unit.cmake) and of the
+# front (sm_front, rtl/front/unit.cmake), each when its RTL folder is built.
 set(SM_BOARD_HAVE_MATCH_RTL OFF)
 if(SM_RTL_UNITS STREQUAL "" OR "match" IN_LIST SM_RTL_UNITS)
   set(SM_BOARD_HAVE_MATCH_RTL ON)
 endif()
-if(SM_BOARD_HAVE_MATCH_RTL)
+set(SM_BOARD_HAVE_FRONT_RTL OFF)
+if(SM_RTL_UNITS STREQUAL "" OR "front" IN_LIST SM_RTL_UNITS)
+  set(SM_BOARD_HAVE_FRONT_RTL ON)
+endif()
+if(SM_BOARD_HAVE_MATCH_RTL OR SM_BOARD_HAVE_FRONT_RTL)
   add_library(sm_board_rtl STATIC src/rtl_units.cpp)
   target_link_libraries(sm_board_rtl PUBLIC sm_board sm_vmodels)
   target_include_directories(sm_board_rtl SYSTEM PUBLIC ${VERILATOR_ROOT}/include)
-  target_compile_definitions(sm_board_rtl PUBLIC SM_BOARD_HAVE_MATCH_RTL=1)
+  if(SM_BOARD_HAVE_MATCH_RTL)
+    target_compile_definitions(sm_board_rtl PUBLIC SM_BOARD_HAVE_MATCH_RTL=1)
+  endif()
+  if(SM_BOARD_HAVE_FRONT_RTL)
+    target_compile_definitions(sm_board_rtl PUBLIC SM_BOARD_HAVE_FRONT_RTL=1)
+  endif()
 else()
   add_library(sm_board_rtl STATIC src/rtl_units_none.cpp)
   target_link_libraries(sm_board_rtl PUBLIC sm_board)

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
 // The whole pipeline of docs/pipeline.md in RTL, as one module for the full-chain regression and
-// the plain-Verilator speed baseline: per camera digitizer -> LoG convolver -> compressor, a join
-// of the NumCams code streams into the codes beat, then geometry compensation -> SAD -> SSAD ->
-// min-finder. No crossbar: the units are wired directly.
+// the plain-Verilator speed baseline: per camera digitizer, then sm_front (per camera LoG convolver
+// -> compressor, the join of the NumCams code streams into the codes beat), then geometry
+// compensation -> SAD -> SSAD -> min-finder. No crossbar: the units are wired directly.
 //
 // In:  NumCams camera streams of rgb_beat_t (each its own valid/ready; the join waits for all).
 // Out: mf_beat_t, one beat per pixel, bit-exact with golden sm::run_pipeline.
 // Latency / throughput: those of the units in series (their headers); the matching stages run at
 // Lanes disparities per cycle, so a frame takes about W H ceil(D / Lanes) cycles once the GC has
 // stored it (the GC double-buffers, so frame n + 1 streams in while frame n is matched).
-// Paths cut: every unit registers its boundary; the join registers its output (sm_stream_reg).
+// Paths cut: every unit registers its boundary; sm_front's join registers its output.
 `include "sm_assert.svh"
 
 module sm_chain #(
@@ -53,6 +53,7 @@ module sm_chain #(
 
   localparam int unsigned CodeBits = sm_limits_pkg::CodeBits;
   localparam int unsigned CodesBits = 2 + CodeBits * NumCams;
+  localparam int unsigned GreyBeatBits = 2 + sm_limits_pkg::GreyBits;  // grey_beat_t
   localparam int unsigned GcBits = 3 + 8 + 8 * Lanes * (NumCams - 1);
   localparam int unsigned SadBits = 3 + sm_limits_pkg::SadBits * Lanes;
   localparam int unsigned SsadBits = 3 + sm_limits_pkg::SsadBits * Lanes;
@@ -62,11 +63,9 @@ module sm_chain #(
   localparam int unsigned MatchYBits = $clog2(MaxHeight + 1);
   localparam int unsigned MatchDBits = $clog2(MaxDisp + 1);
 
-  // ---------------------------------------------------------------- per camera front end
-  logic [NumCams-1:0] grey_valid, grey_ready, resp_valid, resp_ready, code_valid, code_ready;
-  sm_pkg::grey_beat_t grey_data [NumCams];
-  sm_pkg::resp_beat_t resp_data [NumCams];
-  sm_pkg::code_beat_t code_data [NumCams];
+  // ---------------------------------------------------------------- per camera digitizer
+  logic [NumCams-1:0] grey_valid, grey_ready;
+  logic [NumCams*GreyBeatBits-1:0] grey_data;
 
   for (genvar c = 0; c < NumCams; c++) begin : gen_cam
     sm_digitizer u_digitizer (
@@ -77,67 +76,32 @@ module sm_chain #(
       .data_i (sm_pkg::rgb_beat_t'(cam_data_i[c*RgbBits +: RgbBits])),
       .valid_o(grey_valid[c]),
       .ready_i(grey_ready[c]),
-      .data_o (grey_data[c])
-    );
-    sm_log_conv #(
-      .Size     (LogSize),
-      .MaxWidth (MaxWidth),
-      .MaxHeight(MaxHeight)
-    ) u_log_conv (
-      .clk_i,
-      .rst_ni,
-      .cfg_width_i (cfg_width_i[LogXBits-1:0]),
-      .cfg_height_i(cfg_height_i[LogYBits-1:0]),
-      .cfg_coef_i,
-      .valid_i(grey_valid[c]),
-      .ready_o(grey_ready[c]),
-      .data_i (grey_data[c]),
-      .valid_o(resp_valid[c]),
-      .ready_i(resp_ready[c]),
-      .data_o (resp_data[c])
-    );
-    sm_compress u_compress (
-      .clk_i,
-      .rst_ni,
-      .cfg_thr_i,
-      .valid_i(resp_valid[c]),
-      .ready_o(resp_ready[c]),
-      .data_i (resp_data[c]),
-      .valid_o(code_valid[c]),
-      .ready_i(code_ready[c]),
-      .data_o (code_data[c])
+      .data_o (grey_data[c*GreyBeatBits +: GreyBeatBits])
     );
   end
 
-  // ---------------------------------------------------------------- join: all cameras, one beat
-  logic join_valid, join_ready;
-  logic [CodesBits-1:0] join_data;
-  assign join_valid = &code_valid;
-  always_comb begin
-    join_data = '0;
-    join_data[CodesBits-1] = code_data[0].m.sof;
-    join_data[CodesBits-2] = code_data[0].m.eol;
-    for (int c = 0; c < NumCams; c++) join_data[c*CodeBits +: CodeBits] = code_data[c].code;
-  end
-  // An array index inside an assertion crashes Verilator 5.006 (V3Unknown): compare outside it.
-  logic [NumCams-1:0] in_step;
-  for (genvar c = 0; c < NumCams; c++) begin : gen_join_ready
-    assign code_ready[c] = join_ready && join_valid;
-    assign in_step[c] = code_data[c].m == code_data[0].m;
-  end
-  `SM_ASSERT(markers_in_step, !join_valid || &in_step, "camera streams are not in lock step")
-
+  // ---------------------------------------------------------------- LoG, compressor, join
   logic codes_valid, codes_ready;
   logic [CodesBits-1:0] codes_data;
-  sm_stream_reg #(.Width(CodesBits)) u_join_reg (
+
+  sm_front #(
+    .NumCams  (NumCams),
+    .LogSize  (LogSize),
+    .MaxWidth (MaxWidth),
+    .MaxHeight(MaxHeight)
+  ) u_front (
     .clk_i,
     .rst_ni,
-    .valid_i(join_valid),
-    .ready_o(join_ready),
-    .data_i (join_data),
-    .valid_o(codes_valid),
-    .ready_i(codes_ready),
-    .data_o (codes_data)
+    .cfg_width_i  (cfg_width_i[LogXBits-1:0]),
+    .cfg_height_i (cfg_height_i[LogYBits-1:0]),
+    .cfg_coef_i,
+    .cfg_thr_i,
+    .grey_valid_i (grey_valid),
+    .grey_ready_o (grey_ready),
+    .grey_data_i  (grey_data),
+    .codes_valid_o(codes_valid),
+    .codes_ready_i(codes_ready),
+    .codes_data_o (codes_data)
   );
 
   // ---------------------------------------------------------------- matching
@@ -159,6 +123,8 @@ module sm_chain #(
     .cfg_width_i,
     .cfg_height_i,
     .cfg_disp_i,
+    .cfg_grid_shift_i(3'd0),  // compact-table configuration: unused with the full table
+    .cfg_seg_shift_i (4'd0),
     .codes_valid_i(codes_valid),
     .codes_ready_o(codes_ready),
     .codes_data_i (codes_data),

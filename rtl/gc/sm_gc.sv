@@ -5,52 +5,76 @@
 // golden sm::gc_remap / sm::gc_sample, and emits the matching stream: for each base pixel in raster
 // order, G = ceil(D / P) beats (P = Lanes), lane l of group g carrying disparity d = g P + l, with
 // the base sample (camera 0 through its single table plane) and one sample per camera c >= 1.
-// Lanes with d >= D carry zeros.
+// Lanes with d >= D carry zeros. The table is either stored whole (Compact = 0) or expanded on the
+// fly from its compact form (Compact = 1, golden sm::compact::expand), bit for bit.
 //
 // In:  codes beat  {sof, eol, codes[NumCams-1:0][3:0]}, all cameras in lock step, raster order.
 // Out: GC beat     {sof, eol, eop, base[7:0], samp[P-1:0][NumCams-2:0][7:0]}, samp[l][c-1] at bits
 //      8 (l (NumCams - 1) + c - 1) +: 8; eop on the last group of a pixel.
 //
 // Structure: input register slice -> frame writer -> double-buffered frame store (two frames per
-// camera, so frame n + 1 is written while frame n is matched) -> matcher: a 4-stage free-running
-// pipeline S0 (table addresses) -> S1 (table read) -> S2 (clamp and split the coordinates) -> S3
-// (read the 4 neighbours of every sample) -> bilinear interpolation -> 6-beat output FIFO. The
-// matcher issues a beat only when the FIFO has room for every beat in flight (credit counter), so
-// the pipeline never stalls and back-pressure only pauses the issue.
+// camera, so frame n + 1 is written while frame n is matched) -> matcher: a free-running pipeline
+// S0 (table addresses) -> S1 (table entries) -> S2 (clamp and split the coordinates) -> S3 (read
+// the 4 neighbours of every sample) -> bilinear interpolation -> output FIFO of FifoDepth beats.
+// The matcher issues a beat only when the FIFO has room for every beat in flight (credit
+// counter), so the pipeline never stalls and back-pressure only pauses the issue.
 //
-// Table memories (sm_gc_table_mem): one per camera, word {y16, x16}; camera 0 at y W + x, camera
-// c >= 1 at (d H + y) W + x with the configured W, H, D (docs/rtl.md). Loaded by $readmemh from
-// +gc_table_cam<c>=<file> in simulation, or through the tbl_wr_* port (a host loader; write only
-// while the unit is idle). Frame store (sm_gc_frame_mem): per camera 2 x 2^YBits x 2^XBits codes
-// addressed {buffer, y, x} (no multiplier; MaxWidth / MaxHeight that are powers of two waste
-// nothing). Both are modelled as multi-ported arrays so that every lane reads 4 neighbours per
-// camera per cycle; their headers say how a real implementation banks / replicates them. Per
-// cycle: 1 + P (NumCams - 1) table reads and 4 (1 + P (NumCams - 1)) code reads.
+// Full-table mode (Compact = 0): S0 -> S1 is one table read. Table memories (sm_gc_table_mem):
+// one per camera, word {y16, x16}; camera 0 at y W + x, camera c >= 1 at (d H + y) W + x with the
+// configured W, H, D (docs/rtl.md). Loaded by $readmemh from +gc_table_cam<c>=<file> in
+// simulation, or through the tbl_wr_* port (a host loader; write only while the unit is idle).
+// Per cycle: 1 + P (NumCams - 1) table reads.
 //
-// Latency (no stalls, measured by tests/rtl/test_gc.cpp): the first output beat of a frame is
-// transferred 7 cycles after its last input beat (input slice 1, writer 1, S0..S3 4, FIFO 1).
+// Compact mode (Compact = 1, docs/lut.md "Compact form"): one sm_gc_compact per camera (node
+// memory + 6-stage coordinate generator) replaces the table memories, so S0 -> S1 takes
+// Extra = 5 more stages (K1 .. K5) at the same throughput. S0 holds, per issue slot (pixel x, y,
+// group g), the node index (s Gh + j) Gw + i of the cell (i, j) = (x >> g, y >> g) in segment
+// s = g P >> t (kept as running sums j Gw and s Gw Gh: no multiplier), u = x & (2^g - 1),
+// v = y & (2^g - 1) and jk = g P & (2^t - 1); every generator delivers the entries of all its
+// lanes (planes jk + l of segment s) at S1. Node memories: camera 0 MaxGw MaxGh nodes of 2 words
+// (x, y), camera c >= 1 MaxSegs MaxGw MaxGh nodes of 4 words (x, y, sx, sy), with
+// MaxGw = ((MaxWidth - 1) >> MinGridShift) + 2 and MaxGh likewise; word address
+// ((s Gh + j) Gw + i) words_per_node + word (the layout of sm::lut_io::compact_hex), loaded by
+// $readmemh from +gc_compact_cam<c>=<file> or through the tbl_wr_* port (tbl_wr_cam_i = camera,
+// tbl_wr_addr_i = word address, only while idle). Per cycle: 4 node reads per camera. Segment
+// rule: every group of P lanes lies in one segment, i.e. 2^t >= D or P divides 2^t (P a power of
+// two <= 2^t); this is exactly the condition under which no group straddles a segment boundary,
+// asserted on the configuration.
+//
+// Frame store (sm_gc_frame_mem): per camera 2 x 2^YBits x 2^XBits codes addressed {buffer, y, x}
+// (no multiplier; MaxWidth / MaxHeight that are powers of two waste nothing); 4 (1 + P
+// (NumCams - 1)) code reads per cycle. All memories are modelled as multi-ported arrays; their
+// headers say how a real implementation banks / replicates them.
+//
+// Latency (no stalls, measured by tests/rtl/test_gc.cpp and tests/rtl/test_gc_compact.cpp): the
+// first output beat of a frame is transferred 7 + Extra cycles after its last input beat (input
+// slice 1, writer 1, S0..S3 4, compact stages Extra, FIFO 1); Extra = 0 (full) or 5 (compact).
 // Throughput: 1 input beat per cycle while a frame buffer is free; 1 output beat per cycle while a
-// stored frame is matched (the matching of one frame takes exactly W H G cycles).
+// stored frame is matched (the matching of one frame takes exactly W H G cycles, in both modes).
 // Cycles per frame, counted from the transfer of the first input beat (cycle 0) to the transfer
 // of the last output beat, both included, input always offered and output always ready:
-//   one frame into an idle unit:                W H + W H G + 6
-//   F back-to-back frames, W H (G - 1) >= 3:    W H + F W H G + 6   (the output never pauses)
-//   in general (e.g. G = 1, where the input waits for a free buffer), with w_k the cycle the
-//   writer stores the last pixel of frame k and l_k the cycle the last beat of frame k is issued
-//   (w_-1 = 0, l_-1 = l_-2 = -infinity):
-//     w_k = max(w_k-1 + 1, l_k-2 + 4) + W H - 1      (a buffer is free 3 cycles after its last issue)
+//   one frame into an idle unit:                          W H + W H G + 6 + Extra
+//   F back-to-back frames, W H (G - 1) >= 3 + Extra:      W H + F W H G + 6 + Extra
+//   (the output never pauses); in general (e.g. G = 1, where the input waits for a free buffer),
+//   with w_k the cycle the writer stores the last pixel of frame k and l_k the cycle the last beat
+//   of frame k is issued (w_-1 = 0, l_-1 = l_-2 = -infinity):
+//     w_k = max(w_k-1 + 1, l_k-2 + 4 + Extra) + W H - 1   (a buffer is free 3 + Extra cycles
+//                                                          after its last issue)
 //     l_k = max(w_k + 1, l_k-1 + 1) + W H G - 1
-//   the last output beat of frame k is transferred at cycle l_k + 5; so for G = 1 two frames take
-//   2 W H + 3 cycles in the steady state.
+//   the last output beat of frame k is transferred at cycle l_k + 5 + Extra; so for G = 1 two
+//   frames take 2 W H + 3 + Extra cycles in the steady state.
+// The output FIFO holds FifoDepth = 6 + Extra beats: the credits of every beat in flight.
 // Paths cut: codes_ready_o comes from the input slice's registers, gc_valid_o / gc_data_o from the
 // output FIFO's registers, and gc_ready_i only feeds the FIFO and the credit counter registers:
 // there is no combinational path from any input to any output. idle_o is decoded from registers.
 // Limits: NumCams 2..6, Lanes 1..16, MaxWidth / MaxHeight 1..2048, MaxDisp 1..256 (Verilator
 // 5.006 rejects arrays above about 2^28 elements: MaxDisp MaxWidth MaxHeight <= 2^28, e.g. 64
 // disparities at 2048 x 2048; a real machine keeps tables that large in external DRAM);
-// cfg_width_i 1..MaxWidth, cfg_height_i 1..MaxHeight, cfg_disp_i 1..MaxDisp, quasi-static
-// (they may change only while idle_o is high; asserted). Table entries may hold any value (the
-// clamp handles points outside the image; the 256 px margin is the table builder's rule).
+// cfg_width_i 1..MaxWidth, cfg_height_i 1..MaxHeight, cfg_disp_i 1..MaxDisp and, in compact mode,
+// cfg_grid_shift_i MinGridShift..6 and cfg_seg_shift_i 0..8 with ((D - 1) >> t) + 1 <= MaxSegs
+// and the segment rule; all quasi-static (they may change only while idle_o is high; asserted).
+// Full-table entries may hold any value (the clamp handles points outside the image; the 256 px
+// margin is the table builder's rule); compact nodes must lie in the documented node ranges.
 `include "sm_assert.svh"
 
 module sm_gc #(
@@ -64,6 +88,12 @@ module sm_gc #(
   parameter int unsigned MaxHeight = 256,
   /// Largest disparity count, 1..256.
   parameter int unsigned MaxDisp = 32,
+  /// Table form: 0 full (x, y, d) table memories, 1 compact node memories (docs/lut.md).
+  parameter int unsigned Compact = 0,
+  /// Compact mode: smallest grid shift g the node memories are built for, 2..6.
+  parameter int unsigned MinGridShift = 2,
+  /// Compact mode: segments per camera c >= 1 the node memories are built for, 1..MaxDisp.
+  parameter int unsigned MaxSegs = MaxDisp,
   localparam int unsigned CodeBits = sm_limits_pkg::CodeBits,
   localparam int unsigned SampleBits = sm_limits_pkg::SampleBits,
   localparam int unsigned SubpixBits = sm_limits_pkg::SubpixBits,
@@ -75,14 +105,21 @@ module sm_gc #(
   localparam int unsigned CamBits = $clog2(sm_limits_pkg::MaxCameras),
   localparam int unsigned TblDepth = MaxDisp * MaxWidth * MaxHeight,
   localparam int unsigned TblAddrBits = TblDepth > 1 ? $clog2(TblDepth) : 1,
+  localparam int unsigned MaxGw = ((MaxWidth - 1) >> MinGridShift) + 2,
+  localparam int unsigned MaxGh = ((MaxHeight - 1) >> MinGridShift) + 2,
+  localparam int unsigned BaseNodes = MaxGw * MaxGh,
+  localparam int unsigned CamNodes = MaxSegs * BaseNodes,
+  localparam int unsigned LdAddrBits = Compact != 0 ? $clog2(4 * CamNodes) : TblAddrBits,
   localparam int unsigned InBits = 2 + CodeBits * NumCams,
   localparam int unsigned OutBits = 3 + SampleBits + SampleBits * Lanes * (NumCams - 1)
 ) (
   input  logic                   clk_i,
   input  logic                   rst_ni,
-  input  logic [WBits-1:0]       cfg_width_i,    ///< W, 1..MaxWidth
-  input  logic [HBits-1:0]       cfg_height_i,   ///< H, 1..MaxHeight
-  input  logic [DBits-1:0]       cfg_disp_i,     ///< D, 1..MaxDisp
+  input  logic [WBits-1:0]       cfg_width_i,       ///< W, 1..MaxWidth
+  input  logic [HBits-1:0]       cfg_height_i,      ///< H, 1..MaxHeight
+  input  logic [DBits-1:0]       cfg_disp_i,        ///< D, 1..MaxDisp
+  input  logic [2:0]             cfg_grid_shift_i,  ///< compact: g, MinGridShift..6 (else unused)
+  input  logic [3:0]             cfg_seg_shift_i,   ///< compact: t, 0..8 (else unused)
   // codes beat {sof, eol, codes[NumCams-1:0][3:0]}
   input  logic                   codes_valid_i,
   output logic                   codes_ready_o,
@@ -91,12 +128,13 @@ module sm_gc #(
   output logic                   gc_valid_o,
   input  logic                   gc_ready_i,
   output logic [OutBits-1:0]     gc_data_o,
-  // table loader: word tbl_wr_data_i of camera tbl_wr_cam_i at tbl_wr_addr_i (docs/rtl.md layout)
+  // table loader: word tbl_wr_data_i of camera tbl_wr_cam_i at word address tbl_wr_addr_i
+  // (full table or compact node layout, docs/rtl.md)
   input  logic                   tbl_wr_en_i,
   input  logic [CamBits-1:0]     tbl_wr_cam_i,
-  input  logic [TblAddrBits-1:0] tbl_wr_addr_i,
+  input  logic [LdAddrBits-1:0]  tbl_wr_addr_i,
   input  logic [WordBits-1:0]    tbl_wr_data_i,
-  output logic                   idle_o          ///< no frame stored, in flight or being written
+  output logic                   idle_o             ///< no frame stored, in flight or being written
 );
   `SM_ASSERT_INIT(num_cams_range, NumCams >= sm_limits_pkg::MinCameras &&
                   NumCams <= sm_limits_pkg::MaxCameras, "NumCams must be 2..6")
@@ -107,17 +145,21 @@ module sm_gc #(
                   "MaxHeight must be 1..2048")
   `SM_ASSERT_INIT(max_disp_range, MaxDisp >= 1 && MaxDisp <= sm_limits_pkg::MaxDisparities,
                   "MaxDisp must be 1..256")
+  `SM_ASSERT_INIT(compact_range, Compact <= 1, "Compact must be 0 or 1")
+  `SM_ASSERT_INIT(min_grid_shift_range, MinGridShift >= 2 && MinGridShift <= 6,
+                  "MinGridShift must be 2..6")
+  `SM_ASSERT_INIT(max_segs_range, MaxSegs >= 1 && MaxSegs <= MaxDisp, "MaxSegs must be 1..MaxDisp")
 
   localparam int unsigned XBits = MaxWidth > 1 ? $clog2(MaxWidth) : 1;
   localparam int unsigned YBits = MaxHeight > 1 ? $clog2(MaxHeight) : 1;
   localparam int unsigned FsAddrBits = 1 + YBits + XBits;          // {buffer, y, x}
-  localparam int unsigned PixDepth = MaxWidth * MaxHeight;
-  localparam int unsigned PixBits = PixDepth > 1 ? $clog2(PixDepth) : 1;
   localparam int unsigned NumSamp = 1 + Lanes * (NumCams - 1);     // sample 0 = base
   localparam int unsigned NumOther = Lanes * (NumCams - 1);
-  localparam int unsigned FifoDepth = 6;                           // 4 stages + FIFO + 1 pop
+  localparam int unsigned Extra = Compact != 0 ? 5 : 0;            // compact stages K1..K5
+  localparam int unsigned FifoDepth = 6 + Extra;                   // 4 + Extra stages, FIFO, pop
   localparam int unsigned CntBits = $clog2(FifoDepth + 1);
   localparam int unsigned SumBits = DBits + 1;                     // d + Lanes without overflow
+  localparam int unsigned CtlBits = 3 + 1 + 1 + Lanes;             // {hdr, last, buf, lane on}
 
   typedef enum logic [1:0] {
     BufFree,    // may be written
@@ -129,27 +171,13 @@ module sm_gc #(
   logic [XBits-1:0] wm1;
   logic [YBits-1:0] hm1;
   logic [CoordBits-1:0] xmax_q, ymax_q;
-  logic [TblAddrBits-1:0] hw_q, phw_q;
-  logic [Lanes*TblAddrBits-1:0] lane_hw_q, lane_hw_d;
 
   assign wm1 = XBits'(cfg_width_i - 1'b1);
   assign hm1 = YBits'(cfg_height_i - 1'b1);
 
-  always_comb begin
-    lane_hw_d = '0;
-    for (int l = 0; l < Lanes; l++) begin
-      lane_hw_d[l*TblAddrBits +: TblAddrBits] = TblAddrBits'(l) * hw_q;
-    end
-  end
-
-  // Products modulo 2^TblAddrBits: every address they form is < D H W <= TblDepth, so the
-  // modular sums below are exact.
   always_ff @(posedge clk_i) begin
     xmax_q <= (CoordBits'(cfg_width_i) - CoordBits'(1)) << SubpixBits;
     ymax_q <= (CoordBits'(cfg_height_i) - CoordBits'(1)) << SubpixBits;
-    hw_q <= TblAddrBits'(cfg_width_i) * TblAddrBits'(cfg_height_i);
-    phw_q <= TblAddrBits'(Lanes) * hw_q;
-    lane_hw_q <= lane_hw_d;
   end
 
   // ------------------------------------------------------------ input slice
@@ -185,9 +213,7 @@ module sm_gc #(
   logic rsel_d, rsel_q;
   logic [XBits-1:0] ix_d, ix_q;
   logic [YBits-1:0] iy_d, iy_q;
-  logic [PixBits-1:0] p_d, p_q;      // y W + x of the pixel being issued
   logic [DBits-1:0] dg_d, dg_q;      // g P, the first disparity of the group
-  logic [TblAddrBits-1:0] dghw_d, dghw_q;  // g P H W
   logic [CntBits-1:0] cnt_d, cnt_q;  // beats issued and not yet taken from the FIFO
   logic go, issue, is_sof, is_eop, is_eol, is_last, out_pop;
   logic [Lanes-1:0] lane_on;
@@ -198,6 +224,8 @@ module sm_gc #(
   logic last0_q, last1_q, last2_q;
   logic buf0_q, buf1_q, buf2_q;
   logic [Lanes-1:0] lv0_q, lv1_q, lv2_q, lv3_q;  // lane carries a disparity < D
+  logic v0x;                                      // v0_q, hdr0_q .. lv0_q after the Extra stages
+  logic [CtlBits-1:0] ctl0x;
 
   assign in_pop = in_valid && (st_q[wsel_q] == BufFree);
   assign wr_x_last = wx_q == wm1;
@@ -226,9 +254,7 @@ module sm_gc #(
     rsel_d = rsel_q;
     ix_d = ix_q;
     iy_d = iy_q;
-    p_d = p_q;
     dg_d = dg_q;
-    dghw_d = dghw_q;
     // writer
     if (in_pop) begin
       wx_d = wr_x_last ? '0 : wx_q + 1'b1;
@@ -246,13 +272,10 @@ module sm_gc #(
       end
       if (is_eop) begin
         dg_d = '0;
-        dghw_d = '0;
-        p_d = is_last ? '0 : p_q + 1'b1;
         ix_d = (ix_q == wm1) ? '0 : ix_q + 1'b1;
         if (ix_q == wm1) iy_d = is_last ? '0 : iy_q + 1'b1;
       end else begin
         dg_d = dg_q + DBits'(Lanes);
-        dghw_d = dghw_q + phw_q;
       end
       if (is_last) begin
         active_d = 1'b0;
@@ -277,9 +300,7 @@ module sm_gc #(
       rsel_q <= 1'b0;
       ix_q <= '0;
       iy_q <= '0;
-      p_q <= '0;
       dg_q <= '0;
-      dghw_q <= '0;
       cnt_q <= '0;
       v0_q <= 1'b0;
       v1_q <= 1'b0;
@@ -295,25 +316,12 @@ module sm_gc #(
       rsel_q <= rsel_d;
       ix_q <= ix_d;
       iy_q <= iy_d;
-      p_q <= p_d;
       dg_q <= dg_d;
-      dghw_q <= dghw_d;
       cnt_q <= cnt_d;
       v0_q <= issue;
-      v1_q <= v0_q;
+      v1_q <= v0x;
       v2_q <= v1_q;
       v3_q <= v2_q;
-    end
-  end
-
-  // ------------------------------------------------------------ S0: table addresses
-  logic [Lanes*TblAddrBits-1:0] taddr0_d, taddr0_q;   // lane l: (d H + y) W + x, 0 when d >= D
-  logic [PixBits-1:0] paddr0_q;                       // camera 0: y W + x
-
-  always_comb begin
-    for (int l = 0; l < Lanes; l++) begin
-      taddr0_d[l*TblAddrBits +: TblAddrBits] =
-          lane_on[l] ? dghw_q + lane_hw_q[l*TblAddrBits +: TblAddrBits] + TblAddrBits'(p_q) : '0;
     end
   end
 
@@ -323,12 +331,7 @@ module sm_gc #(
     last0_q <= is_last;
     buf0_q <= rsel_q;
     lv0_q <= lane_on;
-    taddr0_q <= taddr0_d;
-    paddr0_q <= p_q;
-    hdr1_q <= hdr0_q;
-    last1_q <= last0_q;
-    buf1_q <= buf0_q;
-    lv1_q <= lv0_q;
+    {hdr1_q, last1_q, buf1_q, lv1_q} <= ctl0x;
     hdr2_q <= hdr1_q;
     last2_q <= last1_q;
     buf2_q <= buf1_q;
@@ -337,9 +340,256 @@ module sm_gc #(
     lv3_q <= lv2_q;
   end
 
-  // ------------------------------------------------------------ memories and per-sample datapath
+  // ------------------------------------------------------------ S0 control through K1..K5
+  // The control of stage 0 delayed by the Extra compact stages (a wire in full-table mode).
+  if (Extra == 0) begin : gen_ctl_direct
+    assign v0x = v0_q;
+    assign ctl0x = {hdr0_q, last0_q, buf0_q, lv0_q};
+  end else begin : gen_ctl_delay
+    localparam int unsigned CtlxBits = Extra * CtlBits;
+    logic [Extra-1:0] vx_q;              // stage k at bit k
+    logic [CtlxBits-1:0] ctlx_q;         // stage k at [k CtlBits +: CtlBits]
+
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        vx_q <= '0;
+      end else begin
+        vx_q <= Extra'({vx_q, v0_q});
+      end
+    end
+
+    always_ff @(posedge clk_i) begin
+      ctlx_q <= CtlxBits'({ctlx_q, hdr0_q, last0_q, buf0_q, lv0_q});
+    end
+
+    assign v0x = vx_q[Extra-1];
+    assign ctl0x = ctlx_q[(Extra-1)*CtlBits +: CtlBits];
+  end
+
+  // ------------------------------------------------------------ S0 -> S1: table entries
   // Sample s: 0 = base (camera 0); 1 + (c - 1) Lanes + l = camera c >= 1, lane l.
-  logic [NumSamp*WordBits-1:0] ent1;                  // S1: table words
+  logic [NumSamp*WordBits-1:0] ent1;                  // S1: table words {y16, x16}
+
+  if (Compact == 0) begin : gen_full
+    localparam int unsigned PixDepth = MaxWidth * MaxHeight;
+    localparam int unsigned PixBits = PixDepth > 1 ? $clog2(PixDepth) : 1;
+
+    logic [TblAddrBits-1:0] hw_q, phw_q;
+    logic [Lanes*TblAddrBits-1:0] lane_hw_q, lane_hw_d;
+    logic [PixBits-1:0] p_d, p_q;                     // y W + x of the pixel being issued
+    logic [TblAddrBits-1:0] dghw_d, dghw_q;           // g P H W
+    logic [Lanes*TblAddrBits-1:0] taddr0_d, taddr0_q; // lane l: (d H + y) W + x, 0 when d >= D
+    logic [PixBits-1:0] paddr0_q;                     // camera 0: y W + x
+    logic unused_compact_cfg;
+
+    assign unused_compact_cfg = ^{cfg_grid_shift_i, cfg_seg_shift_i};
+
+    always_comb begin
+      lane_hw_d = '0;
+      for (int l = 0; l < Lanes; l++) begin
+        lane_hw_d[l*TblAddrBits +: TblAddrBits] = TblAddrBits'(l) * hw_q;
+      end
+    end
+
+    // Products modulo 2^TblAddrBits: every address they form is < D H W <= TblDepth, so the
+    // modular sums below are exact.
+    always_ff @(posedge clk_i) begin
+      hw_q <= TblAddrBits'(cfg_width_i) * TblAddrBits'(cfg_height_i);
+      phw_q <= TblAddrBits'(Lanes) * hw_q;
+      lane_hw_q <= lane_hw_d;
+    end
+
+    always_comb begin
+      p_d = p_q;
+      dghw_d = dghw_q;
+      if (issue) begin
+        if (is_eop) begin
+          dghw_d = '0;
+          p_d = is_last ? '0 : p_q + 1'b1;
+        end else begin
+          dghw_d = dghw_q + phw_q;
+        end
+      end
+    end
+
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        p_q <= '0;
+        dghw_q <= '0;
+      end else begin
+        p_q <= p_d;
+        dghw_q <= dghw_d;
+      end
+    end
+
+    // S0: table addresses
+    always_comb begin
+      for (int l = 0; l < Lanes; l++) begin
+        taddr0_d[l*TblAddrBits +: TblAddrBits] =
+            lane_on[l] ? dghw_q + lane_hw_q[l*TblAddrBits +: TblAddrBits] + TblAddrBits'(p_q) : '0;
+      end
+    end
+
+    always_ff @(posedge clk_i) begin
+      taddr0_q <= taddr0_d;
+      paddr0_q <= p_q;
+    end
+
+    // S1: table read
+    for (genvar c = 0; c < NumCams; c = c + 1) begin : gen_cam
+      if (c == 0) begin : gen_base
+        sm_gc_table_mem #(
+          .Cam(c),
+          .Depth(PixDepth),
+          .NumRd(1)
+        ) u_tbl (
+          .clk_i,
+          .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
+          .wr_addr_i(tbl_wr_addr_i[PixBits-1:0]),
+          .wr_data_i(tbl_wr_data_i),
+          .rd_addr_i(paddr0_q),
+          .rd_data_o(ent1[0 +: WordBits])
+        );
+      end else begin : gen_other
+        sm_gc_table_mem #(
+          .Cam(c),
+          .Depth(TblDepth),
+          .NumRd(Lanes)
+        ) u_tbl (
+          .clk_i,
+          .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
+          .wr_addr_i(tbl_wr_addr_i),
+          .wr_data_i(tbl_wr_data_i),
+          .rd_addr_i(taddr0_q),
+          .rd_data_o(ent1[(1 + (c-1)*Lanes)*WordBits +: Lanes*WordBits])
+        );
+      end
+    end
+  end else begin : gen_compact
+    localparam int unsigned GwBits = $clog2(MaxGw + 1);
+    localparam int unsigned GhBits = $clog2(MaxGh + 1);
+    localparam int unsigned NodeBits = $clog2(CamNodes);
+    localparam int unsigned CiBits = $clog2(MaxGw);  // i <= MaxGw - 2
+    localparam int unsigned GsBits = 6;  // u, v and the grid mask: 2^g - 1 <= 63
+    localparam int unsigned JkBits = 8;  // jk and the segment mask: 2^t - 1 <= 255
+
+    logic [GwBits-1:0] gw_q;
+    logic [GhBits-1:0] gh_q;
+    logic [NodeBits-1:0] gwgh_q;
+    logic [CoordBits-1:0] xhi_q, yhi_q;      // min(32767, 16 (size - 1) + 4096)
+    logic [16:0] xlim, ylim;
+    logic [GsBits-1:0] gmask;
+    logic [JkBits-1:0] tmask;
+    logic [NodeBits-1:0] rb_d, rb_q;         // j Gw, the row of cells of pixel row iy_q
+    logic [NodeBits-1:0] sb_d, sb_q;         // s Gw Gh, the segment of group dg_q
+    logic [CiBits-1:0] ci;                   // i = x >> g
+    logic [NodeBits-1:0] node0_q;            // S0: (s Gh + j) Gw + i
+    logic [NodeBits-1:0] bnode0_q;           // S0: j Gw + i (camera 0)
+    logic [GsBits-1:0] u0_q, v0c_q;          // S0: x & (2^g - 1), y & (2^g - 1)
+    logic [JkBits-1:0] jk0_q;                // S0: g P & (2^t - 1)
+
+    assign gmask = GsBits'((7'd1 << cfg_grid_shift_i) - 7'd1);
+    assign tmask = JkBits'((9'd1 << cfg_seg_shift_i) - 9'd1);
+    assign xlim = 17'({cfg_width_i - 1'b1, 4'b0}) + 17'd4096;
+    assign ylim = 17'({cfg_height_i - 1'b1, 4'b0}) + 17'd4096;
+
+    always_ff @(posedge clk_i) begin
+      gw_q <= GwBits'(((cfg_width_i - 1'b1) >> cfg_grid_shift_i) + WBits'(2));
+      gh_q <= GhBits'(((cfg_height_i - 1'b1) >> cfg_grid_shift_i) + HBits'(2));
+      gwgh_q <= NodeBits'(gw_q) * NodeBits'(gh_q);
+      xhi_q <= xlim > 17'd32767 ? CoordBits'(32767) : CoordBits'(xlim);
+      yhi_q <= ylim > 17'd32767 ? CoordBits'(32767) : CoordBits'(ylim);
+    end
+
+    // Running sums instead of j Gw and s Gw Gh products: j grows by 1 when the next row starts a
+    // row of cells, s by 1 when the next group starts a segment (the segment rule makes a group
+    // start a segment exactly when its first disparity is a multiple of 2^t).
+    always_comb begin
+      rb_d = rb_q;
+      sb_d = sb_q;
+      if (issue) begin
+        if (is_eop) begin
+          sb_d = '0;
+          if (is_last) begin
+            rb_d = '0;
+          end else if (ix_q == wm1 && ((GsBits'(iy_q) + GsBits'(1)) & gmask) == '0) begin
+            rb_d = rb_q + NodeBits'(gw_q);
+          end
+        end else if (((JkBits'(dg_q) + JkBits'(Lanes)) & tmask) == '0) begin
+          sb_d = sb_q + gwgh_q;
+        end
+      end
+    end
+
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        rb_q <= '0;
+        sb_q <= '0;
+      end else begin
+        rb_q <= rb_d;
+        sb_q <= sb_d;
+      end
+    end
+
+    // S0: cell addresses, one for all cameras c >= 1 and one for camera 0 (segment 0).
+    assign ci = CiBits'(ix_q >> cfg_grid_shift_i);
+
+    always_ff @(posedge clk_i) begin
+      node0_q <= sb_q + rb_q + NodeBits'(ci);
+      bnode0_q <= rb_q + NodeBits'(ci);
+      u0_q <= GsBits'(ix_q) & gmask;
+      v0c_q <= GsBits'(iy_q) & gmask;
+      jk0_q <= JkBits'(dg_q) & tmask;
+    end
+
+    // K1..K5, S1: one coordinate generator per camera.
+    for (genvar c = 0; c < NumCams; c = c + 1) begin : gen_cam
+      localparam int unsigned Nodes = c == 0 ? BaseNodes : CamNodes;
+      localparam int unsigned Num = c == 0 ? 1 : Lanes;
+      localparam int unsigned First = c == 0 ? 0 : 1 + (c - 1) * Lanes;
+      localparam int unsigned NBits = $clog2(Nodes);
+      localparam int unsigned WABits = $clog2(Nodes * (c == 0 ? 2 : 4));
+
+      sm_gc_compact #(
+        .Cam(c),
+        .Lanes(Num),
+        .Nodes(Nodes)
+      ) u_gen (
+        .clk_i,
+        .cfg_grid_shift_i,
+        .gw_i(NBits'(gw_q)),
+        .xhi_i(xhi_q),
+        .yhi_i(yhi_q),
+        .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
+        .wr_addr_i(tbl_wr_addr_i[WABits-1:0]),
+        .wr_data_i(tbl_wr_data_i),
+        .node_i(NBits'(c == 0 ? bnode0_q : node0_q)),
+        .u_i(u0_q),
+        .v_i(v0c_q),
+        .jk_i(jk0_q),
+        .ent_o(ent1[First*WordBits +: Num*WordBits])
+      );
+    end
+
+    // Configuration checks of the compact mode.
+    localparam int unsigned SegBits = DBits + 1;
+    logic [DBits-1:0] segs;
+    logic [SegBits-1:0] seg_len;
+    logic seg_rule;
+    assign segs = ((cfg_disp_i - 1'b1) >> cfg_seg_shift_i) + 1'b1;
+    assign seg_len = SegBits'(1) << cfg_seg_shift_i;
+    assign seg_rule = seg_len >= SegBits'(cfg_disp_i) ||
+                      ((Lanes & (Lanes - 1)) == 0 && seg_len >= SegBits'(Lanes));
+    `SM_ASSERT(cfg_compact_range, !idle_o |-> cfg_grid_shift_i >= 3'(MinGridShift) &&
+               cfg_grid_shift_i <= 3'd6 && cfg_seg_shift_i <= 4'd8 && segs <= DBits'(MaxSegs),
+               "cfg_grid_shift (MinGridShift..6) / cfg_seg_shift (0..8, MaxSegs) out of range")
+    `SM_ASSERT(cfg_segment_rule, !idle_o |-> seg_rule,
+               "compact segment rule: 2^t >= D, or Lanes a power of two <= 2^t")
+    `SM_ASSERT(cfg_compact_static, !idle_o |-> $stable({cfg_grid_shift_i, cfg_seg_shift_i}),
+               "cfg_grid_shift / cfg_seg_shift may change only while the unit is idle")
+  end
+
+  // ------------------------------------------------------------ per-sample datapath S2, S3
   logic [NumSamp*XBits-1:0] x0_d, x1_d, x0_q, x1_q;   // S2: coordinates
   logic [NumSamp*YBits-1:0] y0_d, y1_d, y0_q, y1_q;
   logic [NumSamp*SubpixBits-1:0] fx_d, fy_d, fx2_q, fy2_q, fx3_q, fy3_q;
@@ -350,34 +600,6 @@ module sm_gc #(
   for (genvar c = 0; c < NumCams; c++) begin : gen_cam
     localparam int unsigned First = c == 0 ? 0 : 1 + (c - 1) * Lanes;
     localparam int unsigned Num = c == 0 ? 1 : Lanes;
-
-    if (c == 0) begin : gen_base
-      sm_gc_table_mem #(
-        .Cam(c),
-        .Depth(PixDepth),
-        .NumRd(1)
-      ) u_tbl (
-        .clk_i,
-        .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
-        .wr_addr_i(tbl_wr_addr_i[PixBits-1:0]),
-        .wr_data_i(tbl_wr_data_i),
-        .rd_addr_i(paddr0_q),
-        .rd_data_o(ent1[0 +: WordBits])
-      );
-    end else begin : gen_other
-      sm_gc_table_mem #(
-        .Cam(c),
-        .Depth(TblDepth),
-        .NumRd(Lanes)
-      ) u_tbl (
-        .clk_i,
-        .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
-        .wr_addr_i(tbl_wr_addr_i),
-        .wr_data_i(tbl_wr_data_i),
-        .rd_addr_i(taddr0_q),
-        .rd_data_o(ent1[First*WordBits +: Lanes*WordBits])
-      );
-    end
 
     sm_gc_frame_mem #(
       .AddrBits(FsAddrBits),

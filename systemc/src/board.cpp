@@ -94,7 +94,8 @@ BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
     if (s.impl == "rtl") {
       if (!rtl_factory()) {
         throw std::invalid_argument("slots." + s.name + ".impl = 'rtl': this build has no "
-                                    "Verilated models of the matching units");
+                                    "Verilated models (configure with the front and match RTL "
+                                    "folders in SM_RTL_UNITS)");
       }
       u = rtl_factory()(b, s, *data_, stripe_rows(b, s), std::max(0, s.y0 - r));
       if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);

@@ -429,9 +429,9 @@ void validate(Board& b) {
     if (s.impl != "model" && s.impl != "rtl") {
       fail(w + ".impl = '" + s.impl + "' is not 'model' or 'rtl'");
     }
-    if (s.impl == "rtl" && s.kind != Kind::Sad && s.kind != Kind::Ssad &&
-        s.kind != Kind::MinFind) {
-      fail(w + ".impl = 'rtl': only sad, ssad and min_find have an RTL wrapper on the board");
+    if (s.impl == "rtl" && s.kind != Kind::Front && s.kind != Kind::Sad &&
+        s.kind != Kind::Ssad && s.kind != Kind::MinFind) {
+      fail(w + ".impl = 'rtl': only front, sad, ssad and min_find have an RTL wrapper");
     }
     if (s.fifo_depth != 0) range(w + ".fifo_depth", s.fifo_depth, 1, 1 << 20);
     n_dig += s.kind == Kind::Digitizer;

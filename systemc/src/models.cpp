@@ -116,59 +116,134 @@ std::string DigitizerModel::waiting_for() const {
 }
 
 // ---------------------------------------------------------------------------------------- front
+// sm_front = per camera sm_log_conv -> sm_compress, then the join register. Every camera sees the
+// same handshakes, so one camera's control stands for all; the signal names are those of the RTL.
 FrontModel::FrontModel(const std::string& name, const Board& b, const FrameData& data)
-    : Unit(name, Kind::Front), data_(data), W_(b.width), H_(b.height), R_(b.params.log_size / 2) {
-  cap_ = std::uint64_t(W_) * std::uint64_t(R_ + 1) + std::uint64_t(R_) + 16;
-  arrival_.assign(static_cast<std::size_t>(cap_ + 64), 0);
+    : Unit(name, Kind::Front),
+      data_(data),
+      W_(b.width),
+      H_(b.height),
+      R_(b.params.log_size / 2),
+      depth_(b.params.log_size / 2 + 8) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
 
 std::uint64_t FrontModel::frame_cycles() const { return std::uint64_t(W_) * std::uint64_t(H_); }
 
-void FrontModel::tick(std::uint64_t now) {
+void FrontModel::tick(std::uint64_t) {
+  const int w_last = W_ - 1, h_last = H_ - 1;
+  // ---- combinational decisions from the registered state
+  // join register -> output FIFO; compressor register -> join; LoG output FIFO -> compressor
   const bool out_fire = reg_.cnt > 0 && out.Ready();
+  const bool join_push = comp_cnt_ > 0 && !reg_.full();
+  const bool comp_push = fifo_cnt_ > 0 && comp_cnt_ < 2;
+  // c0: emit the column vector (xo, yo) once input (xo, min(yo + R, H - 1)) is stored or arriving
+  const bool in_valid = in_cnt_ > 0;
+  const int row_b = std::min(yo_ + R_, h_last);
+  const bool in_gt_req = ji_ > row_b || (ji_ == row_b && xi_ > xo_);
+  const bool in_eq_req = ji_ == row_b && xi_ == xo_;
+  const bool emit_free = in_ahead_ || in_gt_req;
+  const bool emit_byp_ok = !in_ahead_ && in_eq_req;
+  const bool credit = inflight_ + fifo_cnt_ < depth_;
+  const bool emit = credit && (emit_free || (emit_byp_ok && in_valid));
+  // c0: store input (xi, ji) once the output is past (xi, ji - R) (or emitting it now)
+  const int tgt_row = ji_ + (in_ahead_ ? H_ : 0);
+  const int yo_plus_r = yo_ + R_;
+  const bool out_gt_tgt = yo_plus_r > tgt_row || (yo_plus_r == tgt_row && xo_ > xi_);
+  const bool out_eq_tgt = yo_plus_r == tgt_row && xo_ == xi_;
+  const bool last_in = xi_ == w_last && ji_ == h_last;
+  const bool last_out = xo_ == w_last && yo_ == h_last;
+  const bool accept = in_valid && (out_gt_tgt || (out_eq_tgt && emit)) &&
+                      !(in_ahead_ && last_in && !(emit && last_out));
+  // c2: output column hx_ once column min(hx_ + R, W - 1) of its line is in
+  const bool h_emit = h_ahead_ || na_ > hx_ + R_;
+  // LoG input register
+  const bool in_take = in.Valid() && in_cnt_ < 2;
+  if (v5_ && fifo_cnt_ == depth_ && !comp_push) {
+    throw chan::ChannelError("front '" + name() + "': LoG output FIFO overflow (credit error)");
+  }
+  // ---- outputs
   if (out_fire) out.PushNB(reg_.head());
-  const std::size_t ring = arrival_.size();
-  // input
-  const bool take = in.Valid() && n_in_ - n_out_ < cap_;
-  if (take) {
+  if (in_take) {
     Beat ib;
     in.PopNB(ib);
-    arrival_[in_slot_] = now;
-    in_slot_ = in_slot_ + 1 == ring ? 0 : in_slot_ + 1;
-    ++n_in_;
   }
-  // output in raster order once its last input has been in the window for 8 cycles
-  bool push = false;
   Beat b;
-  if (!reg_.full() && n_out_ < n_in_) {
-    // the input this output waits for: (min(x + R, W - 1), min(y + R, H - 1)) of its frame
-    const std::uint64_t dep = frame_base_ + std::uint64_t(std::min(oy_ + R_, H_ - 1)) * std::uint64_t(W_) +
-                              std::uint64_t(std::min(ox_ + R_, W_ - 1));
-    if (dep + (take ? 1 : 0) < n_in_ && arrival_[static_cast<std::size_t>(dep % ring)] + 8 <= now) {
-      b.frame = frame_;
-      b.x = static_cast<std::uint16_t>(ox_);
-      b.y = static_cast<std::uint16_t>(oy_);
-      b.sof = ox_ == 0 && oy_ == 0;
-      b.eol = ox_ == W_ - 1;
-      for (int c = 0; c < data_.cameras(); ++c) {
-        b.v[static_cast<std::size_t>(c)] = data_.codes()[static_cast<std::size_t>(c)].at(ox_, oy_);
-      }
-      push = true;
-      ++n_out_;
-      if (++ox_ == W_) {
-        ox_ = 0;
-        if (++oy_ == H_) {
-          oy_ = 0;
-          ++frame_;
-          frame_base_ += std::uint64_t(W_) * std::uint64_t(H_);
-        }
+  if (join_push) {
+    b.frame = frame_;
+    b.x = static_cast<std::uint16_t>(ox_);
+    b.y = static_cast<std::uint16_t>(oy_);
+    b.sof = ox_ == 0 && oy_ == 0;
+    b.eol = ox_ == w_last;
+    for (int c = 0; c < data_.cameras(); ++c) {
+      b.v[static_cast<std::size_t>(c)] = data_.codes()[static_cast<std::size_t>(c)].at(ox_, oy_);
+    }
+    if (++ox_ == W_) {
+      ox_ = 0;
+      if (++oy_ == H_) {
+        oy_ = 0;
+        ++frame_;
       }
     }
   }
-  reg_.apply(out_fire, push, b);
-  mark(take || push, in.Valid() && !take);
+  // ---- next state
+  bool in_done = false, out_done = false;
+  if (accept) {
+    if (xi_ == w_last) {
+      xi_ = 0;
+      if (ji_ == h_last) {
+        ji_ = 0;
+        in_done = true;
+      } else {
+        ++ji_;
+      }
+    } else {
+      ++xi_;
+    }
+  }
+  if (emit) {
+    if (xo_ == w_last) {
+      xo_ = 0;
+      if (yo_ == h_last) {
+        yo_ = 0;
+        out_done = true;
+      } else {
+        ++yo_;
+      }
+    } else {
+      ++xo_;
+    }
+  }
+  in_ahead_ = in_ahead_ != (in_done != out_done);
+  bool line_in_done = false, line_out_done = false;
+  if (v1_) {
+    if (na_ == w_last) {
+      na_ = 0;
+      line_in_done = true;
+    } else {
+      ++na_;
+    }
+  }
+  if (h_emit) {
+    if (hx_ == w_last) {
+      hx_ = 0;
+      line_out_done = true;
+    } else {
+      ++hx_;
+    }
+  }
+  h_ahead_ = h_ahead_ != (line_in_done != line_out_done);
+  inflight_ += int(emit) - int(v5_);
+  fifo_cnt_ += int(v5_) - int(comp_push);
+  comp_cnt_ += int(comp_push) - int(join_push);
+  in_cnt_ += int(in_take) - int(accept);
+  v5_ = v4_;
+  v4_ = v3_;
+  v3_ = h_emit;
+  v1_ = emit;
+  reg_.apply(out_fire, join_push, b);
+  mark(in_take || out_fire, in.Valid() && !in_take);
 }
 
 // ------------------------------------------------------------------------------------------- gc

@@ -1,17 +1,23 @@
 // SPDX-License-Identifier: MIT
-// Verilated wrappers of the matching units: see rtl_units.hpp.
+// Verilated wrappers of the front and the matching units: see rtl_units.hpp.
 #include "sm/board/rtl_units.hpp"
 
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
+#ifdef SM_BOARD_HAVE_MATCH_RTL
 #include "Vsm_match_bench_p1.h"
 #include "Vsm_match_bench_p3.h"
 #include "Vsm_match_bench_p8.h"
 #if __has_include("Vsm_match_bench_p16.h")
 #include "Vsm_match_bench_p16.h"
 #define SM_HAVE_P16 1
+#endif
+#endif
+#ifdef SM_BOARD_HAVE_FRONT_RTL
+#include "Vsm_front_s11.h"
+#include "Vsm_front_s3.h"
 #endif
 #include "sm/board/board.hpp"
 #include "verilated.h"
@@ -61,6 +67,86 @@ void clear(T& port) {
   }
 }
 
+/// What every wrapper shares: model M in its own context, its reset, and the cycle of the
+/// valid/ready handshake between the In/Out ports and the model's pins. A derived wrapper sets its
+/// configuration pins, calls reset() and supplies the pins of its unit through the hooks.
+template <typename M>
+class RtlWrapper : public Unit {
+ public:
+  ~RtlWrapper() override { m_->final(); }
+
+  /// Drive valid/data from the input FIFO and ready from the output FIFO, settle the model (clk
+  /// low), transfer on valid && ready, raise the clock.
+  void tick(std::uint64_t) override {
+    const bool valid = in.Valid();
+    const bool oready = out.Ready();
+    drive(valid, oready);
+    m_->clk_i = 0;
+    m_->eval();
+    const bool iready = in_ready();  // always read: the front checks its cameras' lock step
+    const bool fire_in = valid && iready;
+    const bool fire_out = out_valid() && oready;
+    if (fire_out) out.PushNB(take_output());
+    if (fire_in) accepted(in.Pop());
+    m_->clk_i = 1;
+    m_->eval();
+    mark(busy(fire_in, fire_out), valid && !fire_in);
+  }
+
+ protected:
+  RtlWrapper(const std::string& name, Kind kind)
+      : Unit(name, kind), ctx_(std::make_unique<VerilatedContext>()),
+        m_(std::make_unique<M>(ctx_.get(), name.c_str())) {
+    ins_ = {{"in", &in}};
+    out_ = &out;
+  }
+  /// Three cycles in reset, one to leave it.
+  void reset() { rtl_reset(*m_, 3); }
+
+  std::unique_ptr<VerilatedContext> ctx_;
+  std::unique_ptr<M> m_;
+
+ private:
+  /// The input pins: the data of in.Peek() when valid, the valid and the output ready pins.
+  virtual void drive(bool valid, bool oready) = 0;
+  /// The handshake pins after the model settled.
+  virtual bool in_ready() = 0;
+  virtual bool out_valid() = 0;
+  /// The output beat of a transfer.
+  virtual Beat take_output() = 0;
+  /// The input beat of a transfer.
+  virtual void accepted(const Beat&) {}
+  /// What counts as a busy cycle (as in the unit's cycle model): an input transfer.
+  virtual bool busy(bool fire_in, bool /*fire_out*/) const { return fire_in; }
+
+ public:
+  BeatIn in;
+  BeatOut out;
+};
+
+/// The position of the next output beat in stream order: the groups of a pixel, then columns, rows
+/// and frames.
+struct StreamPos {
+  int x = 0, y = 0, g = 0;
+  std::uint32_t frame = 0;
+  /// On to the next beat of a W x H frame with `groups` beats a pixel.
+  void advance(int groups, int W, int H) {
+    if (g != groups - 1) {
+      ++g;
+      return;
+    }
+    g = 0;
+    if (++x == W) {
+      x = 0;
+      if (++y == H) {
+        y = 0;
+        ++frame;
+      }
+    }
+  }
+};
+
+#ifdef SM_BOARD_HAVE_MATCH_RTL
 template <typename M>
 struct Cfg;
 template <>
@@ -86,14 +172,15 @@ constexpr int kMaxW = 40, kMaxH = 24, kMaxD = 16;
 
 /// One unit of a bench model (the other two stay idle).
 template <typename M>
-class RtlUnit : public Unit {
+class RtlUnit : public RtlWrapper<M> {
+  using RtlWrapper<M>::m_, RtlWrapper<M>::in, RtlWrapper<M>::kind, RtlWrapper<M>::name;
+
  public:
   static constexpr int P = Cfg<M>::kLanes;
   RtlUnit(const std::string& name, Kind kind, const Board& b, const Slot& s, const FrameData& data,
           int rows, int y_offset)
-      : Unit(name, kind), data_(data), W_(b.width), H_(rows), yoff_(y_offset), d0_(s.d0),
-        d1_(s.d1), N_(b.cameras), r_(b.params.window / 2), ctx_(std::make_unique<VerilatedContext>()) {
-    m_ = std::make_unique<M>(ctx_.get(), name.c_str());
+      : RtlWrapper<M>(name, kind), data_(data), W_(b.width), H_(rows), yoff_(y_offset), d0_(s.d0),
+        d1_(s.d1), N_(b.cameras), r_(b.params.window / 2) {
     G_ = (d1_ - d0_ + P - 1) / P;
     m_->ssad_cfg_width_i = static_cast<std::uint8_t>(W_);
     m_->ssad_cfg_height_i = static_cast<std::uint8_t>(H_);
@@ -105,60 +192,33 @@ class RtlUnit : public Unit {
     clear(m_->sad_in_data_i);
     clear(m_->ssad_in_data_i);
     clear(m_->mf_in_data_i);
-    m_->rst_ni = 0;
-    for (int i = 0; i < 3; ++i) edge();
-    m_->rst_ni = 1;
-    edge();  // leave reset: ready rises at the first edge after reset
-    ins_ = {{"in", &in}};
-    out_ = &out;
-  }
-  ~RtlUnit() override { m_->final(); }
-
-  void tick(std::uint64_t) override {
-    const bool valid = in.Valid();
-    const bool oready = out.Ready();
-    if (valid) pack_input(in.Peek());
-    std::uint8_t *iv, *ir, *ov, *orr;
-    ports(iv, ir, ov, orr);
-    *iv = valid;
-    *orr = oready;
-    m_->clk_i = 0;
-    m_->eval();
-    const bool fire_in = valid && *ir;
-    const bool fire_out = *ov && oready;
-    if (fire_out) out.PushNB(take_output());
-    if (fire_in) {
-      Beat b;
-      in.PopNB(b);
-      if (kind() == Kind::Sad) pending_.push_back(b);
+    switch (kind) {  // the handshake pins of this slot's unit
+      case Kind::Sad:
+        iv_ = &m_->sad_in_valid_i, ir_ = &m_->sad_in_ready_o, ov_ = &m_->sad_out_valid_o,
+        or_ = &m_->sad_out_ready_i;
+        break;
+      case Kind::Ssad:
+        iv_ = &m_->ssad_in_valid_i, ir_ = &m_->ssad_in_ready_o, ov_ = &m_->ssad_out_valid_o,
+        or_ = &m_->ssad_out_ready_i;
+        break;
+      default:
+        iv_ = &m_->mf_in_valid_i, ir_ = &m_->mf_in_ready_o, ov_ = &m_->mf_out_valid_o,
+        or_ = &m_->mf_out_ready_i;
+        break;
     }
-    m_->clk_i = 1;
-    m_->eval();
-    mark(fire_in, valid && !fire_in);
+    this->reset();
   }
 
  private:
-  void edge() {
-    m_->clk_i = 0;
-    m_->eval();
-    m_->clk_i = 1;
-    m_->eval();
+  void drive(bool valid, bool oready) override {
+    if (valid) pack_input(in.Peek());
+    *iv_ = valid;
+    *or_ = oready;
   }
-  void ports(std::uint8_t*& iv, std::uint8_t*& ir, std::uint8_t*& ov, std::uint8_t*& orr) {
-    switch (kind()) {
-      case Kind::Sad:
-        iv = &m_->sad_in_valid_i, ir = &m_->sad_in_ready_o, ov = &m_->sad_out_valid_o,
-        orr = &m_->sad_out_ready_i;
-        break;
-      case Kind::Ssad:
-        iv = &m_->ssad_in_valid_i, ir = &m_->ssad_in_ready_o, ov = &m_->ssad_out_valid_o,
-        orr = &m_->ssad_out_ready_i;
-        break;
-      default:
-        iv = &m_->mf_in_valid_i, ir = &m_->mf_in_ready_o, ov = &m_->mf_out_valid_o,
-        orr = &m_->mf_out_ready_i;
-        break;
-    }
+  bool in_ready() override { return *ir_; }
+  bool out_valid() override { return *ov_; }
+  void accepted(const Beat& b) override {
+    if (kind() == Kind::Sad) pending_.push_back(b);
   }
   int d_of(int g, int l) const { return d0_ + g * P + l; }
   bool core(int y) const { return y - yoff_ >= 0 && y - yoff_ < H_; }
@@ -215,7 +275,7 @@ class RtlUnit : public Unit {
   }
 
   /// The output beat: its position in stream order, its data checked against the golden model.
-  Beat take_output() {
+  Beat take_output() override {
     Beat b;
     switch (kind()) {
       case Kind::Sad: {
@@ -275,40 +335,23 @@ class RtlUnit : public Unit {
   /// Output order: output rows yoff .. yoff + H - 1, columns, then groups (ssad) or pixels (mf).
   Beat next_position(bool groups) {
     Beat b;
-    b.frame = frame_;
-    b.x = static_cast<std::uint16_t>(ox_);
-    b.y = static_cast<std::uint16_t>(oy_ + yoff_);
-    b.g = static_cast<std::uint16_t>(groups ? og_ : 0);
-    const bool last_g = !groups || og_ == G_ - 1;
-    b.sof = ox_ == 0 && oy_ == 0 && (!groups || og_ == 0);
+    b.frame = pos_.frame;
+    b.x = static_cast<std::uint16_t>(pos_.x);
+    b.y = static_cast<std::uint16_t>(pos_.y + yoff_);
+    b.g = static_cast<std::uint16_t>(groups ? pos_.g : 0);
+    const bool last_g = !groups || pos_.g == G_ - 1;
+    b.sof = pos_.x == 0 && pos_.y == 0 && (!groups || pos_.g == 0);
     b.eop = groups && last_g;
-    b.eol = last_g && ox_ == W_ - 1;
-    if (!last_g) {
-      ++og_;
-    } else {
-      og_ = 0;
-      if (++ox_ == W_) {
-        ox_ = 0;
-        if (++oy_ == H_) {
-          oy_ = 0;
-          ++frame_;
-        }
-      }
-    }
+    b.eol = last_g && pos_.x == W_ - 1;
+    pos_.advance(groups ? G_ : 1, W_, H_);
     return b;
   }
 
   const FrameData& data_;
   int W_, H_, yoff_, d0_, d1_, N_, r_, G_ = 1;
-  std::unique_ptr<VerilatedContext> ctx_;
-  std::unique_ptr<M> m_;
+  std::uint8_t *iv_ = nullptr, *ir_ = nullptr, *ov_ = nullptr, *or_ = nullptr;
   std::deque<Beat> pending_;
-  int ox_ = 0, oy_ = 0, og_ = 0;
-  std::uint32_t frame_ = 0;
-
- public:
-  BeatIn in;
-  BeatOut out;
+  StreamPos pos_;
 };
 
 template <typename M>
@@ -316,10 +359,8 @@ std::unique_ptr<Unit> make(const Board& b, const Slot& s, const FrameData& data,
   return std::make_unique<RtlUnit<M>>(s.name, s.kind, b, s, data, rows, yoff);
 }
 
-}  // namespace
-
-std::unique_ptr<Unit> make_rtl_unit(const Board& b, const Slot& s, const FrameData& data, int rows,
-                                    int y_offset) {
+std::unique_ptr<Unit> make_match_unit(const Board& b, const Slot& s, const FrameData& data,
+                                      int rows, int y_offset) {
   const std::string w = "slots." + s.name + ".impl = 'rtl': ";
   const int max_d = s.lanes == 16 ? 40 : kMaxD;
   if (b.width > kMaxW || rows > kMaxH || s.d1 - s.d0 > max_d) {
@@ -346,6 +387,157 @@ std::unique_ptr<Unit> make_rtl_unit(const Board& b, const Slot& s, const FrameDa
   if (s.lanes == 8) return make<Vsm_match_bench_p8>(b, s, data, rows, y_offset);
   throw std::invalid_argument(w + "no model for " + std::to_string(s.lanes) +
                               " lanes (models: 1, 3, 8 lanes)");
+}
+#endif  // SM_BOARD_HAVE_MATCH_RTL
+
+#ifdef SM_BOARD_HAVE_FRONT_RTL
+template <typename M>
+struct FrontCfg;
+template <>
+struct FrontCfg<Vsm_front_s3> {
+  static constexpr int kLogSize = 3;
+};
+template <>
+struct FrontCfg<Vsm_front_s11> {
+  static constexpr int kLogSize = 11;
+};
+
+constexpr int kFrontCams = 6, kFrontMaxW = 64, kFrontMaxH = 64;
+
+/// sm_front (rtl/front, 6 cameras, frames up to 64 x 64): every camera gets the slot's input
+/// handshake, cameras beyond the board's get zero pixels and their codes are ignored.
+template <typename M>
+class RtlFront : public RtlWrapper<M> {
+  using RtlWrapper<M>::m_, RtlWrapper<M>::in, RtlWrapper<M>::name;
+
+ public:
+  static constexpr int kGreyBeat = 10, kCodesBits = 2 + 4 * kFrontCams;
+  static constexpr unsigned kAll = (1u << kFrontCams) - 1;
+  RtlFront(const std::string& name, const Board& b, const FrameData& data)
+      : RtlWrapper<M>(name, Kind::Front), data_(data), W_(b.width), H_(b.height), N_(b.cameras) {
+    const PipelineConfig& cfg = data.config();
+    m_->cfg_width_i = static_cast<std::uint8_t>(W_);
+    m_->cfg_height_i = static_cast<std::uint8_t>(H_);
+    clear(m_->cfg_coef_i);
+    clear(m_->cfg_thr_i);
+    for (std::size_t i = 0; i < cfg.kernel.coef.size(); ++i) {
+      put(m_->cfg_coef_i, 12 * static_cast<int>(i), 12,
+          static_cast<std::uint64_t>(cfg.kernel.coef[i]) & 0xFFFu);
+    }
+    for (std::size_t k = 0; k < cfg.compress.threshold.size(); ++k) {
+      put(m_->cfg_thr_i, 20 * static_cast<int>(k), 20,
+          static_cast<std::uint64_t>(cfg.compress.threshold[k]) & 0xFFFFFu);
+    }
+    m_->grey_valid_i = 0;
+    m_->codes_ready_i = 0;
+    clear(m_->grey_data_i);
+    this->reset();
+  }
+  /// As FrontModel: one beat per pixel.
+  std::uint64_t frame_cycles() const override { return std::uint64_t(W_) * std::uint64_t(H_); }
+
+ private:
+  void drive(bool valid, bool oready) override {
+    if (valid) {
+      const Beat& b = in.Peek();
+      for (int c = 0; c < kFrontCams; ++c) {
+        const std::uint64_t g =
+            c < N_ ? data_.grey()[static_cast<std::size_t>(c)].at(b.x, b.y) : 0;
+        put(m_->grey_data_i, c * kGreyBeat, kGreyBeat,
+            std::uint64_t{b.sof} << 9 | std::uint64_t{b.eol} << 8 | g);
+      }
+    }
+    m_->grey_valid_i = valid ? kAll : 0;
+    m_->codes_ready_i = oready;
+  }
+  bool in_ready() override {
+    const unsigned ready = m_->grey_ready_o & kAll;
+    if (ready != 0 && ready != kAll) {
+      throw std::logic_error("rtl '" + name() + "': cameras out of lock step (grey_ready_o " +
+                             std::to_string(ready) + ")");
+    }
+    return ready == kAll;
+  }
+  bool out_valid() override { return m_->codes_valid_o; }
+  /// As FrontModel: a cycle with an input or an output transfer is busy.
+  bool busy(bool fire_in, bool fire_out) const override { return fire_in || fire_out; }
+  [[noreturn]] void mismatch(const std::string& what, int x, int y, int c, std::uint64_t want,
+                             std::uint64_t got) const {
+    std::ostringstream os;
+    os << "rtl '" << name() << "': " << what << " at (x " << x << ", y " << y << ", camera " << c
+       << ") of frame " << pos_.frame << ": expected " << want << ", got " << got;
+    throw std::logic_error(os.str());
+  }
+  /// The output beat at the next raster position, its markers and codes checked against golden.
+  Beat take_output() override {
+    const auto& p = m_->codes_data_o;
+    const int x = pos_.x, y = pos_.y;
+    Beat b;
+    b.frame = pos_.frame;
+    b.x = static_cast<std::uint16_t>(x);
+    b.y = static_cast<std::uint16_t>(y);
+    b.sof = x == 0 && y == 0;
+    b.eol = x == W_ - 1;
+    const std::uint64_t sof = get(p, kCodesBits - 1, 1), eol = get(p, kCodesBits - 2, 1);
+    if (sof != b.sof || eol != b.eol) {
+      mismatch("markers sof/eol", x, y, 0, b.sof * 2u + b.eol, sof * 2 + eol);
+    }
+    for (int c = 0; c < N_; ++c) {
+      const std::uint64_t got = get(p, 4 * c, 4);
+      const std::uint64_t want = data_.codes()[static_cast<std::size_t>(c)].at(x, y);
+      if (got != want) mismatch("code", x, y, c, want, got);
+      b.v[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(got);
+    }
+    pos_.advance(1, W_, H_);
+    return b;
+  }
+
+  const FrameData& data_;
+  int W_, H_, N_;
+  StreamPos pos_;
+};
+
+std::unique_ptr<Unit> make_front_unit(const Board& b, const Slot& s, const FrameData& data) {
+  const std::string w = "slots." + s.name + ".impl = 'rtl': ";
+  if (b.width > kFrontMaxW || b.height > kFrontMaxH || b.cameras > kFrontCams) {
+    throw std::invalid_argument(w + "the Verilated sm_front holds at most 64 x 64 px and 6 "
+                                "cameras (this board has " + std::to_string(b.width) + " x " +
+                                std::to_string(b.height) + ")");
+  }
+  const int size = data.config().kernel.size;
+  if (size == FrontCfg<Vsm_front_s11>::kLogSize) {
+    return std::make_unique<RtlFront<Vsm_front_s11>>(s.name, b, data);
+  }
+  if (size == FrontCfg<Vsm_front_s3>::kLogSize) {
+    return std::make_unique<RtlFront<Vsm_front_s3>>(s.name, b, data);
+  }
+  throw std::invalid_argument(w + "no sm_front model for log_size " + std::to_string(size) +
+                              " (models: 3, 11)");
+}
+#endif  // SM_BOARD_HAVE_FRONT_RTL
+
+}  // namespace
+
+std::unique_ptr<Unit> make_rtl_unit(const Board& b, const Slot& s, const FrameData& data, int rows,
+                                    int y_offset) {
+  const std::string w = "slots." + s.name + ".impl = 'rtl': ";
+  if (s.kind == Kind::Front) {
+#ifdef SM_BOARD_HAVE_FRONT_RTL
+    return make_front_unit(b, s, data);
+#else
+    throw std::invalid_argument(w + "this build has no Verilated sm_front (SM_RTL_UNITS)");
+#endif
+  }
+  if (s.kind != Kind::Sad && s.kind != Kind::Ssad && s.kind != Kind::MinFind) {
+    throw std::invalid_argument(w + "only front, sad, ssad and min_find have an RTL wrapper");
+  }
+#ifdef SM_BOARD_HAVE_MATCH_RTL
+  return make_match_unit(b, s, data, rows, y_offset);
+#else
+  (void)rows;
+  (void)y_offset;
+  throw std::invalid_argument(w + "this build has no Verilated matching units (SM_RTL_UNITS)");
+#endif
 }
 
 bool install_rtl_units() {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Built when the matching units' Verilated models are not part of the build (SM_RTL_UNITS without
-// "match"): boards with impl: rtl are rejected with a clear message by BoardSim.
+// Built when neither the matching units' nor the front's Verilated models are part of the build
+// (SM_RTL_UNITS without "match" and "front"): boards with impl: rtl are rejected with a clear
+// message by BoardSim.
 #include "sm/board/board.hpp"
 
 namespace sm::board {

@@ -19,35 +19,26 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
-#include <type_traits>
 
 #include "Vsm_gc_interp.h"
 #include "Vsm_gc_n2_p1.h"
 #include "Vsm_gc_n3_p3.h"
 #include "Vsm_gc_n6_p1.h"
 #include "Vsm_gc_n6_p8.h"
+#include "gc_beats.hpp"
 #include "harness.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/lut.hpp"
 
 using namespace sm::rtl;
+using namespace sm::rtl::gc;
 
 namespace {
-
-template <typename I>
-std::size_t sz(I v) {
-  return static_cast<std::size_t>(v);
-}
 
 // The memory sizes every model is built with (rtl/gc/unit.cmake).
 constexpr int kMaxW = 32;
 constexpr int kMaxH = 24;
 constexpr int kMaxD = 12;
-// Header constants of sm_gc.sv: latency from the last input beat to the first output beat, and
-// cycles from issuing a frame's last beat until its buffer may be written again.
-constexpr int kLatency = 7;
-constexpr int kFreeDelay = 3;
 
 struct N2P1 {
   using Model = Vsm_gc_n2_p1;
@@ -69,17 +60,6 @@ struct N6P8 {
   static constexpr int kCams = 6, kLanes = 8;
   static constexpr const char* kName = "n6_p8";
 };
-
-// ---- port access for any Verilator port type (CData .. QData, VlWide)
-template <typename T>
-std::uint64_t get_field(const T& port, int lsb, int width) {
-  if constexpr (std::is_integral_v<T>) {
-    const std::uint64_t mask = width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1;
-    return (static_cast<std::uint64_t>(port) >> lsb) & mask;
-  } else {
-    return get_bits(port.data(), lsb, width);
-  }
-}
 
 // ---- tables as the memories hold them: one word vector per camera, docs/rtl.md layout
 struct TableImage {
@@ -166,23 +146,6 @@ TableImage random_image(int cams, std::mt19937& gen) {
   return image_of(t);
 }
 
-std::vector<sm::GreyImage> random_codes(int w, int h, int cams, std::mt19937& gen) {
-  std::uniform_int_distribution<int> code(0, 15);
-  std::vector<sm::GreyImage> out;
-  for (int c = 0; c < cams; ++c) {
-    sm::GreyImage img(w, h);
-    for (auto& p : img.pixels()) p = static_cast<std::uint8_t>(code(gen));
-    out.push_back(std::move(img));
-  }
-  return out;
-}
-
-std::string tmp_dir() {
-  const std::string dir = SM_TEST_TMP;
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 /// Writes one hex file per camera and returns their names (unique per process and call).
 std::vector<std::string> write_table_files(const TableImage& img, const std::string& tag) {
   static int serial = 0;
@@ -213,18 +176,7 @@ std::unique_ptr<typename T::Model> make_model(const TableImage& img) {
       args.push_back("+gc_table_cam" + std::to_string(c) + "=" + files[c]);
     }
   }
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  Verilated::commandArgs(static_cast<int>(argv.size()), argv.data());
-  auto m = std::make_unique<typename T::Model>();
-  m->clk_i = 0;
-  m->rst_ni = 1;
-  m->codes_valid_i = 0;
-  m->gc_ready_i = 0;
-  m->tbl_wr_en_i = 0;
-  m->tbl_wr_cam_i = 0;
-  m->tbl_wr_addr_i = 0;
-  m->tbl_wr_data_i = 0;
+  auto m = new_model<typename T::Model>(args);
   m->cfg_width_i = 1;
   m->cfg_height_i = 1;
   m->cfg_disp_i = 1;
@@ -233,96 +185,9 @@ std::unique_ptr<typename T::Model> make_model(const TableImage& img) {
   return m;
 }
 
-// ---- stream contents
+// ---- configuration and checked runs (tests/rtl/gc_beats.hpp drives the streams)
 struct Geometry {
   int w = 1, h = 1, d = 1;
-};
-
-int groups(int d, int lanes) { return (d + lanes - 1) / lanes; }
-
-/// One codes beat {sof, eol, codes[N-1:0][3:0]} per pixel of every frame.
-std::deque<std::uint64_t> input_beats(const std::vector<std::vector<sm::GreyImage>>& frames) {
-  std::deque<std::uint64_t> beats;
-  for (const auto& codes : frames) {
-    const int n = static_cast<int>(codes.size());
-    const int w = codes[0].width(), h = codes[0].height();
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        std::uint64_t b = 0;
-        for (int c = 0; c < n; ++c) b |= std::uint64_t{codes[sz(c)].at(x, y)} << (4 * c);
-        b |= std::uint64_t{x == w - 1} << (4 * n);
-        b |= std::uint64_t{x == 0 && y == 0} << (4 * n + 1);
-        beats.push_back(b);
-      }
-    }
-  }
-  return beats;
-}
-
-/// Fields per output beat in the flattened form: header (sof eol eop), base, then samp[l][c-1]
-/// in lane-major order.
-int fields(int cams, int lanes) { return 2 + lanes * (cams - 1); }
-
-/// Expected flattened output of one frame from golden gc_remap (= gc_sample per pixel).
-void expect_frame(const std::vector<sm::GreyImage>& codes, const sm::GcTable& t, int lanes,
-                  std::vector<std::uint32_t>& out) {
-  const int n = t.num_cameras(), w = t.width(), h = t.height(), dn = t.disparities();
-  const sm::GreyImage base = sm::gc_remap(codes[0], t, 0, 0);
-  std::vector<std::vector<sm::GreyImage>> s(sz(n));
-  for (int c = 1; c < n; ++c) {
-    for (int d = 0; d < dn; ++d) s[sz(c)].push_back(sm::gc_remap(codes[sz(c)], t, c, d));
-  }
-  const int g_count = groups(dn, lanes);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      for (int g = 0; g < g_count; ++g) {
-        const bool sof = x == 0 && y == 0 && g == 0;
-        const bool eop = g == g_count - 1;
-        const bool eol = eop && x == w - 1;
-        out.push_back((sof ? 4u : 0u) | (eol ? 2u : 0u) | (eop ? 1u : 0u));
-        out.push_back(base.at(x, y));
-        for (int l = 0; l < lanes; ++l) {
-          const int d = g * lanes + l;
-          for (int c = 1; c < n; ++c) {
-            out.push_back(d < dn ? s[sz(c)][sz(d)].at(x, y) : 0u);
-          }
-        }
-      }
-    }
-  }
-}
-
-/// Describes flattened index i of a run of equal-geometry frames: frame, pixel, disparity, camera.
-std::function<std::string(std::size_t)> describe(Geometry g, int cams, int lanes) {
-  return [=](std::size_t i) {
-    const std::size_t k = sz(fields(cams, lanes));
-    const std::size_t beat = i / k, f = i % k;
-    const std::size_t per_frame = sz(g.w * g.h * groups(g.d, lanes));
-    const std::size_t frame = beat / per_frame, r = beat % per_frame;
-    const int gsz = groups(g.d, lanes);
-    const int pixel = static_cast<int>(r) / gsz, grp = static_cast<int>(r) % gsz;
-    std::ostringstream os;
-    os << "frame " << frame << " (x, y) = (" << pixel % g.w << ", " << pixel / g.w << ") group "
-       << grp;
-    if (f == 0) {
-      os << " header {sof, eol, eop}";
-    } else if (f == 1) {
-      os << " base sample";
-    } else {
-      const int j = static_cast<int>(f) - 2;
-      os << " disparity " << grp * lanes + j / (cams - 1) << " camera " << j % (cams - 1) + 1;
-    }
-    return os.str();
-  };
-}
-
-std::string show(const std::uint32_t& v) { return std::to_string(v); }
-
-struct RunResult {
-  std::vector<std::uint32_t> got;         // flattened, as expect_frame
-  std::vector<std::uint64_t> out_cycles;  // cycle of every output transfer
-  std::uint64_t first_in = 0;             // cycle of the first input transfer
-  std::uint64_t cycles = 0;
 };
 
 template <typename T>
@@ -332,97 +197,12 @@ void put_cfg(typename T::Model& m, Geometry g) {
   m.cfg_disp_i = static_cast<std::uint16_t>(g.d);
 }
 
-/// Streams frames through a reset (or idle) model until `beats` output beats arrived (and a few
-/// cycles more, proving nothing else comes out and the unit goes idle).
-template <typename T>
-RunResult stream(typename T::Model& m, Geometry g,
-                 const std::vector<std::vector<sm::GreyImage>>& frames, double p_in, double p_out,
-                 std::uint32_t salt) {
-  constexpr int kN = T::kCams, kP = T::kLanes;
-  const int out_bits = 11 + 8 * kP * (kN - 1);
-  const std::size_t beats = frames.size() * sz(g.w * g.h * groups(g.d, kP));
-  put_cfg<T>(m, g);
-  Source<std::uint64_t> src(input_beats(frames), Pacer(salt, p_in));
-  Sink<int> sink(Pacer(salt + 1, p_out));
-  Watchdog dog(2000);
-  RunResult r;
-  std::size_t n_out = 0;
-  bool any_in = false;
-  int tail = 0;
-  for (std::uint64_t cycle = 0; n_out < beats || tail < 20; ++cycle) {
-    if (n_out >= beats) ++tail;
-    const bool v = src.valid();
-    m.codes_valid_i = v;
-    m.codes_data_i =
-        static_cast<std::remove_reference_t<decltype(m.codes_data_i)>>(v ? src.data() : 0);
-    m.gc_ready_i = sink.ready();
-    settle(m);
-    const bool in_fire = m.codes_valid_i && m.codes_ready_o;
-    const bool out_fire = m.gc_valid_o && m.gc_ready_i;
-    if (in_fire && !any_in) {
-      any_in = true;
-      r.first_in = cycle;
-    }
-    if (out_fire) {
-      REQUIRE(n_out < beats);  // nothing beyond the expected beats
-      r.got.push_back(static_cast<std::uint32_t>(get_field(m.gc_data_o, out_bits - 3, 3)));
-      r.got.push_back(static_cast<std::uint32_t>(get_field(m.gc_data_o, 8 * kP * (kN - 1), 8)));
-      for (int l = 0; l < kP; ++l) {
-        for (int c = 1; c < kN; ++c) {
-          r.got.push_back(
-              static_cast<std::uint32_t>(get_field(m.gc_data_o, 8 * (l * (kN - 1) + c - 1), 8)));
-        }
-      }
-      r.out_cycles.push_back(cycle);
-      ++n_out;
-    }
-    rise(m);
-    src.taken(in_fire);
-    r.cycles = cycle + 1;
-    if (in_fire || out_fire || n_out >= beats) dog.kick();
-    dog.tick("sm_gc output stalled");
-  }
-  settle(m);
-  CHECK(m.idle_o == 1);
-  return r;
-}
-
-/// Golden expectation for frames through table image img at geometry g.
-std::vector<std::uint32_t> expect_all(const std::vector<std::vector<sm::GreyImage>>& frames,
-                                      const sm::GcTable& t, int lanes) {
-  std::vector<std::uint32_t> e;
-  for (const auto& f : frames) expect_frame(f, t, lanes, e);
-  return e;
-}
-
 template <typename T>
 void check_run(typename T::Model& m, const sm::GcTable& t, int n_frames, double p_in, double p_out,
                std::uint32_t salt, std::mt19937& gen) {
   const Geometry g{t.width(), t.height(), t.disparities()};
-  std::vector<std::vector<sm::GreyImage>> frames;
-  for (int f = 0; f < n_frames; ++f) frames.push_back(random_codes(g.w, g.h, T::kCams, gen));
-  const RunResult r = stream<T>(m, g, frames, p_in, p_out, salt);
-  require_same<std::uint32_t>(expect_all(frames, t, T::kLanes), r.got,
-                              describe(g, T::kCams, T::kLanes), show);
-}
-
-/// The cycle of the last output transfer of every frame with no stalls, counted from the first
-/// input transfer (the recurrence stated in sm_gc.sv).
-std::vector<std::int64_t> predicted_last_out(Geometry g, int lanes, int n_frames) {
-  const std::int64_t wh = g.w * g.h, whg = wh * groups(g.d, lanes);
-  const std::int64_t none = -(std::int64_t{1} << 40);
-  std::vector<std::int64_t> w(sz(n_frames)), l(sz(n_frames));
-  for (int k = 0; k < n_frames; ++k) {
-    const std::size_t i = sz(k);
-    const std::int64_t w_prev = k >= 1 ? w[i - 1] : 0;
-    const std::int64_t l_prev = k >= 1 ? l[i - 1] : none;
-    const std::int64_t l_prev2 = k >= 2 ? l[i - 2] : none;
-    w[i] = std::max(w_prev + 1, l_prev2 + kFreeDelay + 1) + wh - 1;
-    l[i] = std::max(w[i] + 1, l_prev + 1) + whg - 1;
-  }
-  std::vector<std::int64_t> out;
-  for (std::int64_t v : l) out.push_back(v + kLatency - 2);
-  return out;
+  put_cfg<T>(m, g);
+  check_frames<T>(m, g, t, n_frames, p_in, p_out, salt, gen, "sm_gc output stalled");
 }
 
 }  // namespace
@@ -508,20 +288,7 @@ TEMPLATE_TEST_CASE("sm_gc: reset in mid-frame, then exact again", "[rtl][gc]", N
   for (int f = 0; f < 3; ++f) frames.push_back(random_codes(g.w, g.h, kN, gen));
   Source<std::uint64_t> src(input_beats(frames), Pacer(7, 0.7));
   Pacer out_pacer(8, 0.5);
-  Watchdog dog(5000);
-  while (src.sent() < sz(stop_after)) {
-    const bool v = src.valid();
-    m->codes_valid_i = v;
-    m->codes_data_i =
-        static_cast<std::remove_reference_t<decltype(m->codes_data_i)>>(v ? src.data() : 0);
-    m->gc_ready_i = out_pacer.go();
-    settle(*m);
-    const bool in_fire = m->codes_valid_i && m->codes_ready_o;
-    rise(*m);
-    src.taken(in_fire);
-    if (in_fire) dog.kick();
-    dog.tick("sm_gc input stalled before the reset");
-  }
+  feed_until(*m, src, out_pacer, sz(stop_after));
   m->codes_valid_i = 0;
   m->gc_ready_i = 0;
   m->rst_ni = 0;
@@ -548,27 +315,10 @@ TEMPLATE_TEST_CASE("sm_gc throughput without stalls equals the header's formula"
   reset(*m);
   std::vector<std::vector<sm::GreyImage>> frames;
   for (int f = 0; f < n_frames; ++f) frames.push_back(random_codes(g.w, g.h, kN, gen));
-  const RunResult r = stream<TestType>(*m, g, frames, 1.0, 1.0, 5);
+  put_cfg<TestType>(*m, g);
+  const RunResult r = stream<TestType>(*m, g, frames, 1.0, 1.0, 5, "sm_gc output stalled");
   require_same<std::uint32_t>(expect_all(frames, t, kP), r.got, describe(g, kN, kP), show);
-  const std::int64_t wh = g.w * g.h, whg = wh * groups(g.d, kP);
-  const std::vector<std::int64_t> last = predicted_last_out(g, kP, n_frames);
-  std::vector<std::int64_t> measured;
-  for (int f = 0; f < n_frames; ++f) {
-    measured.push_back(static_cast<std::int64_t>(r.out_cycles[sz((f + 1) * whg - 1)]) -
-                       static_cast<std::int64_t>(r.first_in));
-  }
-  CHECK(measured == last);
-  // The closed forms of the header.
-  const std::int64_t cycles = measured.back() + 1;
-  if (n_frames == 1) CHECK(cycles == wh + whg + 6);
-  if (whg >= wh + kFreeDelay) CHECK(cycles == wh + n_frames * whg + 6);
-  // Within a frame the output never pauses (1 beat per cycle).
-  for (int f = 0; f < n_frames; ++f) {
-    const std::size_t a = sz(f * whg);
-    CHECK(r.out_cycles[a + sz(whg) - 1] - r.out_cycles[a] == static_cast<std::uint64_t>(whg - 1));
-  }
-  // The first beat of the first frame comes kLatency cycles after its last input beat.
-  CHECK(static_cast<std::int64_t>(r.out_cycles[0] - r.first_in) == wh - 1 + kLatency);
+  check_cycles(r, g, kP, n_frames, 0);  // Extra = 0 with full tables
 }
 
 TEST_CASE("sm_gc: tables loaded through the write port", "[rtl][gc]") {
@@ -577,18 +327,7 @@ TEST_CASE("sm_gc: tables loaded through the write port", "[rtl][gc]") {
   const sm::GcTable t = random_table(g.w, g.h, N3P3::kCams, g.d, gen);
   auto m = make_model<N3P3>(TableImage{});  // no plusargs: the memories start empty
   reset(*m);
-  const TableImage img = image_of(t);
-  for (std::size_t c = 0; c < img.cam.size(); ++c) {
-    for (std::size_t a = 0; a < img.cam[c].size(); ++a) {
-      m->tbl_wr_en_i = 1;
-      m->tbl_wr_cam_i = static_cast<std::uint8_t>(c);
-      m->tbl_wr_addr_i = static_cast<std::uint16_t>(a);
-      m->tbl_wr_data_i = img.cam[c][a];
-      settle(*m);
-      rise(*m);
-    }
-  }
-  m->tbl_wr_en_i = 0;
+  write_tables(*m, image_of(t).cam);
   check_run<N3P3>(*m, t, 2, 0.7, 0.7, 61, gen);
 }
 
@@ -596,27 +335,8 @@ TEST_CASE("sm_gc: the marker assertion fires on a wrong eol", "[rtl][gc]") {
   auto m = make_model<N2P1>(TableImage{});
   reset(*m);
   put_cfg<N2P1>(*m, Geometry{4, 2, 1});
-  m->gc_ready_i = 1;
-  settle(*m);
-  rise(*m);  // the input slice leaves reset
-  Verilated::fatalOnError(false);
   // Pixel 0 with sof, pixel 1 with eol although the line is 4 wide.
-  const std::uint32_t beats[] = {1u << 9, 1u << 8};
-  for (std::uint32_t b : beats) {
-    m->codes_valid_i = 1;
-    m->codes_data_i = static_cast<std::uint16_t>(b);
-    settle(*m);
-    REQUIRE(m->codes_ready_o == 1);
-    rise(*m);
-  }
-  m->codes_valid_i = 0;
-  for (int i = 0; i < 4; ++i) {
-    settle(*m);
-    rise(*m);
-  }
-  const bool fired = Verilated::gotError();
-  Verilated::gotError(false);
-  Verilated::fatalOnError(true);
+  const bool fired = assertion_fires(*m, {1u << 9, 1u << 8});
   CHECK(fired);
 }
 

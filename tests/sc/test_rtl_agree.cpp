@@ -1,22 +1,29 @@
 // SPDX-License-Identifier: MIT
-// The cycle models of SAD, SSAD and min-finder against their Verilated RTL (sm_match_bench models
-// of rtl/match): the same input beats under the same seeded random input gaps and output
-// back-pressure give the same output beats in the same cycles (and the RTL's data equals the
-// golden model, which the wrapper checks beat by beat), for 1, 3, 8 (and 16) lanes, two windows, two
-// back-to-back frames, with and without stalls.
+// The cycle models against their Verilated RTL: the same input beats under the same seeded random
+// input gaps and output back-pressure give the same output beats in the same cycles (and the
+// RTL's data equals the golden model, which the wrapper checks beat by beat).
+// - SAD, SSAD and min-finder (sm_match_bench models of rtl/match): 1, 3, 8 (and 16) lanes, two
+//   windows, two back-to-back frames, with and without stalls;
+// - geometry compensation (sm_gc models of rtl/gc): 4 camera/lane sets, three frames;
+// - the front (sm_front models of rtl/front: LoG + compressor of every camera, joined): kernel
+//   sides 3 and 11, frames from 1 x 1 px to 64 x 64 px (also narrower or lower than the kernel
+//   radius), 2 .. 6 cameras, two back-to-back frames, four stall patterns.
 #include <catch2/catch.hpp>
 
-#ifndef SM_BOARD_HAVE_MATCH_RTL
+#if !defined(SM_BOARD_HAVE_MATCH_RTL) && !defined(SM_BOARD_HAVE_FRONT_RTL)
 TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
-  WARN("SKIPPED: the matching units' Verilated models are not in this build (SM_RTL_UNITS)");
+  WARN("SKIPPED: no Verilated models of the board's units in this build (SM_RTL_UNITS)");
 }
 #else
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "board_text.hpp"
+#include "sim_helpers.hpp"
 #include "sm/board/rtl_units.hpp"
 #include "sm/sw/lut.hpp"
 
@@ -73,8 +80,134 @@ struct Chain {
 
 BeatIn& in_of(Unit& u) { return *u.inputs().front().second; }
 
+/// The board of a one-unit test: cams cameras of W x H px, D disparities, the SSAD window.
+Board unit_board(int cams, int W, int H, int D, int window) {
+  Board b;
+  b.cameras = cams;
+  b.width = W;
+  b.height = H;
+  b.params.num_cameras = cams;
+  b.params.width = W;
+  b.params.height = H;
+  b.params.disparities = D;
+  b.params.window = window;
+  return b;
+}
+
+/// Random camera images of the board (pixel(gen) draws each pixel, camera by camera in raster
+/// order) and a rectified table of camera c's baseline(c): the golden data of a one-unit test.
+template <typename Pixel, typename Baseline>
+FrameData random_frame(const Board& b, std::uint32_t seed, Pixel pixel, Baseline baseline) {
+  std::mt19937 gen(seed);
+  std::vector<sm::GreyImage> grey;
+  std::vector<sm::lut::Baseline> bl;
+  for (int c = 0; c < b.cameras; ++c) {
+    sm::GreyImage g(b.width, b.height);
+    for (auto& v : g.pixels()) v = pixel(gen);
+    grey.push_back(g);
+    if (c > 0) bl.push_back(baseline(c));
+  }
+  const auto cfg = sm::PipelineConfig::make(
+      b.params, sm::lut::rectified_table(b.width, b.height, bl, b.params.disparities));
+  return FrameData(cfg, grey);
+}
+
+/// One beat per pixel in raster order, `frames` frames, v[c] = value(c, x, y) for c < cams.
+template <typename Value>
+std::vector<Beat> pixel_beats(int frames, int W, int H, int cams, Value value) {
+  std::vector<Beat> beats;
+  for (int f = 0; f < frames; ++f) {
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        Beat bt;
+        bt.frame = static_cast<std::uint32_t>(f);
+        bt.x = static_cast<std::uint16_t>(x);
+        bt.y = static_cast<std::uint16_t>(y);
+        bt.sof = x == 0 && y == 0;
+        bt.eol = x == W - 1;
+        for (int c = 0; c < cams; ++c) bt.v[static_cast<std::size_t>(c)] = value(c, x, y);
+        beats.push_back(bt);
+      }
+    }
+  }
+  return beats;
+}
+
+/// source -> FIFO a -> unit -> FIFO b -> sink on k, under the seeded stall pattern: the source
+/// offers a beat with probability p_in, the sink (seed + 1) takes one with probability p_out.
+Chain chain(sm::chan::Kernel& k, std::unique_ptr<Unit> unit, const std::vector<Beat>& beats,
+            std::uint32_t seed, double p_in, double p_out) {
+  Chain c;
+  c.src = std::make_unique<Source>(beats, seed, p_in);
+  c.sink = std::make_unique<Sink>(seed + 1, p_out);
+  c.unit = std::move(unit);
+  c.a = std::make_unique<BeatBuffer>("a", 2);
+  c.b = std::make_unique<BeatBuffer>("b", 2);
+  c.src->out.bind(c.a.get());
+  in_of(*c.unit).bind(c.a.get());
+  c.unit->output()->bind(c.b.get());
+  c.sink->in.bind(c.b.get());
+  k.add(c.src.get());
+  k.add(c.unit.get());
+  k.add(c.sink.get());
+  k.add(c.a.get());
+  k.add(c.b.get());
+  return c;
+}
+
+/// Steps k until both sinks hold `want` beats; fails when that takes `limit` cycles.
+void run_until(sm::chan::Kernel& k, const Chain& model, const Chain& rtl, std::size_t want,
+               std::uint64_t limit) {
+  std::uint64_t guard = 0;
+  while (rtl.sink->got.size() < want || model.sink->got.size() < want) {
+    k.step();  // the library's wrappers throw on RTL data that differs from golden
+    REQUIRE(++guard < limit);
+  }
+}
+
+/// 50 more cycles, in which nothing more may come out.
+void require_no_more(sm::chan::Kernel& k, const Chain& model, const Chain& rtl, std::size_t want) {
+  for (int i = 0; i < 50; ++i) k.step();
+  REQUIRE(model.sink->got.size() == want);
+  REQUIRE(rtl.sink->got.size() == want);
+}
+
+/// Cycle, position and markers: what the output beats of model and RTL agree in.
+bool same_position(const Got& m, const Got& r) {
+  return m.cycle == r.cycle && m.b.x == r.b.x && m.b.y == r.b.y && m.b.g == r.b.g &&
+         m.b.sof == r.b.sof && m.b.eol == r.b.eol && m.b.eop == r.b.eop;
+}
+
+/// The first `want` output beats of model and RTL must be `same` one by one: fails naming how many
+/// differ and the first that does.
+template <typename Same>
+void require_same_beats(const Chain& model, const Chain& rtl, std::size_t want, Same same) {
+  std::size_t bad = 0, first = 0;
+  for (std::size_t i = 0; i < want; ++i) {
+    if (!same(model.sink->got[i], rtl.sink->got[i]) && bad++ == 0) first = i;
+  }
+  if (bad > 0) {
+    const Got& m = model.sink->got[first];
+    const Got& r = rtl.sink->got[first];
+    FAIL(bad << " of " << want << " output beats differ; first #" << first << ": model cycle "
+              << m.cycle << " (" << m.b.x << ", " << m.b.y << ", g " << m.b.g << "), rtl cycle "
+              << r.cycle << " (" << r.b.x << ", " << r.b.y << ", g " << r.b.g << ")");
+  }
+}
+
+/// The activity counters of model and RTL agree.
+void check_same_activity(const Chain& model, const Chain& rtl) {
+  CHECK(model.unit->activity().busy == rtl.unit->activity().busy);
+  CHECK(model.unit->activity().stall == rtl.unit->activity().stall);
+}
+
 }  // namespace
 
+#ifndef SM_BOARD_HAVE_MATCH_RTL
+TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
+  WARN("SKIPPED: the matching units' Verilated models are not in this build (SM_RTL_UNITS)");
+}
+#else
 TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 #if __has_include("Vsm_match_bench_p16.h")
   const int lanes = GENERATE(1, 3, 8, 16);
@@ -88,32 +221,17 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   const int W = 13, H = 9, D = 16, frames = 2;
   INFO("unit " << kind_name(kind) << ", lanes " << lanes << ", window " << window << ", p_go "
                << p_go);
-  Board b;
-  b.cameras = cams;
-  b.width = W;
-  b.height = H;
-  b.params.num_cameras = cams;
-  b.params.width = W;
-  b.params.height = H;
-  b.params.disparities = D;
-  b.params.window = window;
+  const Board b = unit_board(cams, W, H, D, window);
   Slot s;
   s.name = "u";
   s.kind = kind;
   s.lanes = lanes;
   s.d0 = 0, s.d1 = D, s.y0 = 0, s.y1 = H;
   // random camera images and a rectified table
-  std::mt19937 gen(Catch::rngSeed() + 5);
-  std::vector<sm::GreyImage> grey;
-  std::vector<sm::lut::Baseline> bl;
-  for (int c = 0; c < cams; ++c) {
-    sm::GreyImage g(W, H);
-    for (auto& v : g.pixels()) v = static_cast<std::uint8_t>(gen() & 255);
-    grey.push_back(g);
-    if (c > 0) bl.push_back({c % 2 ? 1.0 * c : -1.0 * c, 0.0});
-  }
-  const auto cfg = sm::PipelineConfig::make(b.params, sm::lut::rectified_table(W, H, bl, D));
-  FrameData data(cfg, grey);
+  FrameData data = random_frame(
+      b, Catch::rngSeed() + 5,
+      [](std::mt19937& gen) { return static_cast<std::uint8_t>(gen() & 255); },
+      [](int c) { return sm::lut::Baseline{c % 2 ? 1.0 * c : -1.0 * c, 0.0}; });
   data.want_subrange(0, D);
   data.prepare();
   // the unit's input stream: per pixel in raster order, G groups
@@ -138,66 +256,26 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   }
   const std::uint32_t seed = Catch::rngSeed() * 7 + static_cast<std::uint32_t>(lanes);
   sm::chan::Kernel k;
-  auto build = [&](bool rtl) {
-    Chain c;
-    c.src = std::make_unique<Source>(beats, seed, p_go);
-    c.sink = std::make_unique<Sink>(seed + 1, p_go);
-    if (rtl) {
-      c.unit = make_rtl_unit(b, s, data, H, 0);
-    } else if (kind == Kind::Sad) {
-      c.unit = std::make_unique<SadModel>("u", b, s);
-    } else if (kind == Kind::Ssad) {
-      c.unit = std::make_unique<SsadModel>("u", b, s, H, 0);
-    } else {
-      c.unit = std::make_unique<MinFindModel>("u", b, s, data);
-    }
-    c.a = std::make_unique<BeatBuffer>("a", 2);
-    c.b = std::make_unique<BeatBuffer>("b", 2);
-    c.src->out.bind(c.a.get());
-    in_of(*c.unit).bind(c.a.get());
-    c.unit->output()->bind(c.b.get());
-    c.sink->in.bind(c.b.get());
-    k.add(c.src.get());
-    k.add(c.unit.get());
-    k.add(c.sink.get());
-    k.add(c.a.get());
-    k.add(c.b.get());
-    return c;
-  };
-  Chain model = build(false);
-  Chain rtl = build(true);
+  std::unique_ptr<Unit> unit;
+  if (kind == Kind::Sad) {
+    unit = std::make_unique<SadModel>("u", b, s);
+  } else if (kind == Kind::Ssad) {
+    unit = std::make_unique<SsadModel>("u", b, s, H, 0);
+  } else {
+    unit = std::make_unique<MinFindModel>("u", b, s, data);
+  }
+  Chain model = chain(k, std::move(unit), beats, seed, p_go, p_go);
+  Chain rtl = chain(k, make_rtl_unit(b, s, data, H, 0), beats, seed, p_go, p_go);
   const std::size_t want = kind == Kind::MinFind ? std::size_t(frames) * W * H
                                                  : beats.size();
-  std::uint64_t guard = 0;
-  while (rtl.sink->got.size() < want || model.sink->got.size() < want) {
-    k.step();
-    REQUIRE(++guard < 200000);
-  }
-  for (int i = 0; i < 50; ++i) k.step();  // nothing more may come out
-  REQUIRE(model.sink->got.size() == want);
-  REQUIRE(rtl.sink->got.size() == want);
-  std::size_t bad = 0, first = 0;
-  for (std::size_t i = 0; i < want; ++i) {
-    const Got& m = model.sink->got[i];
-    const Got& r = rtl.sink->got[i];
-    const bool same = m.cycle == r.cycle && m.b.x == r.b.x && m.b.y == r.b.y && m.b.g == r.b.g &&
-                      m.b.sof == r.b.sof && m.b.eol == r.b.eol && m.b.eop == r.b.eop &&
-                      m.b.mf.mf == r.b.mf.mf;
-    if (!same && bad++ == 0) first = i;
-  }
-  if (bad > 0) {
-    const Got& m = model.sink->got[first];
-    const Got& r = rtl.sink->got[first];
-    FAIL(bad << " of " << want << " output beats differ; first #" << first << ": model cycle "
-              << m.cycle << " (" << m.b.x << ", " << m.b.y << ", g " << m.b.g << "), rtl cycle "
-              << r.cycle << " (" << r.b.x << ", " << r.b.y << ", g " << r.b.g << ")");
-  }
+  run_until(k, model, rtl, want, 200000);
+  require_no_more(k, model, rtl, want);
+  require_same_beats(model, rtl, want, [](const Got& m, const Got& r) {
+    return same_position(m, r) && m.b.mf.mf == r.b.mf.mf;
+  });
   // the activity counters agree too (the SSAD model also counts its flush slots as work, which
   // the wrapper cannot see from the pins: there only the output timing is compared)
-  if (kind != Kind::Ssad) {
-    CHECK(model.unit->activity().busy == rtl.unit->activity().busy);
-    CHECK(model.unit->activity().stall == rtl.unit->activity().stall);
-  }
+  if (kind != Kind::Ssad) check_same_activity(model, rtl);
   if (p_go == 1.0 && kind == Kind::Ssad) {
     // header: without stalls one frame every S = (W H + r (W + H)) G cycles
     const int r = window / 2;
@@ -285,10 +363,7 @@ class RtlGc : public Unit {
     m_->tbl_wr_en_i = 0;
     m_->codes_valid_i = 0;
     m_->gc_ready_i = 0;
-    m_->rst_ni = 0;
-    for (int i = 0; i < 4; ++i) edge();
-    m_->rst_ni = 1;
-    edge();
+    rtl_reset(*m_, 4);
     ins_ = {{"in", &in}};
     out_ = &out;
   }
@@ -317,12 +392,6 @@ class RtlGc : public Unit {
   BeatOut out;
 
  private:
-  void edge() {
-    m_->clk_i = 0;
-    m_->eval();
-    m_->clk_i = 1;
-    m_->eval();
-  }
   Beat take() {
     const int S = 8 * P_ * (N_ - 1);
     const auto& p = m_->gc_data_o;
@@ -371,99 +440,137 @@ TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][r
   const int lanes = set == 0 ? 1 : set == 1 ? 1 : set == 2 ? 3 : 8;
   const int W = 13, H = 9, D = 12, frames = 3;
   INFO("cameras " << cams << ", lanes " << lanes << ", p_go " << p_go);
-  Board b;
-  b.cameras = cams;
-  b.width = W;
-  b.height = H;
-  b.params.num_cameras = cams;
-  b.params.width = W;
-  b.params.height = H;
-  b.params.disparities = D;
-  b.params.window = 1;
+  const Board b = unit_board(cams, W, H, D, 1);
   Slot s;
   s.name = "gc";
   s.kind = Kind::Gc;
   s.lanes = lanes;
   s.d0 = 0, s.d1 = D, s.y0 = 0, s.y1 = H;
-  std::mt19937 gen(Catch::rngSeed() + 11);
-  std::vector<sm::GreyImage> grey;
-  std::vector<sm::lut::Baseline> bl;
-  for (int c = 0; c < cams; ++c) {
-    sm::GreyImage g(W, H);
-    for (auto& v : g.pixels()) v = static_cast<std::uint8_t>(gen() & 255);
-    grey.push_back(g);
-    if (c > 0) bl.push_back({0.37 * c, c % 2 ? 0.21 : -0.13});  // sub-pixel, both axes
-  }
-  const auto cfg = sm::PipelineConfig::make(b.params, sm::lut::rectified_table(W, H, bl, D));
-  FrameData data(cfg, grey);
-  std::vector<Beat> beats;
-  for (int f = 0; f < frames; ++f) {
-    for (int y = 0; y < H; ++y) {
-      for (int x = 0; x < W; ++x) {
-        Beat bt;
-        bt.frame = static_cast<std::uint32_t>(f);
-        bt.x = static_cast<std::uint16_t>(x);
-        bt.y = static_cast<std::uint16_t>(y);
-        bt.sof = x == 0 && y == 0;
-        bt.eol = x == W - 1;
-        for (int c = 0; c < cams; ++c) bt.v[static_cast<std::size_t>(c)] = data.codes()[static_cast<std::size_t>(c)].at(x, y);
-        beats.push_back(bt);
-      }
-    }
-  }
+  // sub-pixel baselines, both axes
+  const FrameData data = random_frame(
+      b, Catch::rngSeed() + 11,
+      [](std::mt19937& gen) { return static_cast<std::uint8_t>(gen() & 255); },
+      [](int c) { return sm::lut::Baseline{0.37 * c, c % 2 ? 0.21 : -0.13}; });
+  const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
+    return data.codes()[static_cast<std::size_t>(c)].at(x, y);
+  });
   const std::uint32_t seed = Catch::rngSeed() * 13 + static_cast<std::uint32_t>(set);
   sm::chan::Kernel k;
-  std::vector<std::unique_ptr<sm::chan::Channel>> keep;
-  auto wire = [&](sm::chan::Clocked* src, BeatOut& so, Unit* u, BeatIn& ui, Sink* snk) {
-    auto a = std::make_unique<BeatBuffer>("a", 2);
-    auto c = std::make_unique<BeatBuffer>("b", 2);
-    so.bind(a.get());
-    ui.bind(a.get());
-    u->output()->bind(c.get());
-    snk->in.bind(c.get());
-    k.add(src);
-    k.add(u);
-    k.add(snk);
-    k.add(a.get());
-    k.add(c.get());
-    keep.push_back(std::move(a));
-    keep.push_back(std::move(c));
-  };
-  Source msrc(beats, seed, p_go), rsrc(beats, seed, p_go);
-  Sink msink(seed + 1, p_go), rsink(seed + 1, p_go);
-  GcModel model("gc", b, s, nullptr);
-  std::unique_ptr<Unit> rtl;
+  std::unique_ptr<Unit> rtl_unit;
   RtlGc<Vsm_gc_n2_p1>* r0 = nullptr;
   RtlGc<Vsm_gc_n6_p1>* r1 = nullptr;
   RtlGc<Vsm_gc_n3_p3>* r2 = nullptr;
   RtlGc<Vsm_gc_n6_p8>* r3 = nullptr;
   const std::string tag = std::to_string(set);
-  if (set == 0) rtl.reset(r0 = new RtlGc<Vsm_gc_n2_p1>(data, lanes, tag));
-  if (set == 1) rtl.reset(r1 = new RtlGc<Vsm_gc_n6_p1>(data, lanes, tag));
-  if (set == 2) rtl.reset(r2 = new RtlGc<Vsm_gc_n3_p3>(data, lanes, tag));
-  if (set == 3) rtl.reset(r3 = new RtlGc<Vsm_gc_n6_p8>(data, lanes, tag));
-  wire(&msrc, msrc.out, &model, model.in, &msink);
-  wire(&rsrc, rsrc.out, rtl.get(), *rtl->inputs().front().second, &rsink);
+  if (set == 0) rtl_unit.reset(r0 = new RtlGc<Vsm_gc_n2_p1>(data, lanes, tag));
+  if (set == 1) rtl_unit.reset(r1 = new RtlGc<Vsm_gc_n6_p1>(data, lanes, tag));
+  if (set == 2) rtl_unit.reset(r2 = new RtlGc<Vsm_gc_n3_p3>(data, lanes, tag));
+  if (set == 3) rtl_unit.reset(r3 = new RtlGc<Vsm_gc_n6_p8>(data, lanes, tag));
+  Chain model = chain(k, std::make_unique<GcModel>("gc", b, s, nullptr), beats, seed, p_go, p_go);
+  Chain rtl = chain(k, std::move(rtl_unit), beats, seed, p_go, p_go);
   const std::size_t want = std::size_t(frames) * W * H * std::size_t((D + lanes - 1) / lanes);
-  std::uint64_t guard = 0;
-  while (rsink.got.size() < want || msink.got.size() < want) {
-    k.step();
-    REQUIRE(++guard < 400000);
-  }
+  run_until(k, model, rtl, want, 400000);
   const int bad = r0 ? r0->bad : r1 ? r1->bad : r2 ? r2->bad : r3->bad;
   CHECK(bad == 0);
-  std::size_t diff = 0, first = 0;
-  for (std::size_t i = 0; i < want; ++i) {
-    const Got& m = msink.got[i];
-    const Got& r = rsink.got[i];
-    const bool same = m.cycle == r.cycle && m.b.x == r.b.x && m.b.y == r.b.y && m.b.g == r.b.g &&
-                      m.b.sof == r.b.sof && m.b.eol == r.b.eol && m.b.eop == r.b.eop;
-    if (!same && diff++ == 0) first = i;
-  }
-  if (diff > 0) {
-    FAIL(diff << " of " << want << " gc beats differ; first #" << first << ": model cycle "
-              << msink.got[first].cycle << ", rtl cycle " << rsink.got[first].cycle);
-  }
+  require_same_beats(model, rtl, want, same_position);
 }
 #endif
 #endif  // SM_BOARD_HAVE_MATCH_RTL
+
+// ---------------------------------------------------------------- front (LoG + compressor, join)
+#ifndef SM_BOARD_HAVE_FRONT_RTL
+TEST_CASE("front model agrees with the Verilated sm_front", "[sc][rtl]") {
+  WARN("SKIPPED: the front's Verilated models are not in this build (SM_RTL_UNITS)");
+}
+#else
+TEST_CASE("front model agrees with the Verilated sm_front", "[sc][rtl]") {
+  const int log_size = GENERATE(11, 3);
+  // frame sizes: the board's usual shape, narrower and lower than the kernel radius, single pixel,
+  // single line and column, the model's 64 px limits
+  const auto size = GENERATE(std::pair{13, 9}, std::pair{4, 3}, std::pair{1, 1}, std::pair{2, 7},
+                             std::pair{17, 1}, std::pair{1, 6}, std::pair{64, 5}, std::pair{6, 64});
+  // (input, output) go probabilities: no stalls, both random, heavy back-pressure, a slow source
+  const auto pace = GENERATE(std::pair{1.0, 1.0}, std::pair{0.6, 0.6}, std::pair{1.0, 0.3},
+                             std::pair{0.3, 1.0});
+  const int W = size.first, H = size.second, frames = 2;
+  const int cams = 2 + (3 * W + H + log_size) % 5;  // 2 .. 6, each with both kernels
+  const int R = log_size / 2;
+  INFO("log_size " << log_size << ", " << W << " x " << H << ", cameras " << cams << ", p_in "
+                   << pace.first << ", p_out " << pace.second);
+  Board b = unit_board(cams, W, H, 2, 1);
+  b.params.log_size = log_size;
+  Slot s;
+  s.name = "front";
+  s.kind = Kind::Front;
+  s.impl = "rtl";
+  // low-contrast noise: LoG responses across the whole code range, not only codes 0 and 15
+  const FrameData data = random_frame(
+      b, Catch::rngSeed() + 17 + static_cast<std::uint32_t>(W * 100 + H),
+      [](std::mt19937& gen) { return static_cast<std::uint8_t>(116 + gen() % 24); },
+      [](int c) { return sm::lut::Baseline{1.0 * c, 0.0}; });
+  if (W * H >= 100) {  // the code check sees more than the saturated codes
+    std::vector<int> seen(16, 0);
+    for (auto v : data.codes()[0].pixels()) seen[v] = 1;
+    CHECK(std::count(seen.begin(), seen.end(), 1) >= 8);
+  }
+  // the digitizer's output: pixels of every camera in raster order
+  const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
+    return data.grey()[static_cast<std::size_t>(c)].at(x, y);
+  });
+  const std::uint32_t seed = Catch::rngSeed() * 19 + static_cast<std::uint32_t>(W * 7 + H);
+  sm::chan::Kernel k;
+  Chain model = chain(k, std::make_unique<FrontModel>("front", b, data), beats, seed, pace.first,
+                      pace.second);
+  Chain rtl = chain(k, make_rtl_unit(b, s, data, H, 0), beats, seed, pace.first, pace.second);
+  const std::size_t want = beats.size();
+  run_until(k, model, rtl, want, 200000);
+  require_no_more(k, model, rtl, want);
+  require_same_beats(model, rtl, want, [cams](const Got& m, const Got& r) {
+    bool same = m.cycle == r.cycle && m.b.frame == r.b.frame && m.b.x == r.b.x &&
+                m.b.y == r.b.y && m.b.sof == r.b.sof && m.b.eol == r.b.eol;
+    for (std::size_t c = 0; c < static_cast<std::size_t>(cams); ++c) {
+      same = same && m.b.v[c] == r.b.v[c];
+    }
+    return same;
+  });
+  check_same_activity(model, rtl);
+  if (pace.first == 1.0 && pace.second == 1.0) {
+    // sm_front header: N back-to-back frames take N W H + W min(R, H-1) + min(R, W-1) + 9
+    // cycles from the first input transfer (cycle 1: the source's FIFO) to the last output
+    // transfer (one cycle before the sink takes it)
+    const std::uint64_t span = std::uint64_t(frames) * std::uint64_t(W * H) +
+                               std::uint64_t(W * std::min(R, H - 1) + std::min(R, W - 1)) + 9;
+    CHECK(rtl.sink->got.back().cycle - 1 == span);
+  }
+}
+
+TEST_CASE("a board with the Verilated front runs like the one with its model", "[sc][rtl]") {
+  // the small board of the other tests (3 cameras 40 x 24, LoG 11), once with front impl: rtl
+  const std::string text = sm::board::test::small_board(40, 24, 16, 4);
+  std::string rtl_text = text;
+  const std::string slot = "{name: front, module: front}";
+  REQUIRE(rtl_text.find(slot) != std::string::npos);
+  rtl_text.replace(rtl_text.find(slot), slot.size(), "{name: front, module: front, impl: rtl}");
+  REQUIRE(install_rtl_units());
+  auto m = sm::board::test::make_sim(text);
+  auto r = sm::board::test::make_sim(rtl_text);
+  const Report rm = m.sim->run_direct();
+  const Report rr = r.sim->run_direct();
+  INFO(rr.to_table());
+  CHECK(rr.bit_exact);
+  CHECK(rr.cycles == rm.cycles);
+  CHECK(rr.latency_first_cycles == rm.latency_first_cycles);
+  const auto front = [](const Report& rep) {
+    for (const auto& mod : rep.modules) {
+      if (mod.name == "front") return mod;
+    }
+    FAIL("no module 'front' in the report");
+    return ModuleReport{};
+  };
+  CHECK(front(rr).impl == "rtl");
+  CHECK(front(rr).act.busy == front(rm).act.busy);
+  CHECK(front(rr).act.stall == front(rm).act.stall);
+  CHECK(front(rr).act.idle == front(rm).act.idle);
+}
+#endif  // SM_BOARD_HAVE_FRONT_RTL
+#endif  // any RTL

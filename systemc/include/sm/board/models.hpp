@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Cycle models of the board's modules (docs/board.md "Cycle models"). Each is a Clocked with one
 // tick per cycle and explicit state registers, and follows the handshake and stall rules of its
-// RTL unit's header (rtl/*/sm_*.sv) exactly: the SAD, SSAD, min-finder and geometry compensation
-// models are compared cycle for cycle with the Verilated RTL in tests/sc. Their data is replayed
+// RTL unit's header (rtl/*/sm_*.sv) exactly: the front, geometry compensation, SAD, SSAD and
+// min-finder models are compared cycle for cycle with the Verilated RTL in tests/sc. Their data is replayed
 // from FrameData (the golden model), so a cycle costs a few nanoseconds whatever the lane count.
 #pragma once
 
@@ -136,10 +136,14 @@ class DigitizerModel : public Unit {
   Reg2 reg_;
 };
 
-/// \brief LoG convolvers and compressors of all cameras in lock step (sm_log_conv + sm_compress):
-/// output (x, y) leaves 9 cycles after input (min(x+R, W-1), min(y+R, H-1)) arrived (LoG 8,
-/// compressor 1), one beat per cycle, in raster order; the vertical flush of a frame overlaps
-/// the next frame's first rows. Timing from the unit headers (not yet compared with their RTL).
+/// \brief LoG convolvers and compressors of all cameras in lock step and their join (sm_front:
+/// per camera sm_log_conv -> sm_compress, joined into one codes beat), cycle for cycle: the
+/// LoG's 2-beat input register, its c0 vertical control (input and output positions, the
+/// one-frame-ahead flag, credits for its R + 8 beat output FIFO), the c1 .. c5 valid pipeline with
+/// the c2 horizontal control, the output FIFO, the compressor's 2-beat register and the join's
+/// 2-beat register. Without stalls output (x, y) leaves 9 cycles after input
+/// (min(x+R, W-1), min(y+R, H-1)) arrived, one beat per cycle; the vertical flush of a frame
+/// overlaps the next frame's first rows. Compared with the Verilated sm_front in tests/sc.
 class FrontModel : public Unit {
  public:
   FrontModel(const std::string& name, const Board& b, const FrameData& data);
@@ -150,14 +154,18 @@ class FrontModel : public Unit {
 
  private:
   const FrameData& data_;
-  int W_, H_, R_;
-  std::uint64_t cap_;
-  std::vector<std::uint64_t> arrival_;
-  std::size_t in_slot_ = 0;
-  std::uint64_t n_in_ = 0, n_out_ = 0, frame_base_ = 0;
+  int W_, H_, R_, depth_;  // depth_: the LoG output FIFO, R + 8 beats
+  int in_cnt_ = 0;         // LoG input register
+  int xi_ = 0, ji_ = 0, xo_ = 0, yo_ = 0, inflight_ = 0;  // c0
+  bool in_ahead_ = false;
+  bool v1_ = false, v3_ = false, v4_ = false, v5_ = false;
+  int na_ = 0, hx_ = 0;  // c2: columns of the line in, next output column
+  bool h_ahead_ = false;
+  int fifo_cnt_ = 0;  // LoG output FIFO
+  int comp_cnt_ = 0;  // compressor output register
   int ox_ = 0, oy_ = 0;  // next output
   std::uint32_t frame_ = 0;
-  Reg2 reg_;
+  Reg2 reg_;  // join register
 };
 
 /// \brief Geometry compensation (sm_gc), cycle for cycle: 2-beat input slice, double-buffered
