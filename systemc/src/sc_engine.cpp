@@ -145,13 +145,6 @@ class Starter : public sc_core::sc_module {
   Committer* c_;
 };
 
-std::string sanitize(std::string s) {
-  for (char& ch : s) {
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
-  }
-  return s;
-}
-
 }  // namespace
 
 Report run_systemc(BoardSim& sim, const ScOptions& opt) {
@@ -184,7 +177,7 @@ Report run_systemc(BoardSim& sim, const ScOptions& opt) {
     Starter start("start", &commit);
     std::vector<std::unique_ptr<UnitWrap>> wraps;
     for (const auto& u : sim.units()) {
-      wraps.push_back(std::make_unique<UnitWrap>(sanitize(u->name()).c_str(), u.get(), &sim, &commit));
+      wraps.push_back(std::make_unique<UnitWrap>(WaveTrace::signal_name(u->name()).c_str(), u.get(), &sim, &commit));
     }
     const auto t0 = std::chrono::steady_clock::now();
     sc_core::sc_start();

@@ -2,6 +2,7 @@
 // FST waveforms of a board run: see wave.hpp.
 #include "sm/board/wave.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,14 +18,14 @@ int bits_for(unsigned max_value) {
   return b;
 }
 
-std::string sanitize(std::string s) {
+}  // namespace
+
+std::string WaveTrace::signal_name(std::string s) {
   for (char& ch : s) {
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
   }
   return s;
 }
-
-}  // namespace
 
 WaveTrace::WaveTrace(const std::string& path, const BoardSim& sim) : sim_(sim), path_(path) {
   ctx_ = fstWriterCreate(path.c_str(), 1);
@@ -40,17 +41,17 @@ WaveTrace::WaveTrace(const std::string& path, const BoardSim& sim) : sim_(sim), 
                                   name.c_str(), 0);
     sig_.push_back(s);
   };
-  fstWriterSetScope(ctx_, FST_ST_VCD_MODULE, sanitize(sim.board().name).c_str(), nullptr);
+  fstWriterSetScope(ctx_, FST_ST_VCD_MODULE, signal_name(sim.board().name).c_str(), nullptr);
   fstWriterSetScope(ctx_, FST_ST_VCD_MODULE, "fifo", nullptr);
   for (const auto& b : sim.buffers()) {
-    const std::string n = sanitize(b->name());
+    const std::string n = signal_name(b->name());
     var(n + "_level", bits_for(b->capacity()));
     var(n + "_push", 1);
     var(n + "_pop", 1);
   }
   fstWriterSetUpscope(ctx_);
   fstWriterSetScope(ctx_, FST_ST_VCD_MODULE, "module", nullptr);
-  for (const auto& u : sim.units()) var(sanitize(u->name()) + "_state", 2);
+  for (const auto& u : sim.units()) var(signal_name(u->name()) + "_state", 2);
   fstWriterSetUpscope(ctx_);
   var("frames_done", 16);
   fstWriterSetUpscope(ctx_);

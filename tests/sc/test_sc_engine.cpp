@@ -86,7 +86,6 @@ FstDump read_fst(const std::string& path) {
   REQUIRE(ctx != nullptr);
   d.end_time = fstReaderGetEndTime(ctx);
   d.timescale = fstReaderGetTimescale(ctx);
-  std::string scope;
   while (const fstHier* h = fstReaderIterateHier(ctx)) {
     if (h->htyp == FST_HT_VAR) d.names.push_back(h->u.var.name);
   }
@@ -160,10 +159,7 @@ TEST_CASE("FST waveforms: cycle c shows that cycle's level, strobes and state", 
   }
   const FstDump d = read_fst(path);
   const std::uint64_t period = 10000;
-  std::string n = fifo.name();
-  for (char& ch : n) {
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  }
+  const std::string n = WaveTrace::signal_name(fifo.name());
   const std::size_t sl = index_of(d, n + "_level"), sp = index_of(d, n + "_push"),
                     ss = index_of(d, unit.name() + "_state");
   REQUIRE(level.size() == sim.kernel().now());
@@ -195,10 +191,7 @@ TEST_CASE("FST waveforms hold every cycle: strobes and states add up to the coun
   CHECK(d.end_time == (r.cycles - 1) * period);
   CHECK(d.names.size() == 3 * a.sim->buffers().size() + a.sim->units().size() + 1);
   for (const auto& b : a.sim->buffers()) {
-    std::string n = b->name();
-    for (char& ch : n) {
-      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-    }
+    const std::string n = WaveTrace::signal_name(b->name());
     INFO(n);
     CHECK(cycles_at(d, index_of(d, n + "_push"), "1", period) == b->pushes());
     CHECK(cycles_at(d, index_of(d, n + "_pop"), "1", period) == b->pops());

@@ -27,6 +27,9 @@ class WaveTrace {
   /// Flushes and closes the file (also done by the destructor).
   void close();
   const std::string& path() const { return path_; }
+  /// A FIFO or module name as a signal / SystemC object name: every character but [A-Za-z0-9_]
+  /// becomes '_' ("gc0.out->sad0.in" -> "gc0_out__sad0_in").
+  static std::string signal_name(std::string s);
   std::size_t signals() const { return sig_.size(); }
 
  private:
