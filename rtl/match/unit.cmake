@@ -3,7 +3,8 @@
 # the wrapper sm_match_bench, one Verilated model per lane count: 1, 3, 8 and 16 lanes with 2, 4, 6
 # and 3 cameras, 40 x 24 px, 16 disparities (40 for 16 lanes, so that it too sees several groups
 # per pixel). Four models cover every unit at 1 lane, a count that is no power of two, 8 and the
-# largest legal count, within the CI build budget.
+# largest legal count, within the CI build budget. The board's RTL wrappers use the three units of
+# each parameter set as separate models (V{sm_sad,sm_ssad,sm_min_find}_p<lanes>).
 set(SM_MATCH_DIR ${SM_UNIT_DIR})
 set(SM_MATCH_PRIM ${SM_RTL_DIR}/prim/sm_stream_fifo.sv ${SM_RTL_DIR}/prim/sm_stream_reg.sv)
 set(SM_MATCH_UNITS ${SM_MATCH_DIR}/sm_sad.sv ${SM_MATCH_DIR}/sm_ssad.sv
@@ -23,6 +24,17 @@ foreach(model "p1;2;1;16" "p3;4;3;16" "p8;6;8;16" "p16;3;16;40")
               SOURCES ${SM_MATCH_PRIM} ${SM_MATCH_UNITS} ${SM_MATCH_DIR}/sm_match_bench.sv
               PARAMS -GNumCams=${cams} -GLanes=${lanes} -GMaxWidth=40 -GMaxHeight=24
                      -GMaxDisp=${disp})
+  # The same units as separate top-level models, for the board's RTL wrappers
+  # (systemc/src/rtl_units.cpp): a slot evaluates its own unit only, not all three of the bench.
+  sm_verilate(NAME sm_sad_${name} TOP sm_sad
+              SOURCES ${SM_MATCH_PRIM} ${SM_MATCH_DIR}/sm_sad.sv
+              PARAMS -GNumCams=${cams} -GLanes=${lanes})
+  sm_verilate(NAME sm_ssad_${name} TOP sm_ssad
+              SOURCES ${SM_MATCH_PRIM} ${SM_MATCH_DIR}/sm_ssad.sv
+              PARAMS -GLanes=${lanes} -GMaxWidth=40 -GMaxHeight=24 -GMaxDisp=${disp})
+  sm_verilate(NAME sm_min_find_${name} TOP sm_min_find
+              SOURCES ${SM_MATCH_PRIM} ${SM_MATCH_DIR}/sm_min_find.sv
+              PARAMS -GLanes=${lanes} -GMaxDisp=${disp})
 endforeach()
 
 # Negative tests: the elaboration-time parameter checks fire.

@@ -2,16 +2,27 @@
 // Verilated wrappers of the front and the matching units: see rtl_units.hpp.
 #include "sm/board/rtl_units.hpp"
 
+#include <algorithm>
+#include <deque>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #ifdef SM_BOARD_HAVE_MATCH_RTL
-#include "Vsm_match_bench_p1.h"
-#include "Vsm_match_bench_p3.h"
-#include "Vsm_match_bench_p8.h"
-#if __has_include("Vsm_match_bench_p16.h")
-#include "Vsm_match_bench_p16.h"
+#include "Vsm_min_find_p1.h"
+#include "Vsm_min_find_p3.h"
+#include "Vsm_min_find_p8.h"
+#include "Vsm_sad_p1.h"
+#include "Vsm_sad_p3.h"
+#include "Vsm_sad_p8.h"
+#include "Vsm_ssad_p1.h"
+#include "Vsm_ssad_p3.h"
+#include "Vsm_ssad_p8.h"
+#if __has_include("Vsm_sad_p16.h")
+#include "Vsm_min_find_p16.h"
+#include "Vsm_sad_p16.h"
+#include "Vsm_ssad_p16.h"
 #define SM_HAVE_P16 1
 #endif
 #endif
@@ -25,19 +36,30 @@
 namespace sm::board {
 namespace {
 
-// ---- bit packing for integral ports and VlWide ports (32-bit words, LSB first)
+// ---- bit packing for integral ports and VlWide ports (32-bit words, LSB first), a word at a time
 void put_words(std::uint32_t* w, int lsb, int width, std::uint64_t v) {
-  for (int i = 0; i < width; ++i) {
-    const int b = lsb + i;
-    const std::uint32_t bit = static_cast<std::uint32_t>((v >> i) & 1u);
-    w[b / 32] = (w[b / 32] & ~(1u << (b % 32))) | (bit << (b % 32));
+  if (width < 64) v &= (1ull << width) - 1;
+  int i = lsb / 32, s = lsb % 32;
+  while (width > 0) {
+    const int n = std::min(width, 32 - s);
+    const std::uint32_t m = (n == 32 ? ~0u : ((1u << n) - 1)) << s;
+    w[i] = (w[i] & ~m) | ((static_cast<std::uint32_t>(v) << s) & m);
+    v >>= n;
+    width -= n;
+    ++i;
+    s = 0;
   }
 }
 std::uint64_t get_words(const std::uint32_t* w, int lsb, int width) {
   std::uint64_t v = 0;
-  for (int i = 0; i < width; ++i) {
-    const int b = lsb + i;
-    v |= static_cast<std::uint64_t>((w[b / 32] >> (b % 32)) & 1u) << i;
+  int i = lsb / 32, s = lsb % 32, done = 0;
+  while (done < width) {
+    const int n = std::min(width - done, 32 - s);
+    const std::uint32_t m = n == 32 ? ~0u : ((1u << n) - 1);
+    v |= static_cast<std::uint64_t>((w[i] >> s) & m) << done;
+    done += n;
+    ++i;
+    s = 0;
   }
   return v;
 }
@@ -147,123 +169,79 @@ struct StreamPos {
 };
 
 #ifdef SM_BOARD_HAVE_MATCH_RTL
-template <typename M>
-struct Cfg;
+/// The separate models of the three units for one parameter set of rtl/match/unit.cmake (the
+/// parameters of sm_match_bench_p<lanes>): a slot evaluates its own unit only.
+template <int Lanes>
+struct MatchModels;
 template <>
-struct Cfg<Vsm_match_bench_p1> {
-  static constexpr int kLanes = 1, kCams = 2;
+struct MatchModels<1> {
+  using Sad = Vsm_sad_p1;
+  using Ssad = Vsm_ssad_p1;
+  using MinFind = Vsm_min_find_p1;
+  static constexpr int kCams = 2;
 };
 template <>
-struct Cfg<Vsm_match_bench_p3> {
-  static constexpr int kLanes = 3, kCams = 4;
+struct MatchModels<3> {
+  using Sad = Vsm_sad_p3;
+  using Ssad = Vsm_ssad_p3;
+  using MinFind = Vsm_min_find_p3;
+  static constexpr int kCams = 4;
 };
 template <>
-struct Cfg<Vsm_match_bench_p8> {
-  static constexpr int kLanes = 8, kCams = 6;
+struct MatchModels<8> {
+  using Sad = Vsm_sad_p8;
+  using Ssad = Vsm_ssad_p8;
+  using MinFind = Vsm_min_find_p8;
+  static constexpr int kCams = 6;
 };
 #ifdef SM_HAVE_P16
 template <>
-struct Cfg<Vsm_match_bench_p16> {
-  static constexpr int kLanes = 16, kCams = 3;
+struct MatchModels<16> {
+  using Sad = Vsm_sad_p16;
+  using Ssad = Vsm_ssad_p16;
+  using MinFind = Vsm_min_find_p16;
+  static constexpr int kCams = 3;
 };
 #endif
 
 constexpr int kMaxW = 40, kMaxH = 24, kMaxD = 16;
 
-/// One unit of a bench model (the other two stay idle).
-template <typename M>
-class RtlUnit : public RtlWrapper<M> {
-  using RtlWrapper<M>::m_, RtlWrapper<M>::in, RtlWrapper<M>::kind, RtlWrapper<M>::name;
-
- public:
-  static constexpr int P = Cfg<M>::kLanes;
-  RtlUnit(const std::string& name, Kind kind, const Board& b, const Slot& s, const FrameData& data,
-          int rows, int y_offset)
+/// What the wrappers of the three matching units share: geometry, the golden-data checks, the
+/// output positions and a per-position cache of the input beats' packed payload (every simulated
+/// frame has the same input, so the payload of beat (x, y, g) is packed once; the markers are
+/// packed per beat from the beat itself).
+template <typename M, int P, typename Port>
+class RtlMatch : public RtlWrapper<M> {
+ protected:
+  using RtlWrapper<M>::name;
+  RtlMatch(const std::string& name, Kind kind, const Board& b, const Slot& s,
+           const FrameData& data, int rows, int y_offset)
       : RtlWrapper<M>(name, kind), data_(data), W_(b.width), H_(rows), yoff_(y_offset), d0_(s.d0),
-        d1_(s.d1), N_(b.cameras), r_(b.params.window / 2) {
+        d1_(s.d1), N_(b.cameras) {
     G_ = (d1_ - d0_ + P - 1) / P;
-    m_->ssad_cfg_width_i = static_cast<std::uint8_t>(W_);
-    m_->ssad_cfg_height_i = static_cast<std::uint8_t>(H_);
-    m_->ssad_cfg_disp_i = static_cast<std::uint8_t>(d1_ - d0_);
-    m_->ssad_cfg_window_i = static_cast<std::uint8_t>(b.params.window);
-    m_->mf_cfg_disp_i = static_cast<std::uint8_t>(d1_ - d0_);
-    m_->sad_in_valid_i = m_->ssad_in_valid_i = m_->mf_in_valid_i = 0;
-    m_->sad_out_ready_i = m_->ssad_out_ready_i = m_->mf_out_ready_i = 0;
-    clear(m_->sad_in_data_i);
-    clear(m_->ssad_in_data_i);
-    clear(m_->mf_in_data_i);
-    switch (kind) {  // the handshake pins of this slot's unit
-      case Kind::Sad:
-        iv_ = &m_->sad_in_valid_i, ir_ = &m_->sad_in_ready_o, ov_ = &m_->sad_out_valid_o,
-        or_ = &m_->sad_out_ready_i;
-        break;
-      case Kind::Ssad:
-        iv_ = &m_->ssad_in_valid_i, ir_ = &m_->ssad_in_ready_o, ov_ = &m_->ssad_out_valid_o,
-        or_ = &m_->ssad_out_ready_i;
-        break;
-      default:
-        iv_ = &m_->mf_in_valid_i, ir_ = &m_->mf_in_ready_o, ov_ = &m_->mf_out_valid_o,
-        or_ = &m_->mf_out_ready_i;
-        break;
-    }
-    this->reset();
+    cache_.resize(std::size_t(data_.width()) * std::size_t(data_.height()) * std::size_t(G_));
+    cached_.assign(cache_.size(), 0);
   }
 
- private:
-  void drive(bool valid, bool oready) override {
-    if (valid) pack_input(in.Peek());
-    *iv_ = valid;
-    *or_ = oready;
-  }
-  bool in_ready() override { return *ir_; }
-  bool out_valid() override { return *ov_; }
-  void accepted(const Beat& b) override {
-    if (kind() == Kind::Sad) pending_.push_back(b);
-  }
   int d_of(int g, int l) const { return d0_ + g * P + l; }
-  bool core(int y) const { return y - yoff_ >= 0 && y - yoff_ < H_; }
 
-  void pack_input(const Beat& b) {
-    switch (kind()) {
-      case Kind::Sad: {
-        constexpr int S = 8 * P * (Cfg<M>::kCams - 1);
-        auto& p = m_->sad_in_data_i;
-        put(p, S + 8 + 2, 1, b.sof);
-        put(p, S + 8 + 1, 1, b.eol);
-        put(p, S + 8, 1, b.eop);
-        put(p, S, 8, data_.base_sample(b.x, b.y));
-        for (int l = 0; l < P; ++l) {
-          const int d = d_of(b.g, l);
-          for (int c = 1; c < Cfg<M>::kCams; ++c) {
-            const std::uint64_t v = (d < d1_ && c < N_) ? data_.sample(c, d, b.x, b.y) : 0;
-            put(p, 8 * (l * (Cfg<M>::kCams - 1) + c - 1), 8, v);
-          }
-        }
-        break;
+  /// The packed payload of input beat b (markers clear), computed by fill(port, b) once per
+  /// position.
+  template <typename Fill>
+  const Port& payload(const Beat& b, Fill&& fill) {
+    if (b.x < data_.width() && b.y < data_.height() && b.g < G_) {
+      const std::size_t i =
+          (std::size_t(b.y) * std::size_t(data_.width()) + b.x) * std::size_t(G_) + b.g;
+      if (!cached_[i]) {
+        clear(cache_[i]);
+        fill(cache_[i], b);
+        cached_[i] = 1;
       }
-      case Kind::Ssad: {
-        auto& p = m_->ssad_in_data_i;
-        put(p, 11 * P + 2, 1, b.sof);
-        put(p, 11 * P + 1, 1, b.eol);
-        put(p, 11 * P, 1, b.eop);
-        for (int l = 0; l < P; ++l) {
-          const int d = d_of(b.g, l);
-          put(p, 11 * l, 11, d < d1_ ? data_.sad(d, b.x, b.y) : 0);
-        }
-        break;
-      }
-      default: {
-        auto& p = m_->mf_in_data_i;
-        put(p, 18 * P + 2, 1, b.sof);
-        put(p, 18 * P + 1, 1, b.eol);
-        put(p, 18 * P, 1, b.eop);
-        for (int l = 0; l < P; ++l) {
-          const int d = d_of(b.g, l);
-          put(p, 18 * l, 18, d < d1_ ? data_.ssad(d, b.x, b.y) : 0);
-        }
-        break;
-      }
+      return cache_[i];
     }
+    clear(scratch_);
+    fill(scratch_, b);
+    return scratch_;
   }
 
   [[noreturn]] void mismatch(const std::string& what, int x, int y, int d, std::uint64_t want,
@@ -272,59 +250,6 @@ class RtlUnit : public RtlWrapper<M> {
     os << "rtl '" << name() << "': " << what << " at (x " << x << ", y " << y << ", d " << d
        << "): expected " << want << ", got " << got;
     throw std::logic_error(os.str());
-  }
-
-  /// The output beat: its position in stream order, its data checked against the golden model.
-  Beat take_output() override {
-    Beat b;
-    switch (kind()) {
-      case Kind::Sad: {
-        b = pending_.front();
-        pending_.pop_front();
-        const auto& p = m_->sad_out_data_o;
-        check_marks(b, get(p, 11 * P + 2, 1), get(p, 11 * P + 1, 1), get(p, 11 * P, 1));
-        for (int l = 0; l < P; ++l) {
-          const int d = d_of(b.g, l);
-          if (d >= d1_) continue;
-          const std::uint64_t got = get(p, 11 * l, 11);
-          if (got != data_.sad(d, b.x, b.y)) mismatch("SAD", b.x, b.y, d, data_.sad(d, b.x, b.y), got);
-        }
-        return b;
-      }
-      case Kind::Ssad: {
-        b = next_position(true);
-        const auto& p = m_->ssad_out_data_o;
-        check_marks(b, get(p, 18 * P + 2, 1), get(p, 18 * P + 1, 1), get(p, 18 * P, 1));
-        // rows of a stripe's overlap see the stripe-clipped window: checked only in the core
-        const bool full = yoff_ == 0 && H_ == data_.height();
-        for (int l = 0; l < P && full; ++l) {
-          const int d = d_of(b.g, l);
-          if (d >= d1_) continue;
-          const std::uint64_t got = get(p, 18 * l, 18);
-          if (got != data_.ssad(d, b.x, b.y)) mismatch("SSAD", b.x, b.y, d, data_.ssad(d, b.x, b.y), got);
-        }
-        return b;
-      }
-      default: {
-        b = next_position(false);
-        const auto& p = m_->mf_out_data_o;
-        b.sof = static_cast<std::uint8_t>(get(p, 81, 1));
-        b.eol = static_cast<std::uint8_t>(get(p, 80, 1));
-        MinFindOut mf;
-        mf.disp = static_cast<std::uint16_t>(get(p, 72, 8));
-        mf.best = static_cast<std::uint32_t>(get(p, 54, 18));
-        mf.left = static_cast<std::uint32_t>(get(p, 36, 18));
-        mf.right = static_cast<std::uint32_t>(get(p, 18, 18));
-        mf.second = static_cast<std::uint32_t>(get(p, 0, 18));
-        // the sub-range values the merge needs are not RTL outputs yet: from the golden model
-        b.mf = data_.sub(d0_, d1_, b.x, b.y);
-        if (yoff_ == 0 && H_ == data_.height() && mf != b.mf.mf) {
-          mismatch("min-finder disp/best/left/right/second", b.x, b.y, mf.disp, b.mf.mf.disp, mf.disp);
-        }
-        b.mf.mf = mf;
-        return b;
-      }
-    }
   }
   void check_marks(const Beat& b, std::uint64_t sof, std::uint64_t eol, std::uint64_t eop) const {
     if (sof != b.sof || eol != b.eol || eop != b.eop) {
@@ -346,17 +271,203 @@ class RtlUnit : public RtlWrapper<M> {
     pos_.advance(groups ? G_ : 1, W_, H_);
     return b;
   }
+  /// Whether the slot sees the whole frame (stripe overlaps see clipped windows: unchecked).
+  bool full() const { return yoff_ == 0 && H_ == data_.height(); }
 
   const FrameData& data_;
-  int W_, H_, yoff_, d0_, d1_, N_, r_, G_ = 1;
-  std::uint8_t *iv_ = nullptr, *ir_ = nullptr, *ov_ = nullptr, *or_ = nullptr;
-  std::deque<Beat> pending_;
+  int W_, H_, yoff_, d0_, d1_, N_, G_ = 1;
   StreamPos pos_;
+
+ private:
+  std::vector<Port> cache_;
+  std::vector<std::uint8_t> cached_;
+  Port scratch_{};
 };
 
-template <typename M>
+/// sm_sad: input GC beats (base sample and P x (cameras - 1) samples), output SAD beats.
+template <int P>
+class RtlSad : public RtlMatch<typename MatchModels<P>::Sad, P,
+                               std::remove_reference_t<decltype(MatchModels<P>::Sad::gc_data_i)>> {
+  using M = typename MatchModels<P>::Sad;
+  using Base = RtlMatch<M, P, std::remove_reference_t<decltype(M::gc_data_i)>>;
+  using Base::m_, Base::in, Base::data_, Base::d1_, Base::N_;
+  static constexpr int kCams = MatchModels<P>::kCams, S = 8 * P * (kCams - 1);
+
+ public:
+  RtlSad(const std::string& name, const Board& b, const Slot& s, const FrameData& data, int rows,
+         int y_offset)
+      : Base(name, Kind::Sad, b, s, data, rows, y_offset) {
+    m_->gc_valid_i = 0;
+    m_->sad_ready_i = 0;
+    clear(m_->gc_data_i);
+    this->reset();
+  }
+
+ private:
+  void drive(bool valid, bool oready) override {
+    if (valid) {
+      const Beat& b = in.Peek();
+      m_->gc_data_i = this->payload(b, [this](auto& p, const Beat& x) { fill(p, x); });
+      put(m_->gc_data_i, S + 8, 3, std::uint64_t{b.sof} << 2 | std::uint64_t{b.eol} << 1 | b.eop);
+    }
+    m_->gc_valid_i = valid;
+    m_->sad_ready_i = oready;
+  }
+  template <typename T>
+  void fill(T& p, const Beat& b) const {
+    put(p, S, 8, data_.base_sample(b.x, b.y));
+    for (int l = 0; l < P; ++l) {
+      const int d = this->d_of(b.g, l);
+      for (int c = 1; c < kCams; ++c) {
+        const std::uint64_t v = (d < d1_ && c < N_) ? data_.sample(c, d, b.x, b.y) : 0;
+        put(p, 8 * (l * (kCams - 1) + c - 1), 8, v);
+      }
+    }
+  }
+  bool in_ready() override { return m_->gc_ready_o; }
+  bool out_valid() override { return m_->sad_valid_o; }
+  void accepted(const Beat& b) override { pending_.push_back(b); }
+  Beat take_output() override {
+    Beat b = pending_.front();
+    pending_.pop_front();
+    const auto& p = m_->sad_data_o;
+    this->check_marks(b, get(p, 11 * P + 2, 1), get(p, 11 * P + 1, 1), get(p, 11 * P, 1));
+    for (int l = 0; l < P; ++l) {
+      const int d = this->d_of(b.g, l);
+      if (d >= d1_) continue;
+      const std::uint64_t got = get(p, 11 * l, 11);
+      if (got != data_.sad(d, b.x, b.y)) this->mismatch("SAD", b.x, b.y, d, data_.sad(d, b.x, b.y), got);
+    }
+    return b;
+  }
+
+  std::deque<Beat> pending_;
+};
+
+/// sm_ssad: input SAD beats, output SSAD beats.
+template <int P>
+class RtlSsad
+    : public RtlMatch<typename MatchModels<P>::Ssad, P,
+                      std::remove_reference_t<decltype(MatchModels<P>::Ssad::sad_data_i)>> {
+  using M = typename MatchModels<P>::Ssad;
+  using Base = RtlMatch<M, P, std::remove_reference_t<decltype(M::sad_data_i)>>;
+  using Base::m_, Base::in, Base::data_, Base::d1_, Base::W_, Base::H_;
+
+ public:
+  RtlSsad(const std::string& name, const Board& b, const Slot& s, const FrameData& data, int rows,
+          int y_offset)
+      : Base(name, Kind::Ssad, b, s, data, rows, y_offset) {
+    m_->cfg_width_i = static_cast<std::uint8_t>(W_);
+    m_->cfg_height_i = static_cast<std::uint8_t>(H_);
+    m_->cfg_disp_i = static_cast<std::uint8_t>(s.d1 - s.d0);
+    m_->cfg_window_i = static_cast<std::uint8_t>(b.params.window);
+    m_->sad_valid_i = 0;
+    m_->ssad_ready_i = 0;
+    clear(m_->sad_data_i);
+    this->reset();
+  }
+
+ private:
+  void drive(bool valid, bool oready) override {
+    if (valid) {
+      const Beat& b = in.Peek();
+      m_->sad_data_i = this->payload(b, [this](auto& p, const Beat& x) {
+        for (int l = 0; l < P; ++l) {
+          const int d = this->d_of(x.g, l);
+          put(p, 11 * l, 11, d < d1_ ? data_.sad(d, x.x, x.y) : 0);
+        }
+      });
+      put(m_->sad_data_i, 11 * P, 3, std::uint64_t{b.sof} << 2 | std::uint64_t{b.eol} << 1 | b.eop);
+    }
+    m_->sad_valid_i = valid;
+    m_->ssad_ready_i = oready;
+  }
+  bool in_ready() override { return m_->sad_ready_o; }
+  bool out_valid() override { return m_->ssad_valid_o; }
+  Beat take_output() override {
+    const Beat b = this->next_position(true);
+    const auto& p = m_->ssad_data_o;
+    this->check_marks(b, get(p, 18 * P + 2, 1), get(p, 18 * P + 1, 1), get(p, 18 * P, 1));
+    // rows of a stripe's overlap see the stripe-clipped window: checked only in the core
+    if (!this->full()) return b;
+    for (int l = 0; l < P; ++l) {
+      const int d = this->d_of(b.g, l);
+      if (d >= d1_) continue;
+      const std::uint64_t got = get(p, 18 * l, 18);
+      if (got != data_.ssad(d, b.x, b.y)) this->mismatch("SSAD", b.x, b.y, d, data_.ssad(d, b.x, b.y), got);
+    }
+    return b;
+  }
+};
+
+/// sm_min_find: input SSAD beats, output min-finder beats.
+template <int P>
+class RtlMinFind
+    : public RtlMatch<typename MatchModels<P>::MinFind, P,
+                      std::remove_reference_t<decltype(MatchModels<P>::MinFind::ssad_data_i)>> {
+  using M = typename MatchModels<P>::MinFind;
+  using Base = RtlMatch<M, P, std::remove_reference_t<decltype(M::ssad_data_i)>>;
+  using Base::m_, Base::in, Base::data_, Base::d0_, Base::d1_;
+
+ public:
+  RtlMinFind(const std::string& name, const Board& b, const Slot& s, const FrameData& data,
+             int rows, int y_offset)
+      : Base(name, Kind::MinFind, b, s, data, rows, y_offset) {
+    m_->cfg_disp_i = static_cast<std::uint8_t>(s.d1 - s.d0);
+    m_->ssad_valid_i = 0;
+    m_->mf_ready_i = 0;
+    clear(m_->ssad_data_i);
+    this->reset();
+  }
+
+ private:
+  void drive(bool valid, bool oready) override {
+    if (valid) {
+      const Beat& b = in.Peek();
+      m_->ssad_data_i = this->payload(b, [this](auto& p, const Beat& x) {
+        for (int l = 0; l < P; ++l) {
+          const int d = this->d_of(x.g, l);
+          put(p, 18 * l, 18, d < d1_ ? data_.ssad(d, x.x, x.y) : 0);
+        }
+      });
+      put(m_->ssad_data_i, 18 * P, 3, std::uint64_t{b.sof} << 2 | std::uint64_t{b.eol} << 1 | b.eop);
+    }
+    m_->ssad_valid_i = valid;
+    m_->mf_ready_i = oready;
+  }
+  bool in_ready() override { return m_->ssad_ready_o; }
+  bool out_valid() override { return m_->mf_valid_o; }
+  Beat take_output() override {
+    Beat b = this->next_position(false);
+    const auto& p = m_->mf_data_o;
+    b.sof = static_cast<std::uint8_t>(get(p, 81, 1));
+    b.eol = static_cast<std::uint8_t>(get(p, 80, 1));
+    MinFindOut mf;
+    mf.disp = static_cast<std::uint16_t>(get(p, 72, 8));
+    mf.best = static_cast<std::uint32_t>(get(p, 54, 18));
+    mf.left = static_cast<std::uint32_t>(get(p, 36, 18));
+    mf.right = static_cast<std::uint32_t>(get(p, 18, 18));
+    mf.second = static_cast<std::uint32_t>(get(p, 0, 18));
+    // the sub-range values the merge needs are not RTL outputs yet: from the golden model
+    b.mf = data_.sub(d0_, d1_, b.x, b.y);
+    if (this->full() && mf != b.mf.mf) {
+      this->mismatch("min-finder disp/best/left/right/second", b.x, b.y, mf.disp, b.mf.mf.disp, mf.disp);
+    }
+    b.mf.mf = mf;
+    return b;
+  }
+};
+
+template <int P>
 std::unique_ptr<Unit> make(const Board& b, const Slot& s, const FrameData& data, int rows, int yoff) {
-  return std::make_unique<RtlUnit<M>>(s.name, s.kind, b, s, data, rows, yoff);
+  switch (s.kind) {
+    case Kind::Sad:
+      return std::make_unique<RtlSad<P>>(s.name, b, s, data, rows, yoff);
+    case Kind::Ssad:
+      return std::make_unique<RtlSsad<P>>(s.name, b, s, data, rows, yoff);
+    default:
+      return std::make_unique<RtlMinFind<P>>(s.name, b, s, data, rows, yoff);
+  }
 }
 
 std::unique_ptr<Unit> make_match_unit(const Board& b, const Slot& s, const FrameData& data,
@@ -371,20 +482,20 @@ std::unique_ptr<Unit> make_match_unit(const Board& b, const Slot& s, const Frame
   }
 #ifdef SM_HAVE_P16
   if (s.lanes == 16 && (s.kind != Kind::Sad || b.cameras == 3)) {
-    return make<Vsm_match_bench_p16>(b, s, data, rows, y_offset);
+    return make<16>(b, s, data, rows, y_offset);
   }
 #endif
   if (s.kind == Kind::Sad) {
-    if (s.lanes == 1 && b.cameras == 2) return make<Vsm_match_bench_p1>(b, s, data, rows, y_offset);
-    if (s.lanes == 3 && b.cameras == 4) return make<Vsm_match_bench_p3>(b, s, data, rows, y_offset);
-    if (s.lanes == 8 && b.cameras == 6) return make<Vsm_match_bench_p8>(b, s, data, rows, y_offset);
+    if (s.lanes == 1 && b.cameras == 2) return make<1>(b, s, data, rows, y_offset);
+    if (s.lanes == 3 && b.cameras == 4) return make<3>(b, s, data, rows, y_offset);
+    if (s.lanes == 8 && b.cameras == 6) return make<8>(b, s, data, rows, y_offset);
     throw std::invalid_argument(w + "no SAD model for " + std::to_string(b.cameras) +
                                 " cameras and " + std::to_string(s.lanes) +
                                 " lanes (models: 2 cameras 1 lane, 4 cameras 3 lanes, 6 cameras 8 lanes)");
   }
-  if (s.lanes == 1) return make<Vsm_match_bench_p1>(b, s, data, rows, y_offset);
-  if (s.lanes == 3) return make<Vsm_match_bench_p3>(b, s, data, rows, y_offset);
-  if (s.lanes == 8) return make<Vsm_match_bench_p8>(b, s, data, rows, y_offset);
+  if (s.lanes == 1) return make<1>(b, s, data, rows, y_offset);
+  if (s.lanes == 3) return make<3>(b, s, data, rows, y_offset);
+  if (s.lanes == 8) return make<8>(b, s, data, rows, y_offset);
   throw std::invalid_argument(w + "no model for " + std::to_string(s.lanes) +
                               " lanes (models: 1, 3, 8 lanes)");
 }

@@ -2,7 +2,8 @@
 // The cycle models against their Verilated RTL: the same input beats under the same seeded random
 // input gaps and output back-pressure give the same output beats in the same cycles (and the
 // RTL's data equals the golden model, which the wrapper checks beat by beat).
-// - SAD, SSAD and min-finder (sm_match_bench models of rtl/match): 1, 3, 8 (and 16) lanes, two
+// - SAD, SSAD and min-finder (their own sm_sad / sm_ssad / sm_min_find models of rtl/match, the
+//   board's impl: rtl wrappers): 1, 3, 8 (and 16) lanes, two
 //   windows, two back-to-back frames, with and without stalls;
 // - geometry compensation (sm_gc models of rtl/gc): 4 camera/lane sets, three frames;
 // - the front (sm_front models of rtl/front: LoG + compressor of every camera, joined): kernel
@@ -209,7 +210,7 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 }
 #else
 TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
-#if __has_include("Vsm_match_bench_p16.h")
+#if __has_include("Vsm_sad_p16.h")
   const int lanes = GENERATE(1, 3, 8, 16);
 #else
   const int lanes = GENERATE(1, 3, 8);

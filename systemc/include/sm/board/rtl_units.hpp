@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
-// Verilated RTL of the matching units (sm_sad, sm_ssad, sm_min_find, through the sm_match_bench
-// models of rtl/match/unit.cmake) and of the front (sm_front: LoG + compressor of every camera and
-// their join, the sm_front_s3 / sm_front_s11 models of rtl/front/unit.cmake) in thin clocked
-// wrappers with the board's In/Out ports: per cycle a wrapper drives valid/data from the input FIFO
-// and ready from the output FIFOs, settles the model (clk low), transfers on valid && ready, and
-// raises the clock. The wrapper builds each input beat's data from FrameData and checks every
-// output beat's data against it (an std::logic_error names unit, position and values on a
-// mismatch); downstream it sends the same index beats as the cycle models, so a board can mix
-// both. Matching models exist for 40 x 24 px, 16 disparities at most and (cameras, lanes) =
-// (2, 1), (4, 3), (6, 8); the front model for 64 x 64 px at most, 2..6 cameras, log_size 3 or 11.
+// Verilated RTL of the matching units (sm_sad, sm_ssad, sm_min_find, each its own top-level model
+// V<unit>_p<lanes> of rtl/match/unit.cmake, with the parameters of sm_match_bench_p<lanes>) and of
+// the front (sm_front: LoG + compressor of every camera and their join, the sm_front_s3 /
+// sm_front_s11 models of rtl/front/unit.cmake) in thin clocked wrappers with the board's In/Out
+// ports: per cycle a wrapper drives valid/data from the input FIFO and ready from the output FIFOs,
+// settles the model (clk low), transfers on valid && ready, and raises the clock. The wrapper
+// builds each input beat's data from FrameData (packed once per beat position: every frame has the
+// same input) and checks every output beat's data against it (an std::logic_error names unit,
+// position and values on a mismatch); downstream it sends the same index beats as the cycle
+// models, so a board can mix both. Matching models exist for 40 x 24 px, 16 disparities at most
+// and (cameras, lanes) = (2, 1), (4, 3), (6, 8) (and (3, 16), 40 disparities, when built); the
+// front model for 64 x 64 px at most, 2..6 cameras, log_size 3 or 11.
 #pragma once
 
 #include <memory>
