@@ -5,7 +5,7 @@ set(SM_COMPACT_DIR ${SM_UNIT_DIR})
 set(SM_COMPACT_GEN_SOURCES ${SM_RTL_DIR}/gc/sm_gc_table_mem.sv ${SM_COMPACT_DIR}/sm_gc_bilerp.sv
     ${SM_COMPACT_DIR}/sm_gc_compact.sv)
 set(SM_COMPACT_GC_SOURCES ${SM_RTL_DIR}/prim/sm_stream_fifo.sv ${SM_RTL_DIR}/gc/sm_gc_interp.sv
-    ${SM_RTL_DIR}/gc/sm_gc_coord.sv ${SM_RTL_DIR}/gc/sm_gc_frame_mem.sv ${SM_COMPACT_GEN_SOURCES}
+    ${SM_RTL_DIR}/gc/sm_gc_coord.sv ${SM_COMPACT_GEN_SOURCES}
     ${SM_RTL_DIR}/gc/sm_gc.sv)
 
 sm_rtl_lint(${SM_COMPACT_DIR}/sm_gc_bilerp.sv)

@@ -41,7 +41,7 @@
 // two <= 2^t); this is exactly the condition under which no group straddles a segment boundary,
 // asserted on the configuration.
 //
-// Frame store (sm_gc_frame_mem): per camera 2 x 2^YBits x 2^XBits codes addressed {buffer, y, x}
+// Frame store (sm_gc_table_mem, Init = 0): per camera 2 x 2^YBits x 2^XBits codes addressed {buffer, y, x}
 // (no multiplier; MaxWidth / MaxHeight that are powers of two waste nothing); 4 (1 + P
 // (NumCams - 1)) code reads per cycle. All memories are modelled as multi-ported arrays; their
 // headers say how a real implementation banks / replicates them.
@@ -601,9 +601,11 @@ module sm_gc #(
     localparam int unsigned First = c == 0 ? 0 : 1 + (c - 1) * Lanes;
     localparam int unsigned Num = c == 0 ? 1 : Lanes;
 
-    sm_gc_frame_mem #(
-      .AddrBits(FsAddrBits),
-      .NumRd(4 * Num)
+    sm_gc_table_mem #(
+      .Init(0),
+      .Depth(1 << FsAddrBits),
+      .NumRd(4 * Num),
+      .WordBits(CodeBits)
     ) u_frame (
       .clk_i,
       .wr_en_i(in_pop),

@@ -350,17 +350,27 @@ GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const
 
 // ---------------------------------------------------------------- detectors
 
+namespace {
+
+/// An empty detection of the disparity map's size: nothing processed, heights NaN.
+Detection empty_detection(const Image<float>& disp, const char* method) {
+  Detection det;
+  det.method = method;
+  det.processed = Image<std::uint8_t>(disp.width(), disp.height(), 0);
+  det.height_m = Image<float>(disp.width(), disp.height(), kNaN);
+  return det;
+}
+
+}  // namespace
+
 Detection detect(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                  const DetectOptions& opt) {
   check_inputs(disp, conf);
   geo.validate();
   opt.validate();
-  Detection det;
-  det.method = "plane";
+  Detection det = empty_detection(disp, "plane");
   det.plane = fit_ground(disp, conf, geo, opt.hough);
   const int w = disp.width(), h = disp.height();
-  det.processed = Image<std::uint8_t>(w, h, 0);
-  det.height_m = Image<float>(w, h, kNaN);
   cv::Mat mask(h, w, CV_8U, cv::Scalar(0));
   if (det.plane.found) {
     const double d_far = geo.focal_px * geo.baseline_m / opt.max_range_m;
@@ -397,14 +407,15 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
   check_inputs(disp, conf);
   geo.validate();
   opt.validate();
-  Detection det;
-  det.method = "rows";
+  Detection det = empty_detection(disp, "rows");
   const int w = disp.width(), h = disp.height();
-  det.processed = Image<std::uint8_t>(w, h, 0);
-  det.height_m = Image<float>(w, h, kNaN);
   cv::Mat mask(h, w, CV_8U, cv::Scalar(0));
   const double d_far = geo.focal_px * geo.baseline_m / opt.max_range_m;
   const double d_near = geo.focal_px * geo.baseline_m / opt.min_range_m;
+  // processed: in the range band and confident (NaN disparities fail both comparisons)
+  const auto usable = [&](double d, float c) {
+    return d >= d_far && d <= d_near && c >= opt.min_confidence;
+  };
   const int nbins = static_cast<int>(std::ceil(d_near)) + 2;
   std::vector<int> hist(static_cast<std::size_t>(nbins));
   for (int y = 0; y < h; ++y) {
@@ -414,7 +425,7 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
     int count = 0;
     for (int x = 0; x < w; ++x) {
       const double d = dr[x];
-      if (d < d_far || d > d_near || !(cr[x] >= opt.min_confidence)) continue;
+      if (!usable(d, cr[x])) continue;
       ++hist[static_cast<std::size_t>(d)];
       ++count;
     }
@@ -440,7 +451,7 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
     double sum = 0, n = 0;
     for (int x = 0; x < w; ++x) {
       const double d = dr[x];
-      if (d < d_far || d > d_near || !(cr[x] >= opt.min_confidence)) continue;
+      if (!usable(d, cr[x])) continue;
       if (std::abs(static_cast<int>(d) - strongest) <= 1) {
         sum += d;
         ++n;
@@ -452,7 +463,7 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
     std::uint8_t* mr = mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < w; ++x) {
       const double d = dr[x];
-      if (d < d_far || d > d_near || !(cr[x] >= opt.min_confidence)) continue;
+      if (!usable(d, cr[x])) continue;
       pr[x] = 1;
       const double hm = geo.camera_height_m * (1.0 - g / d);
       hr[x] = static_cast<float>(hm);
