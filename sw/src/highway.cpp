@@ -2,6 +2,7 @@
 // Synthetic highway scenes (road, lane markings, guard rails, boxes, cones, sky), the seed's rig,
 // moving-vehicle frames with obstacle ground truth, and the road-plane table.
 #include "sm/sw/highway.hpp"
+#include "sm/sw/text.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -17,14 +18,9 @@ namespace sm::highway {
 
 namespace {
 
-using Eigen::Vector3d;
+using text::num;
 
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  while (s.size() > 1 && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
+using Eigen::Vector3d;
 
 void check_range(const std::string& field, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) {

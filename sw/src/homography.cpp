@@ -2,12 +2,12 @@
 // Homography estimation (normalised DLT), SSD refinement (Levenberg-Marquardt), parallel-plane
 // interpolation and the homography-based table schemes.
 #include "sm/sw/homography.hpp"
+#include "sm/sw/text.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -19,15 +19,11 @@ namespace sm::homography {
 
 namespace {
 
+using text::num;
+
 using Eigen::Matrix3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 /// Similarity that moves the centroid to 0 and the mean distance to sqrt(2); throws if collinear.
 Matrix3d normaliser(const Points& p, const char* which) {
@@ -42,8 +38,8 @@ Matrix3d normaliser(const Points& p, const char* which) {
   }
   mean /= static_cast<double>(p.size());
   if (!(mean > 0)) {
-    throw std::invalid_argument(std::string(which) + " points all coincide at (" + fmt(c.x()) +
-                                ", " + fmt(c.y()) + "): a homography needs 4 points, no 3 on a line");
+    throw std::invalid_argument(std::string(which) + " points all coincide at (" + num(c.x()) +
+                                ", " + num(c.y()) + "): a homography needs 4 points, no 3 on a line");
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   if (es.eigenvalues()(0) <= 1e-12 * es.eigenvalues()(1)) {
@@ -70,7 +66,7 @@ void check_invertible(const Matrix3d& h, const std::string& name) {
   check_finite(h, name);
   const Eigen::JacobiSVD<Matrix3d> svd(h);
   if (!(svd.singularValues()(2) > 1e-12 * svd.singularValues()(0))) {
-    throw std::invalid_argument(name + " is singular (det = " + fmt(h.determinant()) + ")");
+    throw std::invalid_argument(name + " is singular (det = " + num(h.determinant()) + ")");
   }
 }
 
@@ -347,11 +343,11 @@ double relative_scale(const Eigen::Matrix3d& h1, const Eigen::Matrix3d& h2) {
 Eigen::Matrix3d interpolate_planes(const Eigen::Matrix3d& h1, const Eigen::Matrix3d& h2, double z1,
                                    double z2, double z) {
   if (!(z1 > 0) || !std::isfinite(z1)) {
-    throw std::invalid_argument("z1 = " + fmt(z1) + " must be finite and > 0");
+    throw std::invalid_argument("z1 = " + num(z1) + " must be finite and > 0");
   }
-  if (!(z2 > 0)) throw std::invalid_argument("z2 = " + fmt(z2) + " must be > 0 (or infinity)");
-  if (z1 == z2) throw std::invalid_argument("z1 = z2 = " + fmt(z1) + ": the planes must differ");
-  if (!(z > 0)) throw std::invalid_argument("z = " + fmt(z) + " must be > 0 (or infinity)");
+  if (!(z2 > 0)) throw std::invalid_argument("z2 = " + num(z2) + " must be > 0 (or infinity)");
+  if (z1 == z2) throw std::invalid_argument("z1 = z2 = " + num(z1) + ": the planes must differ");
+  if (!(z > 0)) throw std::invalid_argument("z = " + num(z) + " must be > 0 (or infinity)");
   const double s = relative_scale(h1, h2);
   const double a = std::isinf(z2) ? z1 / z : (1.0 / z - 1.0 / z2) / (1.0 / z1 - 1.0 / z2);
   return unit(a * (h1 / s) + (1.0 - a) * h2);
@@ -366,10 +362,10 @@ PlanesMapping::PlanesMapping(const PlanesScheme& s) : s_(s) {
                                 std::to_string(s.h2.size()) + " plane-2 homographies");
   }
   if (!(s.z1 > 0) || !std::isfinite(s.z1)) {
-    throw std::invalid_argument("z1 = " + fmt(s.z1) + " must be finite and > 0");
+    throw std::invalid_argument("z1 = " + num(s.z1) + " must be finite and > 0");
   }
   if (!(s.z2 > 0) || s.z2 == s.z1) {
-    throw std::invalid_argument("z2 = " + fmt(s.z2) + " must be > 0 (or infinity) and differ from z1");
+    throw std::invalid_argument("z2 = " + num(s.z2) + " must be > 0 (or infinity) and differ from z1");
   }
   for (std::size_t c = 0; c < s.h1.size(); ++c) {
     const std::string cam = "camera " + std::to_string(c + 1);
@@ -384,7 +380,7 @@ PlanesMapping::PlanesMapping(const PlanesScheme& s) : s_(s) {
   if (!(d0_ > 1e-6)) {
     throw std::invalid_argument(
         "planes: camera 1's H1 and H2 map the base centre to the same point (displacement " +
-        fmt(d0_) + " px): they are not two distinct planes");
+        num(d0_) + " px): they are not two distinct planes");
   }
 }
 

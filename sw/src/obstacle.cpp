@@ -2,6 +2,7 @@
 // Ground plane by Hough vote, height above it, obstacle components, free space; seed 003's row
 // accumulation; the obstacle picture and JSON.
 #include "sm/sw/obstacle.hpp"
+#include "sm/sw/text.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -18,15 +19,10 @@ namespace sm::obstacle {
 
 namespace {
 
+using text::num;
+
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  while (s.size() > 1 && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
 
 void require(bool ok, const std::string& field, double v, const std::string& rule) {
   if (!ok) throw std::invalid_argument(field + " = " + num(v) + " " + rule);
@@ -189,31 +185,34 @@ void HoughOptions::validate() const {
   require(min_support >= 3, "hough min_support", min_support, "must be >= 3");
 }
 
+namespace {
+
+/// The fields both detectors have (their min_height_m rules differ and are checked by each).
+template <typename Options>
+void validate_common(const Options& o) {
+  require(o.min_confidence >= 0, "min_confidence", o.min_confidence, "must be >= 0");
+  require(o.max_height_m > o.min_height_m, "max_height_m", o.max_height_m,
+          "must exceed min_height_m = " + num(o.min_height_m));
+  require(o.min_range_m > 0, "min_range_m", o.min_range_m, "must be > 0");
+  require(o.max_range_m > o.min_range_m, "max_range_m", o.max_range_m,
+          "must exceed min_range_m = " + num(o.min_range_m));
+  require(o.min_pixels >= 1, "min_pixels", o.min_pixels, "must be >= 1");
+  require(o.max_lateral_m >= 0, "max_lateral_m", o.max_lateral_m, "must be >= 0 (0 = no limit)");
+}
+
+}  // namespace
+
 void DetectOptions::validate() const {
   hough.validate();
-  require(min_confidence >= 0, "min_confidence", min_confidence, "must be >= 0");
   require(min_height_m > 0, "min_height_m", min_height_m, "must be > 0");
-  require(max_height_m > min_height_m, "max_height_m", max_height_m,
-          "must exceed min_height_m = " + num(min_height_m));
-  require(min_range_m > 0, "min_range_m", min_range_m, "must be > 0");
-  require(max_range_m > min_range_m, "max_range_m", max_range_m,
-          "must exceed min_range_m = " + num(min_range_m));
-  require(min_pixels >= 1, "min_pixels", min_pixels, "must be >= 1");
-  require(max_lateral_m >= 0, "max_lateral_m", max_lateral_m, "must be >= 0 (0 = no limit)");
+  validate_common(*this);
 }
 
 void RowOptions::validate() const {
-  require(min_confidence >= 0, "min_confidence", min_confidence, "must be >= 0");
   require(min_fraction > 0 && min_fraction <= 1, "min_fraction", min_fraction,
           "is out of range (0, 1]");
   require(min_height_m >= 0, "min_height_m", min_height_m, "must be >= 0");
-  require(max_height_m > min_height_m, "max_height_m", max_height_m,
-          "must exceed min_height_m = " + num(min_height_m));
-  require(min_range_m > 0, "min_range_m", min_range_m, "must be > 0");
-  require(max_range_m > min_range_m, "max_range_m", max_range_m,
-          "must exceed min_range_m = " + num(min_range_m));
-  require(min_pixels >= 1, "min_pixels", min_pixels, "must be >= 1");
-  require(max_lateral_m >= 0, "max_lateral_m", max_lateral_m, "must be >= 0 (0 = no limit)");
+  validate_common(*this);
 }
 
 // ---------------------------------------------------------------- ground plane

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Rig files (yaml-cpp), common rectification of 2..6 cameras and the rig mapping.
 #include "sm/sw/rig.hpp"
+#include "sm/sw/text.hpp"
 
 #include <cmath>
 #include <limits>
@@ -14,16 +15,11 @@ namespace sm::rig {
 
 namespace {
 
+using text::num;
+
 using Eigen::Matrix3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
 
 struct Ctx {
   std::string file;
@@ -139,13 +135,13 @@ void Rig::validate() const {
     if (!(k(0, 0) > 0) || !(k(1, 1) > 0) || k(0, 1) != 0 || k(1, 0) != 0 || k(2, 0) != 0 ||
         k(2, 1) != 0 || k(2, 2) != 1) {
       throw std::invalid_argument(who + "K must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0 (got fx = " +
-                                  fmt(k(0, 0)) + ", fy = " + fmt(k(1, 1)) + ", skew = " +
-                                  fmt(k(0, 1)) + ")");
+                                  num(k(0, 0)) + ", fy = " + num(k(1, 1)) + ", skew = " +
+                                  num(k(0, 1)) + ")");
     }
     const double orth = (cam.R * cam.R.transpose() - Matrix3d::Identity()).norm();
     if (!(orth < 1e-6) || !(std::abs(cam.R.determinant() - 1) < 1e-6)) {
-      throw std::invalid_argument(who + "R is not a rotation (|R R^T - I| = " + fmt(orth) +
-                                  ", det = " + fmt(cam.R.determinant()) + ")");
+      throw std::invalid_argument(who + "R is not a rotation (|R R^T - I| = " + num(orth) +
+                                  ", det = " + num(cam.R.determinant()) + ")");
     }
     for (double d : cam.distortion) {
       if (!std::isfinite(d)) throw std::invalid_argument(who + "distortion is not finite");
@@ -163,7 +159,7 @@ void Rig::validate() const {
     }
   }
   if (rectified.focal_px < 0 || !std::isfinite(rectified.focal_px)) {
-    throw std::invalid_argument("rectified focal_px = " + fmt(rectified.focal_px) +
+    throw std::invalid_argument("rectified focal_px = " + num(rectified.focal_px) +
                                 " must be > 0 (or 0 for the default)");
   }
 }

@@ -26,6 +26,7 @@ struct SimOptions {
   int frames = 0;
   std::string engine = "systemc-fused";
   unsigned quantum = sm::board::app::kDefaultQuantum;
+  bool quantum_given = false;  ///< --quantum on the command line
   std::string trace;
   std::string out_dir = "out";
   std::string prefix = "sim";
@@ -38,7 +39,7 @@ int cmd_simulate(const SimOptions& o) {
     b.frames = o.frames;
     sm::board::validate(b);
   }
-  sm::board::app::check_engine(o.engine, o.quantum);
+  sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   if (!o.trace.empty() && fs::path(o.trace).extension() != ".fst") {
     throw InputError("--trace = '" + o.trace + "' must end in .fst (the waveforms are FST)");
   }
@@ -121,12 +122,15 @@ const sm::cli::Registrar kSimulate(
       sub.add_option("-b,--baseline", o->baselines, "baseline bx,by of each non-base image");
       sub.add_option("--frames", o->frames, "frames to simulate (overrides board.frames)");
       sub.add_option("--set", o->sets, "override a field, e.g. --set cameras.width=128 (repeat)");
-      sm::board::app::add_engine_options(sub, o->engine, o->quantum);
+      CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("--trace", o->trace, "write every cycle's waveforms to FILE.fst (any engine)");
       sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
       sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
       sub.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
-      return [o] { return cmd_simulate(*o); };
+      return [o, q] {
+        o->quantum_given = q->count() > 0;
+        return cmd_simulate(*o);
+      };
     });
 
 }  // namespace

@@ -28,6 +28,7 @@ struct SweepOptions {
   int frames = 0;
   std::string engine = "systemc-fused";
   unsigned quantum = sm::board::app::kDefaultQuantum;
+  bool quantum_given = false;  ///< --quantum on the command line
   std::string out_dir = "out/sweep";
 };
 
@@ -97,7 +98,7 @@ json run_forked(const Point& p, int frames, const std::string& engine, unsigned 
 
 int cmd_sweep(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
-  sm::board::app::check_engine(o.engine, o.quantum);
+  sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   std::vector<Point> points;
   std::string xlabel = "board";
   if (o.sets.empty()) {
@@ -192,9 +193,12 @@ const sm::cli::Registrar kSweep(
           ->required();
       sub.add_option("--set", o->sets, "grid axis key=v1,v2,... (e.g. matching.chains=1,2,4)");
       sub.add_option("--frames", o->frames, "frames per point (overrides board.frames)");
-      sm::board::app::add_engine_options(sub, o->engine, o->quantum);
+      CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
-      return [o] { return cmd_sweep(*o); };
+      return [o, q] {
+        o->quantum_given = q->count() > 0;
+        return cmd_sweep(*o);
+      };
     });
 
 }  // namespace

@@ -19,21 +19,22 @@ namespace sm::board::app {
 /// Default --quantum of the fused engine (cycles per SystemC activation; docs/board.md).
 constexpr unsigned kDefaultQuantum = 256;
 
-/// --engine and --quantum, shared by simulate and sweep.
-inline void add_engine_options(CLI::App& sub, std::string& engine, unsigned& quantum) {
+/// --engine and --quantum, shared by simulate and sweep; returns the --quantum option (its
+/// count() says whether it was given).
+inline CLI::Option* add_engine_options(CLI::App& sub, std::string& engine, unsigned& quantum) {
   sub.add_option("--engine", engine,
                  "systemc-fused (one SC_METHOD ticks every module, --quantum cycles per "
                  "activation), systemc (one SC_METHOD per module, a SystemC edge per cycle: the "
                  "reference) or direct (plain C++ loop); all give the same cycles")
       ->capture_default_str();
-  sub.add_option("--quantum", quantum,
+  return sub.add_option("--quantum", quantum,
                  "systemc-fused: cycles per SystemC activation, 1.." +
                      std::to_string(kMaxQuantum) + " (temporal decoupling; every cycle is still "
                      "evaluated)")
       ->capture_default_str();
 }
 
-inline void check_engine(const std::string& engine, unsigned quantum) {
+inline void check_engine(const std::string& engine, unsigned quantum, bool quantum_given) {
   if (engine != "systemc" && engine != "systemc-fused" && engine != "direct") {
     throw cli::InputError("--engine = '" + engine + "' is not 'systemc-fused', 'systemc' or 'direct'");
   }
@@ -41,7 +42,7 @@ inline void check_engine(const std::string& engine, unsigned quantum) {
     throw cli::InputError("--quantum = " + std::to_string(quantum) + " is not in 1.." +
                           std::to_string(kMaxQuantum));
   }
-  if (engine != "systemc-fused" && quantum != kDefaultQuantum && quantum != 1) {
+  if (engine != "systemc-fused" && quantum_given) {
     throw cli::InputError("--quantum = " + std::to_string(quantum) + " applies to --engine "
                           "systemc-fused only (engine is '" + engine + "')");
   }

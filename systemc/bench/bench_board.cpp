@@ -28,15 +28,22 @@ using namespace sm::board;
 
 namespace {
 
-/// Runs f in a child process and returns the double it writes back.
-double forked(const std::function<double()>& f) {
+/// What a forked run sends back.
+struct Run {
+  double cycles_per_s = -1;  ///< -1: the run failed
+  std::uint64_t cycles = 0;
+  bool bit_exact = false;
+};
+
+/// Runs f in a child process (SystemC elaborates once per process) and returns its Run.
+Run forked(const std::function<Run()>& f) {
   int fd[2];
-  if (pipe(fd) != 0) return -1;
+  if (pipe(fd) != 0) return {};
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    double v = -1;
+    Run v;
     try {
       v = f();
     } catch (const std::exception& e) {
@@ -47,13 +54,15 @@ double forked(const std::function<double()>& f) {
     _exit(0);
   }
   close(fd[1]);
-  double v = -1;
-  if (read(fd[0], &v, sizeof v) != sizeof v) v = -1;
+  Run v;
+  if (read(fd[0], &v, sizeof v) != sizeof v) v = {};
   close(fd[0]);
   int st = 0;
   waitpid(pid, &st, 0);
   return v;
 }
+
+Run run_of(const Report& r) { return {r.cycles_per_s, r.cycles, r.bit_exact}; }
 
 std::unique_ptr<BoardSim> make(const Board& b) {
   const BoardInput in = builtin_input(b);
@@ -104,26 +113,23 @@ int main(int argc, char** argv) {
     }
     vs.push_back({"plain loop", {}, true, 0});
     std::uint64_t cycles = 0;
-    bool exact = true;
+    bool exact = true, same_cycles = true;
     for (int rep = 0; rep < kRepeats; ++rep) {
       for (auto& v : vs) {
-        const double c = forked([&] {
+        const Run r = forked([&] {
           auto sim = make(b);
-          const Report r = v.direct ? sim->run_direct() : run_systemc(*sim, v.so);
-          if (!r.bit_exact) std::printf("  %s: NOT bit-exact\n", v.label.c_str());
-          return r.bit_exact ? r.cycles_per_s : -double(r.cycles);
+          return run_of(v.direct ? sim->run_direct() : run_systemc(*sim, v.so));
         });
-        if (c < 0) exact = false;
-        v.best = std::max(v.best, c);
+        exact = exact && r.bit_exact;
+        if (cycles == 0) cycles = r.cycles;
+        same_cycles = same_cycles && r.cycles == cycles;
+        v.best = std::max(v.best, r.cycles_per_s);
       }
     }
-    {
-      auto sim = make(b);
-      cycles = sim->run_direct().cycles;
-    }
-    std::printf("  board '%s', %d frames, %llu cycles, bit-exact %s; best of %d runs each:\n",
+    std::printf("  board '%s', %d frames, %llu cycles (%s on every engine), bit-exact %s; best of "
+                "%d runs each:\n",
                 b.name.c_str(), b.frames, static_cast<unsigned long long>(cycles),
-                exact ? "yes" : "NO", kRepeats);
+                same_cycles ? "the same" : "NOT the same", exact ? "yes" : "NO", kRepeats);
     for (const auto& v : vs) {
       std::printf("  %-52s %8.2f M cycles/s  (%.2fx the per-module engine, %.2fx the plain loop)\n",
                   ("board '" + b.name + "', " + v.label).c_str(), v.best / 1e6, v.best / vs.front().best,
@@ -219,7 +225,7 @@ int main(int argc, char** argv) {
       std::printf("  %-52s %8.2f M cycles/s  (board of 7 modules, bit-exact %s)\n",
                   (std::string("match chain ") + impl + ", SystemC board").c_str(),
                   r.cycles_per_s / 1e6, r.bit_exact ? "yes" : "no");
-      return r.cycles_per_s;
+      return run_of(r);
     });
   }
 #endif

@@ -11,6 +11,16 @@ namespace {
 
 int groups(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
 
+/// Steps x along a line of w pixels; true when it wraps to 0.
+bool step_line(int& x, int w) {
+  if (++x < w) return false;
+  x = 0;
+  return true;
+}
+
+/// Steps (x, y) in raster order over a w x h frame; true when it wraps to (0, 0).
+bool step_raster(int& x, int& y, int w, int h) { return step_line(x, w) && step_line(y, h); }
+
 }  // namespace
 
 std::string Unit::waiting_for() const {
@@ -179,60 +189,16 @@ void FrontModel::tick(std::uint64_t) {
     for (int c = 0; c < data_.cameras(); ++c) {
       b.v[static_cast<std::size_t>(c)] = data_.codes()[static_cast<std::size_t>(c)].at(ox_, oy_);
     }
-    if (++ox_ == W_) {
-      ox_ = 0;
-      if (++oy_ == H_) {
-        oy_ = 0;
-        ++frame_;
-      }
-    }
+    if (step_raster(ox_, oy_, W_, H_)) ++frame_;
   }
   // ---- next state
   bool in_done = false, out_done = false;
-  if (accept) {
-    if (xi_ == w_last) {
-      xi_ = 0;
-      if (ji_ == h_last) {
-        ji_ = 0;
-        in_done = true;
-      } else {
-        ++ji_;
-      }
-    } else {
-      ++xi_;
-    }
-  }
-  if (emit) {
-    if (xo_ == w_last) {
-      xo_ = 0;
-      if (yo_ == h_last) {
-        yo_ = 0;
-        out_done = true;
-      } else {
-        ++yo_;
-      }
-    } else {
-      ++xo_;
-    }
-  }
+  if (accept) in_done = step_raster(xi_, ji_, W_, H_);
+  if (emit) out_done = step_raster(xo_, yo_, W_, H_);
   in_ahead_ = in_ahead_ != (in_done != out_done);
   bool line_in_done = false, line_out_done = false;
-  if (v1_) {
-    if (na_ == w_last) {
-      na_ = 0;
-      line_in_done = true;
-    } else {
-      ++na_;
-    }
-  }
-  if (h_emit) {
-    if (hx_ == w_last) {
-      hx_ = 0;
-      line_out_done = true;
-    } else {
-      ++hx_;
-    }
-  }
+  if (v1_) line_in_done = step_line(na_, W_);
+  if (h_emit) line_out_done = step_line(hx_, W_);
   h_ahead_ = h_ahead_ != (line_in_done != line_out_done);
   inflight_ += int(emit) - int(v5_);
   fifo_cnt_ += int(v5_) - int(comp_push);
@@ -314,14 +280,7 @@ void GcModel::tick(std::uint64_t now) {
     if (gate_ != nullptr) gate_->release(gate_id_);
   }
   // writer
-  if (in_pop) {
-    if (wx_ == W_ - 1) {
-      wx_ = 0;
-      wy_ = wy_ == H_ - 1 ? 0 : wy_ + 1;
-    } else {
-      ++wx_;
-    }
-  }
+  if (in_pop) step_raster(wx_, wy_, W_, H_);
   if (wr_done) wsel_ ^= 1;
   // issue position
   if (issue) {
