@@ -53,29 +53,10 @@ int cmd_simulate(const SimOptions& o) {
   }
   sm::board::Report r;
   try {
-    if (o.engine != "direct") {
-      sm::board::ScOptions so;
-      so.fused = o.engine == "systemc-fused";
-      so.quantum = so.fused ? o.quantum : 1;
-      so.trace = o.trace;
-      so.progress = progress;
-      r = sm::board::run_systemc(sim, so);
-    } else {
-      std::unique_ptr<sm::board::WaveTrace> wave;
-      if (!o.trace.empty()) {
-        wave = std::make_unique<sm::board::WaveTrace>(o.trace, sim);
-        sim.set_trace(wave.get());
-      }
-      r = sim.run_direct([&](std::uint64_t now, int done) {
-        if (progress) {
-          std::fprintf(stderr, "\r  frame %d/%d, %.1f M cycles", done, b.frames, double(now) / 1e6);
-        }
-      });
-      sim.set_trace(nullptr);
-      if (progress) std::fprintf(stderr, "\n");
-    }
+    r = sm::board::app::run_engine(sim, o.engine, o.quantum, o.trace, progress);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulation failed: %s\n", e.what());
+    sim.stop_trace();
     if (!o.trace.empty() && fs::exists(o.trace)) {
       std::fprintf(stderr, "waveforms up to the failure: %s\n", o.trace.c_str());
     }

@@ -48,15 +48,7 @@ json run_point(const Point& p, int frames, const std::string& engine, unsigned q
   const sm::PipelineConfig config = sm::board::make_config(b, in);
   sm::board::install_rtl_units();
   sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
-  sm::board::Report r;
-  if (engine != "direct") {
-    sm::board::ScOptions so;
-    so.fused = engine == "systemc-fused";
-    if (so.fused) so.quantum = quantum;
-    r = sm::board::run_systemc(sim, so);
-  } else {
-    r = sim.run_direct();
-  }
+  const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
   return r.to_json();
 }
 

@@ -2,6 +2,8 @@
 // Shared by `simulate` and `sweep`: board loading with --set overrides, inputs, one run.
 #pragma once
 
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -32,6 +34,30 @@ inline CLI::Option* add_engine_options(CLI::App& sub, std::string& engine, unsig
                      std::to_string(kMaxQuantum) + " (temporal decoupling; every cycle is still "
                      "evaluated)")
       ->capture_default_str();
+}
+
+/// Runs `sim` on `engine` (checked by check_engine): waveforms to `trace` if not empty, a
+/// progress line on stderr if `progress`.
+inline Report run_engine(BoardSim& sim, const std::string& engine, unsigned quantum,
+                         const std::string& trace = {}, bool progress = false) {
+  if (engine != "direct") {
+    ScOptions so;
+    so.fused = engine == "systemc-fused";
+    so.quantum = so.fused ? quantum : 1;
+    so.trace = trace;
+    so.progress = progress;
+    return run_systemc(sim, so);
+  }
+  if (!trace.empty()) sim.start_trace(trace);
+  const Report r = sim.run_direct([&](std::uint64_t now, int done) {
+    if (progress) {
+      std::fprintf(stderr, "\r  frame %d/%d, %.1f M cycles", done, sim.board().frames,
+                   double(now) / 1e6);
+    }
+  });
+  sim.stop_trace();
+  if (progress) std::fprintf(stderr, "\n");
+  return r;
 }
 
 inline void check_engine(const std::string& engine, unsigned quantum, bool quantum_given) {

@@ -159,11 +159,7 @@ Report run_systemc(BoardSim& sim, const ScOptions& opt) {
   }
   sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-  std::unique_ptr<WaveTrace> wave;
-  if (!opt.trace.empty()) {
-    wave = std::make_unique<WaveTrace>(opt.trace, sim);
-    sim.set_trace(wave.get());
-  }
+  if (!opt.trace.empty()) sim.start_trace(opt.trace);
   std::exception_ptr error;
   double wall = 0;
   if (opt.fused) {
@@ -185,8 +181,7 @@ Report run_systemc(BoardSim& sim, const ScOptions& opt) {
     error = commit.error;
   }
   if (opt.progress) std::fprintf(stderr, "\n");
-  sim.set_trace(nullptr);
-  if (wave) wave->close();
+  sim.stop_trace();  // complete up to the failure too
   if (error) std::rethrow_exception(error);
   std::string engine = opt.fused ? "systemc-fused" : "systemc";
   if (opt.quantum > 1) engine += " (quantum " + std::to_string(opt.quantum) + ")";

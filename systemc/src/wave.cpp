@@ -27,7 +27,7 @@ std::string WaveTrace::signal_name(std::string s) {
   return s;
 }
 
-WaveTrace::WaveTrace(const std::string& path, const BoardSim& sim) : sim_(sim), path_(path) {
+WaveTrace::WaveTrace(const std::string& path, const BoardSim& sim) : sim_(sim) {
   ctx_ = fstWriterCreate(path.c_str(), 1);
   if (ctx_ == nullptr) throw std::runtime_error("--trace = '" + path + "': cannot create the file");
   fstWriterSetPackType(ctx_, FST_WR_PT_LZ4);
@@ -60,14 +60,7 @@ WaveTrace::WaveTrace(const std::string& path, const BoardSim& sim) : sim_(sim), 
   levels_.assign(sim.buffers().size(), 0);
 }
 
-WaveTrace::~WaveTrace() { close(); }
-
-void WaveTrace::close() {
-  if (ctx_ != nullptr) {
-    fstWriterClose(ctx_);
-    ctx_ = nullptr;
-  }
-}
+WaveTrace::~WaveTrace() { fstWriterClose(ctx_); }
 
 void WaveTrace::emit(Sig& s, std::uint64_t v) {
   if (v == s.last) return;
@@ -80,7 +73,6 @@ void WaveTrace::emit(Sig& s, std::uint64_t v) {
 }
 
 void WaveTrace::sample(std::uint64_t cycle) {
-  if (ctx_ == nullptr) return;
   fstWriterEmitTimeChange(ctx_, cycle * period_ps_);
   std::size_t k = 0;
   const auto& bufs = sim_.buffers();

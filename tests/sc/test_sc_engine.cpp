@@ -144,8 +144,7 @@ TEST_CASE("FST waveforms: cycle c shows that cycle's level, strobes and state", 
   std::vector<unsigned> level;                     // during cycle c
   std::vector<int> push, state;
   {
-    WaveTrace wave(path, sim);
-    sim.set_trace(&wave);
+    sim.start_trace(path);
     std::uint64_t pushes = 0;
     for (;;) {
       level.push_back(fifo.level());
@@ -155,7 +154,7 @@ TEST_CASE("FST waveforms: cycle c shows that cycle's level, strobes and state", 
       state.push_back(unit.state_ref());
       if (sim.after_edge()) break;
     }
-    sim.set_trace(nullptr);
+    sim.stop_trace();
   }
   const FstDump d = read_fst(path);
   const std::uint64_t period = 10000;
@@ -266,7 +265,8 @@ TEST_CASE("simulate: table, JSON, PNGs, bit-exact, trace", "[sc][cli]") {
   std::ifstream f(out + "/sim_report.json");
   const auto j = nlohmann::json::parse(f);
   CHECK(j["bit_exact"].get<bool>());
-  CHECK(j["cycles_per_frame"].get<double>() == Approx(4352));
+  // SSAD slots per frame: (W H + r (W + H)) G for 40 x 24, window 5, 16 disparities, 4 lanes
+  CHECK(j["cycles_per_frame"].get<double>() == Approx((40 * 24 + 2 * (40 + 24)) * 4));
   CHECK(j["modules"].size() == 7);
   CHECK(j["outputs"]["trace"].get<std::string>() == out + "/w.fst");
   CHECK(j["engine"].get<std::string>() == "systemc-fused (quantum 256)");

@@ -94,8 +94,11 @@ class BoardSim {
     if ((now & 4095) == 0) watchdog(now);
     return finished();
   }
-  /// Waveforms of every following cycle go to `t` (nullptr: none). Not owned.
-  void set_trace(WaveTrace* t) { trace_ = t; }
+  /// Waveforms of every following cycle go to the FST file `path` (any engine samples them in
+  /// after_edge); std::runtime_error if it cannot be created.
+  void start_trace(const std::string& path) { trace_ = std::make_unique<WaveTrace>(path, *this); }
+  /// Flushes and closes the waveform file (also done when the BoardSim is destroyed).
+  void stop_trace() { trace_.reset(); }
   /// Runs on the plain clock loop (the fast engine); progress(cycle, frames_done) is called
   /// every 64 K cycles.
   Report run_direct(const std::function<void(std::uint64_t, int)>& progress = {});
@@ -116,7 +119,7 @@ class BoardSim {
   chan::Kernel kernel_;
   std::uint64_t watchdog_limit_ = 0;
   std::uint64_t last_moves_ = 0, last_move_cycle_ = 0;
-  WaveTrace* trace_ = nullptr;
+  std::unique_ptr<WaveTrace> trace_;
 };
 
 /// Input images for a board: files (base first) or, when empty, the built-in scene rendered at

@@ -17,20 +17,17 @@ class BoardSim;
 
 class WaveTrace {
  public:
-  /// Opens `path` (std::runtime_error naming it if it cannot be created).
+  /// Opens `path` (std::runtime_error naming it if it cannot be created); the destructor
+  /// flushes and closes it.
   WaveTrace(const std::string& path, const BoardSim& sim);
   ~WaveTrace();
   WaveTrace(const WaveTrace&) = delete;
   WaveTrace& operator=(const WaveTrace&) = delete;
-  /// Records the state after the edge that ended cycle `cycle` - 1 (call after each commit).
+  /// Records cycle `cycle`: call right after the edge that ends it (BoardSim::after_edge).
   void sample(std::uint64_t cycle);
-  /// Flushes and closes the file (also done by the destructor).
-  void close();
-  const std::string& path() const { return path_; }
   /// A FIFO or module name as a signal / SystemC object name: every character but [A-Za-z0-9_]
   /// becomes '_' ("gc0.out->sad0.in" -> "gc0_out__sad0_in").
   static std::string signal_name(std::string s);
-  std::size_t signals() const { return sig_.size(); }
 
  private:
   struct Sig {
@@ -40,7 +37,6 @@ class WaveTrace {
   };
   void emit(Sig& s, std::uint64_t v);
   const BoardSim& sim_;
-  std::string path_;
   void* ctx_ = nullptr;
   std::uint64_t period_ps_ = 1;
   std::vector<Sig> sig_;
