@@ -229,19 +229,14 @@ class RtlMatch : public RtlWrapper<M> {
   /// position.
   template <typename Fill>
   const Port& payload(const Beat& b, Fill&& fill) {
-    if (b.x < data_.width() && b.y < data_.height() && b.g < G_) {
-      const std::size_t i =
-          (std::size_t(b.y) * std::size_t(data_.width()) + b.x) * std::size_t(G_) + b.g;
-      if (!cached_[i]) {
-        clear(cache_[i]);
-        fill(cache_[i], b);
-        cached_[i] = 1;
-      }
-      return cache_[i];
+    const std::size_t i =
+        (std::size_t(b.y) * std::size_t(data_.width()) + b.x) * std::size_t(G_) + b.g;
+    if (!cached_.at(i)) {
+      clear(cache_[i]);
+      fill(cache_[i], b);
+      cached_[i] = 1;
     }
-    clear(scratch_);
-    fill(scratch_, b);
-    return scratch_;
+    return cache_[i];
   }
 
   [[noreturn]] void mismatch(const std::string& what, int x, int y, int d, std::uint64_t want,
@@ -281,7 +276,6 @@ class RtlMatch : public RtlWrapper<M> {
  private:
   std::vector<Port> cache_;
   std::vector<std::uint8_t> cached_;
-  Port scratch_{};
 };
 
 /// sm_sad: input GC beats (base sample and P x (cameras - 1) samples), output SAD beats.
