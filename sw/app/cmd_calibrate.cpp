@@ -3,6 +3,7 @@
 // OpenCV and writes the rig file `lut --rig` reads; `homography` estimates the homography of a
 // plane between two images from four or more point pairs (normalised DLT) and refines it by
 // minimising the SSD over an image region, as the seed's calibration program does.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -16,7 +17,9 @@
 #include "sm/sw/calib.hpp"
 #include "sm/sw/homography.hpp"
 #include "sm/sw/io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/rig.hpp"
+#include "sm/sw/text.hpp"
 
 namespace {
 
@@ -50,6 +53,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 }
 
 int cmd_chessboard(const ChessOptions& o) {
+  sm::io::OutputTransaction::check_target(o.out);  // before minutes of corner search
   int cols = 0, rows = 0;
   char x = 0;
   std::istringstream bs(o.board);
@@ -103,8 +107,6 @@ int cmd_chessboard(const ChessOptions& o) {
             << r.rectified_y_rms[static_cast<std::size_t>(c - 1)] << " px\n";
   }
   for (const auto& s : r.skipped) comment << "skipped " << s << "\n";
-  const fs::path out(o.out);
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
   sm::io::write_text_atomic(o.out, sm::rig::to_yaml(cal.rig, comment.str()));
   std::printf("stereomachine calibrate chessboard: %zu views, %d cameras\n%s  wrote %s\n",
               views.size(), o.cameras, comment.str().c_str(), o.out.c_str());
@@ -112,6 +114,7 @@ int cmd_chessboard(const ChessOptions& o) {
 }
 
 int cmd_homography(const HomOptions& o) {
+  sm::io::OutputTransaction::check_target(o.out);
   sm::homography::Points src, dst;
   for (std::size_t i = 0; i < o.points.size(); ++i) {
     const std::string& p = o.points[i];
@@ -123,6 +126,12 @@ int cmd_homography(const HomOptions& o) {
         (is >> rest)) {
       throw InputError("--point #" + std::to_string(i + 1) + " = '" + p +
                        "' is not of the form x,y:X,Y (base pixel : other pixel)");
+    }
+    for (double v : {a, b, c, d}) {
+      if (!std::isfinite(v)) {
+        throw InputError("--point #" + std::to_string(i + 1) + " = '" + p + "' has " +
+                         sm::text::num(v) + ": coordinates must be finite");
+      }
     }
     src.emplace_back(a, b);
     dst.emplace_back(c, d);
@@ -148,10 +157,8 @@ int cmd_homography(const HomOptions& o) {
     if (v.size() != 4) {
       throw InputError("--region = '" + o.region + "' is not of the form x0,y0,x1,y1 (base pixels)");
     }
-    const cv::Mat a = cv::imread(o.base, cv::IMREAD_GRAYSCALE);
-    if (a.empty()) throw InputError("cannot read image '" + o.base + "' (base)");
-    const cv::Mat b = cv::imread(o.other, cv::IMREAD_GRAYSCALE);
-    if (b.empty()) throw InputError("cannot read image '" + o.other + "' (other)");
+    const cv::Mat a = sm::io::read_image8(o.base, "base");
+    const cv::Mat b = sm::io::read_image8(o.other, "other");
     sm::homography::RefineOptions ro;
     ro.sigma = o.sigma;
     ref = sm::homography::refine_ssd(a, b, h0, sm::homography::Region{v[0], v[1], v[2], v[3]}, ro);
@@ -171,8 +178,6 @@ int cmd_homography(const HomOptions& o) {
     e << YAML::Key << "iterations" << YAML::Value << ref.iterations;
   }
   e << YAML::EndMap;
-  const fs::path out(o.out);
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
   sm::io::write_text_atomic(o.out, std::string("# base -> other homography (x = column, y = row)\n") +
                                        e.c_str() + "\n");
   std::printf("stereomachine calibrate homography: %zu point pairs, DLT reprojection RMS %.4f px\n",
@@ -193,22 +198,42 @@ const sm::cli::Registrar kCalibrate(
       sub.require_subcommand(1);
       auto c = std::make_shared<ChessOptions>();
       CLI::App* ch = sub.add_subcommand("chessboard", "chessboard calibration of 2..6 cameras");
-      ch->add_option("images", c->images, "images in view order: view 1 camera 0, camera 1, ...");
-      ch->add_option("--list", c->list, "OpenCV image list (e.g. stereo_calib.xml), view order");
-      ch->add_option("--cameras", c->cameras, "cameras per view, 2..6")->capture_default_str();
-      ch->add_option("--names", c->names, "camera names, base first (comma separated)")->delimiter(',');
-      ch->add_option("--board", c->board, "inner corners COLSxROWS")->capture_default_str();
-      ch->add_option("--square", c->square, "square side, world units")->capture_default_str();
-      ch->add_option("--name", c->name, "rig name written to the file");
-      ch->add_option("-o,--out", c->out, "rig YAML to write")->capture_default_str();
+      using sm::cli::in_range;
+      using sm::cli::non_empty;
+      ch->add_option("images", c->images, "images in view order: view 1 camera 0, camera 1, ...")
+          ->check(non_empty());
+      ch->add_option("--list", c->list, "OpenCV image list (e.g. stereo_calib.xml), view order")
+          ->check(non_empty());
+      ch->add_option("--cameras", c->cameras, "cameras per view, 2..6")
+          ->check(in_range(2, 6))
+          ->capture_default_str();
+      ch->add_option("--names", c->names, "camera names, base first (comma separated)")
+          ->delimiter(',')
+          ->check(non_empty());
+      ch->add_option("--board", c->board, "inner corners COLSxROWS, 2..64 each, not square")
+          ->check(non_empty())
+          ->capture_default_str();
+      ch->add_option("--square", c->square, "square side, world units, 1e-6..1e6")
+          ->check(in_range(1e-6, 1e6))
+          ->capture_default_str();
+      ch->add_option("--name", c->name, "rig name written to the file")->check(non_empty());
+      ch->add_option("-o,--out", c->out, "rig YAML to write")
+          ->check(non_empty())
+          ->capture_default_str();
       auto h = std::make_shared<HomOptions>();
       CLI::App* ho = sub.add_subcommand("homography", "plane homography from point pairs");
-      ho->add_option("base", h->base, "base image")->required();
-      ho->add_option("other", h->other, "other image")->required();
-      ho->add_option("-p,--point", h->points, "point pair x,y:X,Y (base : other), 4 or more");
-      ho->add_option("--region", h->region, "refine over base region x0,y0,x1,y1 (exclusive end)");
-      ho->add_option("--sigma", h->sigma, "smoothing before refinement, px")->capture_default_str();
-      ho->add_option("-o,--out", h->out, "homography YAML to write")->capture_default_str();
+      ho->add_option("base", h->base, "base image")->required()->check(non_empty());
+      ho->add_option("other", h->other, "other image")->required()->check(non_empty());
+      ho->add_option("-p,--point", h->points, "point pair x,y:X,Y (base : other), 4 or more")
+          ->check(non_empty());
+      ho->add_option("--region", h->region, "refine over base region x0,y0,x1,y1 (exclusive end)")
+          ->check(non_empty());
+      ho->add_option("--sigma", h->sigma, "smoothing before refinement, px, 0.1..20")
+          ->check(in_range(sm::homography::kMinSigma, sm::homography::kMaxSigma))
+          ->capture_default_str();
+      ho->add_option("-o,--out", h->out, "homography YAML to write")
+          ->check(non_empty())
+          ->capture_default_str();
       return [ch, c, h] { return ch->parsed() ? cmd_chessboard(*c) : cmd_homography(*h); };
     });
 

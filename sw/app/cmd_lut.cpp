@@ -4,6 +4,7 @@
 // the full table (binary, $readmemh hex per camera and memory), the compact form (binary, hex) and
 // a JSON report; --report prints sizes and compact-form errors and draws the error map and the
 // seed's Figure 4. docs/lut.md describes every file.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,11 +20,15 @@
 
 #include "command.hpp"
 #include "sm/golden/compact.hpp"
+#include "sm/golden/limits.hpp"
 #include "sm/sw/compact_report.hpp"
 #include "sm/sw/homography.hpp"
 #include "sm/sw/lut.hpp"
 #include "sm/sw/lut_io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/rig.hpp"
+#include "sm/sw/text.hpp"
+#include "sm/sw/yaml_keys.hpp"
 
 namespace {
 
@@ -39,11 +44,12 @@ struct LutOptions {
   int disparities = 64;
   int min_disparity = 0;
   double tolerance = 0.5;
-  int grid_shift = -1;
-  int segment_shift = -1;
+  std::optional<int> grid_shift;     ///< not given: search 3..6
+  std::optional<int> segment_shift;  ///< not given: search
+  bool allow_outside = false;
   std::vector<std::string> write{"table", "compact"};
   bool report = false;
-  int plot_column = -1;
+  std::optional<int> plot_column;  ///< not given: W / 2
   int plot_camera = 1;
   std::string out_dir = "out/lut";
   std::string prefix = "lut";
@@ -63,6 +69,9 @@ Eigen::Matrix3d yaml_matrix(const YAML::Node& n, const std::string& where) {
   } catch (const YAML::Exception&) {
     throw InputError(where + " is not a 3x3 matrix of numbers");
   }
+  for (double x : v) {
+    if (!std::isfinite(x)) throw InputError(where + " has " + sm::text::num(x) + ": not finite");
+  }
   if (v.size() != 9) {
     throw InputError(where + " has " + std::to_string(v.size()) + " numbers, expected 9 (3x3)");
   }
@@ -75,11 +84,16 @@ double yaml_distance(const YAML::Node& n, const std::string& where) {
   if (!n || n.IsNull()) throw InputError(where + " is missing");
   const std::string s = n.Scalar();
   if (s == "inf" || s == ".inf" || s == "infinity") return std::numeric_limits<double>::infinity();
+  double v = 0;
   try {
-    return n.as<double>();
+    v = n.as<double>();
   } catch (const YAML::Exception&) {
     throw InputError(where + " = '" + s + "' is not a number or inf");
   }
+  if (!(v > 0)) {
+    throw InputError(where + " = '" + s + "' is not a distance > 0 (or inf)");
+  }
+  return v;
 }
 
 int yaml_int(const YAML::Node& n, const std::string& where) {
@@ -103,7 +117,8 @@ std::unique_ptr<sm::lut::Mapping> load_homographies(const std::string& path, con
     throw InputError("homography file '" + path + "' is not valid YAML: " + e.what());
   }
   if (!root.IsMap() || !root["scheme"]) throw InputError(path + ": scheme is missing (planes or ground)");
-  scheme = root["scheme"].as<std::string>();
+  sm::yaml::check_keys(root, {"scheme", "width", "height", "z1", "z2", "cameras"}, path + ": ");
+  scheme = root["scheme"].Scalar();
   const int w = yaml_int(root["width"], path + ": width");
   const int h = yaml_int(root["height"], path + ": height");
   const YAML::Node cams = root["cameras"];
@@ -117,9 +132,11 @@ std::unique_ptr<sm::lut::Mapping> load_homographies(const std::string& path, con
     const std::string where = path + ": camera #" + std::to_string(i) + " ";
     if (!c || !c.IsMap()) throw InputError(where + "is missing (empty list item)");
     if (scheme == "planes") {
+      sm::yaml::check_keys(c, {"H1", "H2"}, where);
       a.push_back(yaml_matrix(c["H1"], where + "H1"));
       b.push_back(yaml_matrix(c["H2"], where + "H2"));
     } else if (scheme == "ground") {
+      sm::yaml::check_keys(c, {"H_ground", "H_infinity"}, where);
       a.push_back(yaml_matrix(c["H_ground"], where + "H_ground"));
       b.push_back(yaml_matrix(c["H_infinity"], where + "H_infinity"));
     } else {
@@ -159,10 +176,62 @@ std::unique_ptr<sm::lut::Mapping> load_homographies(const std::string& path, con
   return m;
 }
 
+std::string where(const sm::lut::TableStats::At& a, const std::vector<std::string>& names) {
+  return "camera " + std::to_string(a.camera) + " '" + names[static_cast<std::size_t>(a.camera)] +
+         "' plane " + std::to_string(a.plane) + " base pixel (" + std::to_string(a.x) + ", " +
+         std::to_string(a.y) + ")";
+}
+
+/// Refuses tables with points behind a camera, and with entries beyond the kGcMargin band (which
+/// would be clamped into it) unless allow_outside. A table read from a file has no stats.
+void check_entries(const sm::lut::TableStats& st, const std::vector<std::string>& names,
+                   bool allow_outside) {
+  const auto of = [&](std::uint64_t n) {
+    return std::to_string(n) + " of " + std::to_string(st.entries);
+  };
+  if (st.non_finite > 0) {
+    throw InputError("table entries behind a camera = " + of(st.non_finite) + " (first: " +
+                     where(st.first_non_finite, names) +
+                     "): those disparities put the point behind that camera (check its R and t, "
+                     "the homographies, --min-disparity and --disparities)");
+  }
+  if (st.saturated > 0 && !allow_outside) {
+    throw InputError("table entries beyond the " + std::to_string(sm::limits::kGcMargin) +
+                     " px margin = " + of(st.saturated) + " (first: " +
+                     where(st.first_saturated, names) +
+                     "): they would be clamped into the margin; give --allow-outside to write "
+                     "such tables anyway");
+  }
+}
+
 std::string png_bytes(const cv::Mat& img) {
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
   return std::string(buf.begin(), buf.end());
+}
+
+/// One camera's row of the compact-error table; entries no table can represent are counted, never
+/// shown as an error of 0.
+void print_camera_error(int c, const std::vector<std::string>& names,
+                        const sm::compact_report::Evaluation& ev) {
+  const auto& e = ev.cameras[static_cast<std::size_t>(c)];
+  const char* name = names[static_cast<std::size_t>(c)].c_str();
+  if (e.measured() == 0) {
+    std::printf("    %d %-12s      n/a      n/a   no entry representable\n", c, name);
+  } else {
+    std::printf("    %d %-12s %8.4f %8.4f   (%d, %d, %d)   %llu of %llu (max %d/16 px)\n", c, name,
+                e.max16, e.mean16, e.worst_x, e.worst_y, e.worst_plane,
+                static_cast<unsigned long long>(e.entries_differing),
+                static_cast<unsigned long long>(e.entries), e.max_entry_diff16);
+  }
+  if (e.not_representable() > 0) {
+    std::printf("      not representable (not measured): %llu of %llu entries (behind the camera "
+                "%llu, beyond the %d px margin %llu)\n",
+                static_cast<unsigned long long>(e.not_representable()),
+                static_cast<unsigned long long>(e.entries),
+                static_cast<unsigned long long>(e.non_finite), sm::limits::kGcMargin,
+                static_cast<unsigned long long>(e.beyond_margin));
+  }
 }
 
 int cmd_lut(const LutOptions& o) {
@@ -179,13 +248,6 @@ int cmd_lut(const LutOptions& o) {
     else if (w == "hex") want_hex = true;
     else if (w == "compact") want_compact = true;
     else if (w != "none") throw InputError("--write = '" + w + "' is not table, hex, compact or none");
-  }
-  if (!(o.tolerance > 0)) throw InputError("--tolerance = " + std::to_string(o.tolerance) + " must be > 0");
-  if (o.grid_shift != -1 && (o.grid_shift < sm::compact::kMinGridShift || o.grid_shift > sm::compact::kMaxGridShift)) {
-    throw InputError("--grid-shift = " + std::to_string(o.grid_shift) + " is out of range [2, 6]");
-  }
-  if (o.segment_shift != -1 && (o.segment_shift < 0 || o.segment_shift > sm::compact::kMaxSegmentShift)) {
-    throw InputError("--segment-shift = " + std::to_string(o.segment_shift) + " is out of range [0, 8]");
   }
 
   // ---- the mapping and the full table; everything is checked before anything is written
@@ -228,7 +290,7 @@ int cmd_lut(const LutOptions& o) {
     throw InputError("--plot-camera = " + std::to_string(o.plot_camera) + " is out of range [1, " +
                      std::to_string(mapping->num_cameras() - 1) + "]");
   }
-  const int column = o.plot_column >= 0 ? o.plot_column : mapping->width() / 2;
+  const int column = o.plot_column.value_or(mapping->width() / 2);
   if (o.report && column >= mapping->width()) {
     throw InputError("--plot-column = " + std::to_string(column) + " is out of range [0, " +
                      std::to_string(mapping->width() - 1) + "]");
@@ -238,6 +300,7 @@ int cmd_lut(const LutOptions& o) {
   const sm::GcTable table =
       as_table ? as_table->table() : sm::lut::table_from_mapping(*mapping, &stats);
   table.validate();
+  check_entries(stats, names, o.allow_outside);
   const auto t1 = Clock::now();
   const sm::compact_report::Choice choice =
       sm::compact_report::choose(*mapping, o.tolerance, o.grid_shift, o.segment_shift);
@@ -257,13 +320,14 @@ int cmd_lut(const LutOptions& o) {
     const auto& e = choice.evaluation.cameras[static_cast<std::size_t>(c)];
     cams.push_back({{"camera", c},
                     {"name", names[static_cast<std::size_t>(c)]},
-                    {"max_error16", e.max16},
-                    {"mean_error16", e.mean16},
+                    {"max_error16", e.measured() > 0 ? json(e.max16) : json(nullptr)},
+                    {"mean_error16", e.measured() > 0 ? json(e.mean16) : json(nullptr)},
                     {"worst", {{"x", e.worst_x}, {"y", e.worst_y}, {"plane", e.worst_plane}}},
                     {"entries", e.entries},
                     {"entries_differing_from_full", e.entries_differing},
                     {"max_entry_difference16", e.max_entry_diff16},
-                    {"behind_camera", e.non_finite}});
+                    {"not_representable",
+                     {{"behind_camera", e.non_finite}, {"beyond_margin", e.beyond_margin}}}});
   }
   json cand = json::array();
   for (const auto& c : choice.candidates) {
@@ -290,15 +354,15 @@ int cmd_lut(const LutOptions& o) {
                 {"cameras", cams},
                 {"candidates", cand}}},
               {"table_entries",
-               {{"saturated", stats.saturated}, {"behind_camera", stats.non_finite},
-                {"outside_image", stats.outside}}},
+               {{"entries", stats.entries}, {"saturated", stats.saturated},
+                {"behind_camera", stats.non_finite}, {"outside_image", stats.outside},
+                {"allow_outside", o.allow_outside}}},
               {"timings_ms", {{"table", ms(t0, t1)}, {"compact", ms(t1, t2)}}}};
 
   // ---- write: every file to a temporary name, renamed only when all are written
   const fs::path dir(o.out_dir);
   const std::string base = (dir / o.prefix).string();
-  fs::create_directories(dir);
-  sm::lut_io::OutputSet out;
+  sm::io::OutputTransaction out;
   if (want_table) out.add(base + ".smgc", sm::lut_io::table_bytes(table));
   if (want_hex) {
     for (int c = 0; c < table.num_cameras(); ++c) {
@@ -336,17 +400,16 @@ int cmd_lut(const LutOptions& o) {
     std::printf("  compact error against the exact mapping, 1/16 px (tolerance %.3f: %s):\n",
                 o.tolerance, choice.tolerance_met ? "met" : "NOT met");
     std::printf("    camera            worst    mean   at (x, y, plane)   entries != full table\n");
-    for (int c = 0; c < table.num_cameras(); ++c) {
-      const auto& e = choice.evaluation.cameras[static_cast<std::size_t>(c)];
-      std::printf("    %d %-12s %8.4f %8.4f   (%d, %d, %d)   %llu of %llu (max %d/16 px)\n", c,
-                  names[static_cast<std::size_t>(c)].c_str(), e.max16, e.mean16, e.worst_x,
-                  e.worst_y, e.worst_plane, static_cast<unsigned long long>(e.entries_differing),
-                  static_cast<unsigned long long>(e.entries), e.max_entry_diff16);
-    }
-    std::printf("  table entries saturated into the margin %llu, behind a camera %llu, outside the image %llu\n",
+    for (int c = 0; c < table.num_cameras(); ++c) print_camera_error(c, names, choice.evaluation);
+  }
+  if (stats.entries > 0) {
+    std::printf("  table entries outside the image %llu of %llu (the sample clamps them), beyond "
+                "the %d px margin %llu%s, behind a camera %llu\n",
+                static_cast<unsigned long long>(stats.outside),
+                static_cast<unsigned long long>(stats.entries), sm::limits::kGcMargin,
                 static_cast<unsigned long long>(stats.saturated),
-                static_cast<unsigned long long>(stats.non_finite),
-                static_cast<unsigned long long>(stats.outside));
+                stats.saturated > 0 ? " (clamped into it: --allow-outside)" : "",
+                static_cast<unsigned long long>(stats.non_finite));
   }
   for (const auto& p : out.paths()) std::printf("  wrote %s\n", p.c_str());
   return 0;
@@ -370,35 +433,62 @@ const sm::cli::Registrar kLut(
     "PREFIX_report.json; --report prints sizes and compact-form errors (docs/lut.md)",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<LutOptions>();
-      sub.add_option("--rig", o->rig, "rig YAML file (cameras: K, distortion, R, t)");
+      using sm::cli::in_range;
+      using sm::cli::non_empty;
+      sub.add_option("--rig", o->rig, "rig YAML file (cameras: K, distortion, R, t)")
+          ->check(non_empty());
       sub.add_option("--cameras", o->cameras,
                      "with --rig: the cameras to use by name, base first (comma separated)")
-          ->delimiter(',');
+          ->delimiter(',')
+          ->check(non_empty());
       sub.add_option("--homographies", o->homographies,
-                     "homography scheme YAML file (scheme: planes or ground)");
-      sub.add_option("--table", o->table, "an existing binary table (.smgc) to convert and measure");
+                     "homography scheme YAML file (scheme: planes or ground)")
+          ->check(non_empty());
+      sub.add_option("--table", o->table, "an existing binary table (.smgc) to convert and measure")
+          ->check(non_empty());
       sub.add_option("-d,--disparities", o->disparities, "disparity planes, 1..256")
+          ->check(in_range(sm::limits::kMinDisparities, sm::limits::kMaxDisparities))
           ->capture_default_str();
       sub.add_option("--min-disparity", o->min_disparity,
-                     "disparity of plane 0, px (ground scheme: may be negative)")
+                     "disparity of plane 0, px, 0..1024 (ground scheme: -1024..1024)")
+          ->check(in_range(-1024, 1024))
           ->capture_default_str();
       sub.add_option("--tolerance", o->tolerance,
-                     "worst compact-form error allowed, 1/16 px (0.5 = 1/32 px)")
+                     "worst compact-form error allowed, 1/16 px, 0.001..256 (0.5 = 1/32 px)")
+          ->check(in_range(0.001, 256))
           ->capture_default_str();
-      sub.add_option("--grid-shift", o->grid_shift, "compact grid spacing 2^G px, G in 2..6 (default: search 3..6)");
-      sub.add_option("--segment-shift", o->segment_shift,
-                     "compact segments of 2^T disparities, T in 0..8 (default: search)");
+      auto raw = std::make_shared<std::array<int, 3>>();  // grid, segment, column as given
+      CLI::Option* grid = sub.add_option("--grid-shift", (*raw)[0], "compact grid spacing 2^G px, G in 2..6 "
+                                         "(not given: search 3..6)")
+                              ->check(in_range(sm::compact::kMinGridShift,
+                                               sm::compact::kMaxGridShift));
+      CLI::Option* seg = sub.add_option("--segment-shift", (*raw)[1], "compact segments of 2^T disparities, T "
+                                        "in 0..8 (not given: search)")
+                             ->check(in_range(0, sm::compact::kMaxSegmentShift));
       sub.add_option("--write", o->write, "files: table, hex, compact, none (comma separated)")
           ->delimiter(',')
+          ->check(non_empty())
           ->capture_default_str();
       sub.add_flag("--report", o->report,
                    "print sizes and errors; write PREFIX_error.png and PREFIX_fig4.png");
-      sub.add_option("--plot-column", o->plot_column, "base column of the Figure-4 plot (default W/2)");
-      sub.add_option("--plot-camera", o->plot_camera, "camera of the Figure-4 plot")
+      sub.add_flag("--allow-outside", o->allow_outside,
+                   "write tables with entries beyond the 256 px margin (clamped into it)");
+      CLI::Option* column = sub.add_option("--plot-column", (*raw)[2], "base column of the Figure-4 plot, "
+                                           "0..W-1 (not given: W/2)")
+                                  ->check(in_range(0, sm::limits::kMaxWidth - 1));
+      sub.add_option("--plot-camera", o->plot_camera, "camera of the Figure-4 plot, 1..N-1")
+          ->check(in_range(1, sm::limits::kMaxCameras - 1))
           ->capture_default_str();
-      sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
-      sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
-      return [o] {
+      sub.add_option("-o,--out", o->out_dir, "output directory")
+          ->check(non_empty())
+          ->capture_default_str();
+      sub.add_option("--prefix", o->prefix, "output file prefix")
+          ->check(non_empty())
+          ->capture_default_str();
+      return [o, raw, grid, seg, column] {
+        o->grid_shift = sm::cli::given((*raw)[0], grid);
+        o->segment_shift = sm::cli::given((*raw)[1], seg);
+        o->plot_column = sm::cli::given((*raw)[2], column);
         o->cameras = split_commas(o->cameras);
         return cmd_lut(*o);
       };

@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "sm/golden/limits.hpp"
 #include "sm/sw/io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/render.hpp"
 
 namespace {
@@ -23,15 +24,15 @@ int cmd_render(const std::string& out_dir, int width, int height) {
   rig.height = height;
   const sm::render::Rendered r = sm::render::render(sm::render::default_scene(), rig);
   const fs::path dir(out_dir);
-  fs::create_directories(dir);
+  sm::io::OutputTransaction out;
   json cams = json::array();
   for (std::size_t i = 0; i < r.images.size(); ++i) {
     const fs::path f = dir / ("cam" + std::to_string(i) + ".png");
-    sm::io::write_png(f.string(), sm::io::to_mat(r.images[i]));
+    out.add_png(f.string(), sm::io::to_mat(r.images[i]));
     const sm::lut::Baseline b = i == 0 ? sm::lut::Baseline{} : rig.cameras[i - 1];
     cams.push_back({{"file", f.string()}, {"baseline", {b.bx, b.by}}});
   }
-  sm::io::write_png((dir / "gt_disparity16.png").string(), sm::io::to_mat(r.gt16));
+  out.add_png((dir / "gt_disparity16.png").string(), sm::io::to_mat(r.gt16));
   const json scene{{"tool", "stereomachine render"},
                    {"width", rig.width},
                    {"height", rig.height},
@@ -41,7 +42,8 @@ int cmd_render(const std::string& out_dir, int width, int height) {
                    {"ground_truth", (dir / "gt_disparity16.png").string()},
                    {"gt_scale", sm::limits::kSubpix},
                    {"max_disparity_px", r.max_disparity}};
-  sm::io::write_text_atomic((dir / "scene.json").string(), scene.dump(2) + "\n");
+  out.add((dir / "scene.json").string(), scene.dump(2) + "\n");
+  out.commit();
   std::printf("wrote %zu camera images, gt_disparity16.png (1/16 px, 0 = unknown) and scene.json "
               "to %s (max disparity %.1f px)\n",
               r.images.size(), dir.c_str(), r.max_disparity);
@@ -63,9 +65,15 @@ const sm::cli::Registrar kRender(
     "render", "Render the built-in synthetic scene: camN.png, gt_disparity16.png, scene.json",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<RenderOptions>();
-      sub.add_option("-o,--out", o->out, "output directory")->capture_default_str();
-      sub.add_option("--width", o->width, "image width, px")->capture_default_str();
-      sub.add_option("--height", o->height, "image height, px")->capture_default_str();
+      sub.add_option("-o,--out", o->out, "output directory")
+          ->check(sm::cli::non_empty())
+          ->capture_default_str();
+      sub.add_option("--width", o->width, "image width, px, 1..2048")
+          ->check(sm::cli::in_range(1, sm::limits::kMaxWidth))
+          ->capture_default_str();
+      sub.add_option("--height", o->height, "image height, px, 1..2048")
+          ->check(sm::cli::in_range(1, sm::limits::kMaxHeight))
+          ->capture_default_str();
       return [o] { return cmd_render(o->out, o->width, o->height); };
     });
 

@@ -11,10 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "sm/golden/limits.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/eval.hpp"
 #include "sm/sw/io.hpp"
 #include "sm/sw/lut.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/post.hpp"
 #include "sm/sw/render.hpp"
 
@@ -151,22 +153,23 @@ int cmd_run(const RunOptions& o) {
     report["scores"] = scores_json(scores);
   }
 
-  // ---- write (each file atomically)
+  // ---- write: every file staged, all committed together
   const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
   const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
   const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
   const fs::path f_rep = dir / (o.prefix + "_report.json");
   report["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
                        {"report", f_rep.string()}};
-  sm::io::write_png(f_disp.string(), sm::io::to_mat(disp));
-  sm::io::write_png(f_col.string(),
-                    sm::io::colorize_disparity(disp, sm::limits::kSubpix *
-                                                         (o.min_disparity + p.disparities - 1)));
+  sm::io::OutputTransaction out;
+  out.add_png(f_disp.string(), sm::io::to_mat(disp));
+  out.add_png(f_col.string(),
+              sm::io::colorize_disparity(disp, sm::limits::kSubpix *
+                                                   (o.min_disparity + p.disparities - 1)));
   if (o.images.empty()) {
-    sm::io::write_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(cams[0]));
+    out.add_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(cams[0]));
   }
-  sm::io::write_text_atomic(f_rep.string(), report.dump(2) + "\n");
+  out.add(f_rep.string(), report.dump(2) + "\n");
+  out.commit();
 
   std::printf("stereomachine run: %d cameras, %dx%d, %d disparities, window %d\n", p.num_cameras,
               p.width, p.height, p.disparities, p.window);
@@ -190,34 +193,56 @@ const sm::cli::Registrar kRun(
       auto o = std::make_shared<RunOptions>();
       RunOptions& ro = *o;
       ro.params.disparities = 32;
-    sub.add_option("images", ro.images, "camera images, base first (2..6)");
-    sub.add_option("-b,--baseline", ro.baselines,
-                    "baseline bx,by of each non-base image in order, in unit baselines: a point at x "
-                    "in the base appears at x - bx*d (repeat the option)");
-    sub.add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
-        ->capture_default_str();
-    sub.add_option("--min-disparity", ro.min_disparity, "disparity of plane 0, px")
-        ->capture_default_str();
-    sub.add_option("-w,--window", ro.params.window, "odd SSAD window side, 1..13")
-        ->capture_default_str();
-    sub.add_option("--log-size", ro.params.log_size, "odd LoG kernel side, 3..15")
-        ->capture_default_str();
-    sub.add_option("--log-sigma", ro.params.log_sigma, "LoG sigma, px, 0.5..4")
-        ->capture_default_str();
-    sub.add_option("--compress-scale", ro.params.compress_scale,
-                    "LoG response per 4-bit code step near zero")
-        ->capture_default_str();
-    sub.add_flag("--subpixel", ro.subpixel, "parabola sub-pixel interpolation");
-    sub.add_option("--uniqueness", ro.uniqueness,
-                    "percent; invalid where (C2 - C1) * 100 < uniqueness * C1 (0 = off)")
-        ->capture_default_str();
-    sub.add_option("--downscale", ro.downscale, "integer area downscale of the inputs, 1..8")
-        ->capture_default_str();
-    sub.add_option("--ground-truth", ro.ground_truth, "ground-truth disparity image, 0 = unknown");
-    sub.add_option("--gt-scale", ro.gt_scale, "ground-truth value per pixel of disparity")
-        ->capture_default_str();
-    sub.add_option("-o,--out", ro.out_dir, "output directory")->capture_default_str();
-    sub.add_option("--prefix", ro.prefix, "output file prefix")->capture_default_str();
+      namespace L = sm::limits;
+      using sm::cli::in_range;
+      using sm::cli::non_empty;
+      sub.add_option("images", ro.images, "camera images, base first (2..6), 8-bit grey or RGB")
+          ->check(non_empty());
+      sub.add_option("-b,--baseline", ro.baselines,
+                     "baseline bx,by of each non-base image in order, in unit baselines: a point at "
+                     "x in the base appears at x - bx*d (repeat the option); bx, by in [-16, 16], "
+                     "length >= 1/16")
+          ->check(non_empty());
+      sub.add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
+          ->check(in_range(L::kMinDisparities, L::kMaxDisparities))
+          ->capture_default_str();
+      sub.add_option("--min-disparity", ro.min_disparity, "disparity of plane 0, px, 0..1024")
+          ->check(in_range(0, 1024))
+          ->capture_default_str();
+      sub.add_option("-w,--window", ro.params.window, "odd SSAD window side, 1..13")
+          ->check(in_range(L::kMinWindow, L::kMaxWindow))
+          ->capture_default_str();
+      sub.add_option("--log-size", ro.params.log_size, "odd LoG kernel side, 3..15")
+          ->check(in_range(L::kMinLogSize, L::kMaxLogSize))
+          ->capture_default_str();
+      sub.add_option("--log-sigma", ro.params.log_sigma, "LoG sigma, px, 0.5..4")
+          ->check(in_range(L::kMinLogSigma, L::kMaxLogSigma))
+          ->capture_default_str();
+      sub.add_option("--compress-scale", ro.params.compress_scale,
+                     "LoG response per 4-bit code step near zero, 1..32767")
+          ->check(in_range(1, L::kMaxCompressScale))
+          ->capture_default_str();
+      sub.add_flag("--subpixel", ro.subpixel, "parabola sub-pixel interpolation");
+      sub.add_option("--uniqueness", ro.uniqueness,
+                     "percent, 0..1000; invalid where (C2 - C1) * 100 < uniqueness * C1 (0 = off)")
+          ->check(in_range(0, 1000))
+          ->capture_default_str();
+      sub.add_option("--downscale", ro.downscale, "integer area downscale of the inputs, 1..8")
+          ->check(in_range(1, 8))
+          ->capture_default_str();
+      sub.add_option("--ground-truth", ro.ground_truth,
+                     "ground-truth disparity image (one 8- or 16-bit channel), 0 = unknown")
+          ->check(non_empty());
+      sub.add_option("--gt-scale", ro.gt_scale,
+                     "ground-truth value per pixel of disparity, 0.001..1000")
+          ->check(in_range(0.001, 1000))
+          ->capture_default_str();
+      sub.add_option("-o,--out", ro.out_dir, "output directory")
+          ->check(non_empty())
+          ->capture_default_str();
+      sub.add_option("--prefix", ro.prefix, "output file prefix")
+          ->check(non_empty())
+          ->capture_default_str();
       return [o] { return cmd_run(*o); };
     });
 

@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Chessboard calibration of multi-camera rigs with OpenCV's calib3d.
 #include "sm/sw/calib.hpp"
+#include "sm/golden/limits.hpp"
+#include "sm/sw/io.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
@@ -18,15 +23,93 @@ namespace {
 
 using Corners = std::vector<cv::Point2f>;
 
-bool find_corners(const cv::Mat& grey, const BoardOptions& b, Corners& out) {
-  const cv::Size size(b.cols, b.rows);
-  if (!cv::findChessboardCorners(grey, size, out,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
-    return false;
+/// Longest image side searched for the board at full size (see find_corners()).
+constexpr int kSearchSide = 1024;
+
+/// An 8-bit image as grey (io::read_image8's checks: depth, truncated JPEG, decoder limits).
+cv::Mat read_grey(const std::string& file, const std::string& role) {
+  cv::Mat grey;
+  try {
+    cv::cvtColor(io::read_image8(file, role), grey, cv::COLOR_BGR2GRAY);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
   }
-  cv::cornerSubPix(grey, out, cv::Size(11, 11), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
+  return grey;
+}
+
+/// Corners of a board in one image. Images larger than kSearchSide px are searched on a copy
+/// area-downscaled by f = ceil(max side / kSearchSide) (findChessboardCorners' cost grows with the
+/// area and ran past a minute at 3000 x 3000); the corners found there, (x + 0.5) f - 0.5, are then
+/// refined by cornerSubPix on the full image with a window grown by f. An image too small for the
+/// detector (OpenCV refuses it) throws std::invalid_argument naming it.
+bool find_corners(const cv::Mat& grey, const BoardOptions& b, const std::string& file,
+                  Corners& out, int& factor) {
+  const cv::Size size(b.cols, b.rows);
+  factor = (std::max(grey.cols, grey.rows) + kSearchSide - 1) / kSearchSide;
+  const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
+  try {
+    cv::Mat search = grey;
+    if (factor > 1) {
+      cv::resize(grey, search, cv::Size(grey.cols / factor, grey.rows / factor), 0, 0,
+                 cv::INTER_AREA);
+    }
+    if (!cv::findChessboardCorners(search, size, out, flags)) return false;
+    for (auto& p : out) p = (p + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(factor) -
+                            cv::Point2f(0.5f, 0.5f);
+    const int half = 5 * factor;
+    cv::cornerSubPix(grey, out, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument("image '" + file + "' (" + std::to_string(grey.cols) + "x" +
+                                std::to_string(grey.rows) + ") is refused by OpenCV's chessboard "
+                                "detector (too small for a " + std::to_string(b.cols) + "x" +
+                                std::to_string(b.rows) + " board?): " + e.err);
+  }
   return true;
+}
+
+/// Reads every image (all of one size) and finds the board in each, printing one progress line
+/// per image on stderr; corners[v][c] stays empty where the board is not found.
+std::vector<std::vector<Corners>> find_all_corners(const std::vector<std::vector<std::string>>& views,
+                                                   const std::vector<std::string>& names,
+                                                   const BoardOptions& board, cv::Size& size,
+                                                   CalibrationReport& report) {
+  const std::size_t n = names.size();
+  std::vector<std::vector<Corners>> corners(views.size(), std::vector<Corners>(n));
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::string& file = views[v][c];
+      const auto t0 = std::chrono::steady_clock::now();
+      const cv::Mat grey = read_grey(file, "camera '" + names[c] + "'");
+      if (grey.cols > limits::kMaxWidth || grey.rows > limits::kMaxHeight) {
+        throw std::invalid_argument("image '" + file + "' is " + std::to_string(grey.cols) + "x" +
+                                    std::to_string(grey.rows) + ": larger than the " +
+                                    std::to_string(limits::kMaxWidth) + "x" +
+                                    std::to_string(limits::kMaxHeight) +
+                                    " px the tables support (downscale the views first)");
+      }
+      if (size.area() == 0) size = grey.size();
+      if (grey.size() != size) {
+        throw std::invalid_argument("image '" + file + "' is " + std::to_string(grey.cols) + "x" +
+                                    std::to_string(grey.rows) + " but the first image is " +
+                                    std::to_string(size.width) + "x" +
+                                    std::to_string(size.height));
+      }
+      int factor = 1;
+      const bool found = find_corners(grey, board, file, corners[v][c], factor);
+      if (!found) {
+        corners[v][c].clear();
+        report.skipped.push_back(file + ": board " + std::to_string(board.cols) + "x" +
+                                 std::to_string(board.rows) + " not found");
+      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "calibrate: view %zu/%zu camera '%s' %s (%dx%d%s): board %s, %.1f s\n",
+                   v + 1, views.size(), names[c].c_str(), file.c_str(), grey.cols, grey.rows,
+                   factor > 1 ? (", searched at 1/" + std::to_string(factor)).c_str() : "",
+                   found ? "found" : "NOT found", s);
+    }
+  }
+  return corners;
 }
 
 }  // namespace
@@ -97,33 +180,10 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
     }
   }
   // Corners of every view and camera (empty: not found); read and check every image first.
-  std::vector<std::vector<Corners>> corners(views.size(), std::vector<Corners>(static_cast<std::size_t>(n)));
   cv::Size size;
   Calibration out;
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    for (int c = 0; c < n; ++c) {
-      const std::string& file = views[v][static_cast<std::size_t>(c)];
-      const cv::Mat grey = cv::imread(file, cv::IMREAD_GRAYSCALE);
-      if (grey.empty()) {
-        throw std::invalid_argument("cannot read image '" + file + "' (camera '" +
-                                    names[static_cast<std::size_t>(c)] + "')");
-      }
-      if (size.area() == 0) size = grey.size();
-      if (grey.size() != size) {
-        throw std::invalid_argument("image '" + file + "' is " + std::to_string(grey.cols) + "x" +
-                                    std::to_string(grey.rows) + " but the first image is " +
-                                    std::to_string(size.width) + "x" +
-                                    std::to_string(size.height));
-      }
-      Corners found;
-      if (find_corners(grey, board, found)) {
-        corners[v][static_cast<std::size_t>(c)] = found;
-      } else {
-        out.report.skipped.push_back(file + ": board " + std::to_string(board.cols) + "x" +
-                                     std::to_string(board.rows) + " not found");
-      }
-    }
-  }
+  const std::vector<std::vector<Corners>> corners =
+      find_all_corners(views, names, board, size, out.report);
   std::vector<cv::Mat> k(static_cast<std::size_t>(n)), dist(static_cast<std::size_t>(n));
   for (int c = 0; c < n; ++c) {
     std::vector<std::vector<cv::Point3f>> obj;

@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sm/golden/limits.hpp"
+
 namespace sm::compact_report {
 
 namespace {
@@ -18,6 +20,13 @@ constexpr double kScale = static_cast<double>(std::int64_t{1} << compact::kFracB
 std::int32_t quantise(double v, std::int32_t limit) {
   const double s = std::clamp(v * kScale, -static_cast<double>(limit), static_cast<double>(limit));
   return static_cast<std::int32_t>(std::lround(s));
+}
+
+/// An exact position no table can hold: more than the margin outside the image (its full-table
+/// entry saturates, and both positions would clamp to the same edge: a false error of 0).
+bool beyond_margin(const Eigen::Vector2d& p, int w, int h) {
+  const double m = limits::kGcMargin;
+  return p.x() < -m || p.x() > w - 1 + m || p.y() < -m || p.y() > h - 1 + m;
 }
 
 }  // namespace
@@ -131,6 +140,10 @@ std::vector<Evaluation> evaluate(const lut::Mapping& m,
                 ++ce.non_finite;
                 continue;
               }
+              if (beyond_margin(ex, w, h)) {
+                ++ce.beyond_margin;
+                continue;
+              }
               const double cx = std::clamp(static_cast<double>(px) / kScale, 0.0, wmax);
               const double cy = std::clamp(static_cast<double>(py) / kScale, 0.0, hmax);
               const double err = 16.0 * std::hypot(cx - std::clamp(ex.x(), 0.0, wmax),
@@ -152,27 +165,27 @@ std::vector<Evaluation> evaluate(const lut::Mapping& m,
   for (std::size_t ti = 0; ti < tables.size(); ++ti) {
     for (int c = 0; c < cams; ++c) {
       CameraError& ce = out[ti].cameras[static_cast<std::size_t>(c)];
-      const std::uint64_t n = ce.entries - ce.non_finite;
+      const std::uint64_t n = ce.measured();
       ce.mean16 = n > 0 ? sums[ti][static_cast<std::size_t>(c)] / static_cast<double>(n) : 0.0;
     }
   }
   return out;
 }
 
-Choice choose(const lut::Mapping& m, double tolerance16, int grid_shift, int segment_shift) {
+Choice choose(const lut::Mapping& m, double tolerance16, std::optional<int> grid_shift,
+              std::optional<int> segment_shift) {
   int tmax = 0;
   while ((1 << tmax) < m.disparities()) ++tmax;
   std::vector<compact::CompactTable> tables;
   for (int g = 3; g <= compact::kMaxGridShift; ++g) {
-    if (grid_shift >= 0 && g != grid_shift) continue;
+    if (grid_shift && g != *grid_shift) continue;
     for (int t = std::min(2, tmax); t <= tmax; ++t) {
-      if (segment_shift >= 0 && t != segment_shift) continue;
+      if (segment_shift && t != *segment_shift) continue;
       tables.push_back(fit(m, g, t));
     }
   }
   if (tables.empty()) {  // explicit values outside the default search
-    tables.push_back(fit(m, grid_shift >= 0 ? grid_shift : 4,
-                         segment_shift >= 0 ? segment_shift : tmax));
+    tables.push_back(fit(m, grid_shift.value_or(4), segment_shift.value_or(tmax)));
   }
   const std::vector<Evaluation> screen = evaluate(m, tables, 8, 4);
   Choice ch;

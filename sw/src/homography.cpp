@@ -122,7 +122,7 @@ cv::Mat to_grey64(const cv::Mat& m, double sigma, const char* which) {
   }
   cv::Mat f;
   g.convertTo(f, CV_64F);
-  if (sigma > 0) cv::GaussianBlur(f, f, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
   return f;
 }
 
@@ -222,6 +222,10 @@ double reprojection_rms(const Eigen::Matrix3d& h, const Points& src, const Point
 
 RefineResult refine_ssd(const cv::Mat& base, const cv::Mat& other, const Eigen::Matrix3d& h0,
                         const Region& region, const RefineOptions& opt) {
+  if (!(opt.sigma >= kMinSigma && opt.sigma <= kMaxSigma)) {  // also NaN
+    throw std::invalid_argument("sigma = " + text::num(opt.sigma) + " is out of range [" +
+                                text::num(kMinSigma) + ", " + text::num(kMaxSigma) + "] px");
+  }
   const cv::Mat a = to_grey64(base, opt.sigma, "base");
   const cv::Mat b = to_grey64(other, opt.sigma, "other");
   if (region.x0 < 0 || region.y0 < 0 || region.x1 > a.cols || region.y1 > a.rows ||

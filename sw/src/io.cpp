@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Image I/O with OpenCV; atomic PNG writes.
 #include "sm/sw/io.hpp"
+#include "sm/sw/output.hpp"
 
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -30,17 +31,102 @@ RgbImage rgb_from_mat(const cv::Mat& m) {
   return out;
 }
 
-RgbImage read_rgb(const std::string& path, const std::string& role) {
-  cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
-  if (m.empty()) {
-    throw std::runtime_error("cannot read image '" + path + "' (" + role + ")");
+namespace {
+
+/// "8-bit", "16-bit", "32-bit float" ... for messages.
+std::string depth_name(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_8S: return "8-bit signed";
+    case CV_16U: return "16-bit";
+    case CV_16S: return "16-bit signed";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    default: return "depth " + std::to_string(depth);
   }
-  return rgb_from_mat(m);
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream is(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+/// A JPEG must end its last scan with the end-of-image marker FF D9; a truncated file has none
+/// after its last start-of-scan FF DA (libjpeg would only warn and fill the rest grey).
+void check_jpeg_complete(const std::string& bytes, const std::string& what) {
+  if (bytes.size() < 2 || static_cast<unsigned char>(bytes[0]) != 0xFF ||
+      static_cast<unsigned char>(bytes[1]) != 0xD8) {
+    return;  // not a JPEG
+  }
+  const auto sos = bytes.rfind("\xFF\xDA");
+  const auto eoi = bytes.rfind("\xFF\xD9");
+  if (sos == std::string::npos || eoi == std::string::npos || eoi < sos) {
+    throw std::runtime_error(what + " is a truncated JPEG (no end-of-image marker after its last "
+                             "scan; " + std::to_string(bytes.size()) + " bytes)");
+  }
+}
+
+/// Decodes a file unchanged (depth, channels, alpha kept); OpenCV's exceptions (a header beyond
+/// the decoder's limits) become std::runtime_error naming the file.
+cv::Mat decode(const std::string& path, const std::string& what, int flags) {
+  const std::string bytes = read_bytes(path);
+  if (bytes.empty()) throw std::runtime_error("cannot read " + what + " (missing or empty file)");
+  check_jpeg_complete(bytes, what);
+  try {
+    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
+                      const_cast<char*>(bytes.data()));
+    cv::Mat m = cv::imdecode(raw, flags);
+    if (m.empty()) throw std::runtime_error("cannot read " + what + " (not an image OpenCV decodes)");
+    return m;
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("cannot read " + what + ": OpenCV refused it (" + e.err + ")");
+  }
+}
+
+}  // namespace
+
+cv::Mat read_image8(const std::string& path, const std::string& role) {
+  const std::string what = "image '" + path + "' (" + role + ")";
+  const cv::Mat raw = decode(path, what, cv::IMREAD_UNCHANGED);
+  if (raw.depth() != CV_8U) {
+    throw std::runtime_error(what + " is " + depth_name(raw.depth()) +
+                             ": camera images must be 8 bits per channel (docs/formats.md)");
+  }
+  if (raw.channels() == 2 || raw.channels() > 4) {
+    throw std::runtime_error(what + " has " + std::to_string(raw.channels()) +
+                             " channels: camera images are grey, RGB or opaque RGBA");
+  }
+  if (raw.channels() == 4) {
+    double lo = 0, hi = 0;
+    cv::Mat alpha;
+    cv::extractChannel(raw, alpha, 3);
+    cv::minMaxLoc(alpha, &lo, &hi);
+    if (lo < 255) {
+      throw std::runtime_error(what + " has transparent pixels (alpha down to " +
+                               std::to_string(static_cast<int>(lo)) +
+                               "): camera images are grey, RGB or opaque RGBA");
+    }
+    std::fprintf(stderr, "note: %s has an opaque alpha channel: ignored\n", what.c_str());
+  }
+  // Decoded again as OpenCV's IMREAD_COLOR does (EXIF orientation applied, grey -> BGR).
+  return decode(path, what, cv::IMREAD_COLOR);
+}
+
+RgbImage read_rgb(const std::string& path, const std::string& role) {
+  return rgb_from_mat(read_image8(path, role));
 }
 
 Image<std::uint16_t> read_gt(const std::string& path) {
-  cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw std::runtime_error("cannot read ground truth '" + path + "'");
+  const std::string what = "ground truth '" + path + "'";
+  const cv::Mat m = decode(path, what, cv::IMREAD_UNCHANGED);
+  if (m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U)) {
+    throw std::runtime_error(what + " is " + depth_name(m.depth()) + " with " +
+                             std::to_string(m.channels()) +
+                             " channels: ground truth is one 8- or 16-bit channel");
+  }
   cv::Mat m16;
   m.convertTo(m16, CV_16U);
   Image<std::uint16_t> out(m16.cols, m16.rows);
@@ -81,6 +167,11 @@ RgbImage downscale(const RgbImage& img, int factor) {
                                 " is out of range [1, 8]");
   }
   if (factor == 1) return img;
+  if (img.width() / factor < 1 || img.height() / factor < 1) {
+    throw std::invalid_argument("downscale = " + std::to_string(factor) + " is larger than the " +
+                                std::to_string(img.width()) + "x" + std::to_string(img.height()) +
+                                " image");
+  }
   cv::Mat small;
   cv::resize(to_mat(img), small, cv::Size(img.width() / factor, img.height() / factor), 0, 0,
              cv::INTER_AREA);
@@ -88,27 +179,15 @@ RgbImage downscale(const RgbImage& img, int factor) {
 }
 
 void write_png(const std::string& path, const cv::Mat& img) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / (target.filename().string() + ".tmp.png");
-  if (!cv::imwrite(tmp.string(), img)) {
-    std::remove(tmp.string().c_str());
-    throw std::runtime_error("cannot write '" + path + "'");
-  }
-  std::filesystem::rename(tmp, target);
+  OutputTransaction out;
+  out.add_png(path, img);
+  out.commit();
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / (target.filename().string() + ".tmp");
-  {
-    std::ofstream os(tmp);
-    os << text;
-    if (!os) {
-      std::remove(tmp.string().c_str());
-      throw std::runtime_error("cannot write '" + path + "'");
-    }
-  }
-  std::filesystem::rename(tmp, target);
+  OutputTransaction out;
+  out.add(path, text);
+  out.commit();
 }
 
 cv::Mat colorize_disparity(const Image<std::uint16_t>& disp16, int max16) {

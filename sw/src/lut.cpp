@@ -70,15 +70,16 @@ GcTable table_from_mapping(const Mapping& m, TableStats* stats) {
         GcEntry* e = table.row(c, k, y);
         for (int x = 0; x < w; ++x) {
           const Eigen::Vector2d p = m.position(c, k, x, y);
+          ++st.entries;
           if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
-            ++st.non_finite;
+            if (st.non_finite++ == 0) st.first_non_finite = TableStats::At{c, k, x, y};
             const auto lo = static_cast<std::int16_t>(-limits::kGcMargin * limits::kSubpix);
             e[x] = GcEntry{lo, lo};
             continue;
           }
           bool sx = false, sy = false;
           e[x] = GcEntry{to_entry16(p.x(), w, &sx), to_entry16(p.y(), h, &sy)};
-          if (sx || sy) ++st.saturated;
+          if ((sx || sy) && st.saturated++ == 0) st.first_saturated = TableStats::At{c, k, x, y};
           if (p.x() < 0 || p.x() > w - 1 || p.y() < 0 || p.y() > h - 1) ++st.outside;
         }
       }

@@ -55,6 +55,11 @@ void check_header(const std::string& b, const char* magic, std::size_t header,
     throw std::invalid_argument(name + ": version = " + std::to_string(version) +
                                 " is not supported (expected " + std::to_string(kVersion) + ")");
   }
+  const std::uint32_t reserved = get32(b, header - 4);  // the last header word
+  if (reserved != 0) {
+    throw std::invalid_argument(name + ": reserved header word = " + std::to_string(reserved) +
+                                " must be 0 (a different or newer header layout?)");
+  }
 }
 
 int header_int(const std::string& b, std::size_t at, const char* field, const std::string& name) {
@@ -300,27 +305,6 @@ std::string compact_hex(const compact::CompactTable& t, int camera) {
 
 std::string compact_hex_name(const std::string& prefix, int camera) {
   return prefix + "_cam" + std::to_string(camera) + "_compact.hex";
-}
-
-OutputSet::~OutputSet() {
-  if (committed_) return;
-  for (const auto& t : temps_) std::remove(t.c_str());
-}
-
-void OutputSet::add(const std::string& path, const std::string& bytes) {
-  const std::filesystem::path target(path);
-  const std::string tmp = (target.parent_path() / (target.filename().string() + ".tmp")).string();
-  temps_.push_back(tmp);
-  targets_.push_back(path);
-  std::ofstream os(tmp, std::ios::binary);
-  os.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  os.close();
-  if (!os) throw std::runtime_error("cannot write '" + path + "'");
-}
-
-void OutputSet::commit() {
-  for (std::size_t i = 0; i < temps_.size(); ++i) std::filesystem::rename(temps_[i], targets_[i]);
-  committed_ = true;
 }
 
 }  // namespace sm::lut_io

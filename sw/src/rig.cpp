@@ -2,8 +2,12 @@
 // Rig files (yaml-cpp), common rectification of 2..6 cameras and the rig mapping.
 #include "sm/sw/rig.hpp"
 #include "sm/sw/text.hpp"
+#include "sm/sw/yaml_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -73,6 +77,20 @@ std::vector<double> numbers(const YAML::Node& n, const std::string& field, std::
   return out;
 }
 
+void check_keys(const YAML::Node& n, std::initializer_list<const char*> allowed,
+                const std::string& prefix, const Ctx& ctx) {
+  yaml::check_keys(n, allowed, ctx.where(prefix));
+}
+
+/// A non-empty scalar text (names, file names).
+std::string as_text(const YAML::Node& n, const std::string& field, const Ctx& ctx) {
+  if (!n.IsScalar() || n.Scalar().empty()) {
+    throw std::invalid_argument(ctx.where(field) + " = '" + (n.IsScalar() ? n.Scalar() : "") +
+                                "' is not a non-empty text");
+  }
+  return n.Scalar();
+}
+
 Matrix3d matrix(const YAML::Node& n, const char* field, const Ctx& ctx) {
   const auto v = numbers(need(n, field, ctx), field, 9, ctx);
   Matrix3d m;
@@ -86,6 +104,28 @@ void emit_matrix(YAML::Emitter& out, const Matrix3d& m) {
     out << YAML::Flow << YAML::BeginSeq << m(r, 0) << m(r, 1) << m(r, 2) << YAML::EndSeq;
   }
   out << YAML::EndSeq;
+}
+
+Camera load_camera(const YAML::Node& item, Ctx& cc) {
+  Camera cam;
+  cam.name = as_text(need(item, "name", cc), "name", cc);
+  cc.camera = cam.name;
+  check_keys(item, {"name", "width", "height", "K", "distortion", "R", "t", "images", "image"}, "",
+             cc);
+  cam.width = as_int(need(item, "width", cc), "width", cc);
+  cam.height = as_int(need(item, "height", cc), "height", cc);
+  cam.K = matrix(item, "K", cc);
+  const auto dist = numbers(need(item, "distortion", cc), "distortion", 5, cc);
+  std::copy(dist.begin(), dist.end(), cam.distortion.begin());
+  cam.R = matrix(item, "R", cc);
+  const auto t = numbers(need(item, "t", cc), "t", 3, cc);
+  cam.t = Vector3d(t[0], t[1], t[2]);
+  if (const YAML::Node im = item["images"]; im) {
+    if (!im.IsSequence()) throw std::invalid_argument(cc.where("images") + " is not a list");
+    for (const auto& f : im) cam.images.push_back(as_text(f, "images", cc));
+  }
+  if (const YAML::Node one = item["image"]; one) cam.images.push_back(as_text(one, "image", cc));
+  return cam;
 }
 
 }  // namespace
@@ -149,19 +189,27 @@ void Rig::validate() const {
     if (!cam.t.allFinite()) throw std::invalid_argument(who + "t is not finite");
   }
   const Vector3d c0 = cameras[0].centre();
-  double scale = 0.0;
-  for (const Camera& cam : cameras) scale = std::max(scale, (cam.centre() - c0).norm());
   for (int c = 1; c < n; ++c) {
-    if (!((cameras[static_cast<std::size_t>(c)].centre() - c0).norm() > 1e-9 * std::max(scale, 1e-300))) {
-      throw std::invalid_argument("camera " + std::to_string(c) + " '" +
-                                  cameras[static_cast<std::size_t>(c)].name +
-                                  "' has the same centre as the base camera (a baseline of 0)");
+    const Camera& cam = cameras[static_cast<std::size_t>(c)];
+    const double b = (cam.centre() - c0).norm();
+    const double scale = std::max({1.0, c0.norm(), cam.centre().norm()});
+    if (!(b >= kMinRelativeBaseline * scale)) {
+      throw std::invalid_argument(
+          "camera " + std::to_string(c) + " '" + cam.name + "' baseline |C - C_base| = " + num(b) +
+          " is below " + num(kMinRelativeBaseline * scale) + " (1e-6 x max(1 unit of t, the "
+          "centres' distance from the origin)): the cameras coincide (the same images for both?)");
     }
   }
-  if (rectified.focal_px < 0 || !std::isfinite(rectified.focal_px)) {
-    throw std::invalid_argument("rectified focal_px = " + num(rectified.focal_px) +
-                                " must be > 0 (or 0 for the default)");
-  }
+  const auto check_view = [](const std::optional<double>& v, const char* field, double lo,
+                             double hi) {
+    if (v && !(std::isfinite(*v) && *v >= lo && *v <= hi)) {
+      throw std::invalid_argument(std::string("rectified.") + field + " = " + num(*v) +
+                                  " is out of range [" + num(lo) + ", " + num(hi) + "]");
+    }
+  };
+  check_view(rectified.focal_px, "focal_px", 1, 100000);
+  check_view(rectified.cx, "cx", 0, cameras[0].width - 1);
+  check_view(rectified.cy, "cy", 0, cameras[0].height - 1);
 }
 
 Rig Rig::select(const std::vector<std::string>& names) const {
@@ -198,9 +246,12 @@ Rig load(const std::string& path) {
   }
   Ctx ctx{path, ""};
   if (!root.IsMap()) throw std::invalid_argument(path + ": not a YAML map with a 'cameras' list");
+  check_keys(root, {"name", "rectified", "cameras"}, "", ctx);
   Rig rig;
-  if (root["name"]) rig.name = root["name"].as<std::string>();
-  if (const YAML::Node r = root["rectified"]; r && !r.IsNull()) {
+  if (root["name"]) rig.name = as_text(root["name"], "name", ctx);
+  if (const YAML::Node r = root["rectified"]; r) {
+    if (!r.IsMap()) throw std::invalid_argument(ctx.where("rectified") + " is not a map");
+    check_keys(r, {"focal_px", "cx", "cy"}, "rectified.", ctx);
     if (r["focal_px"]) rig.rectified.focal_px = as_double(r["focal_px"], "rectified.focal_px", ctx);
     if (r["cx"]) rig.rectified.cx = as_double(r["cx"], "rectified.cx", ctx);
     if (r["cy"]) rig.rectified.cy = as_double(r["cy"], "rectified.cy", ctx);
@@ -214,23 +265,7 @@ Rig load(const std::string& path) {
       throw std::invalid_argument(path + ": camera #" + std::to_string(index) +
                                   " is missing (empty list item)");
     }
-    Camera cam;
-    cam.name = need(item, "name", cc).as<std::string>();
-    cc.camera = cam.name;
-    cam.width = as_int(need(item, "width", cc), "width", cc);
-    cam.height = as_int(need(item, "height", cc), "height", cc);
-    cam.K = matrix(item, "K", cc);
-    const auto dist = numbers(need(item, "distortion", cc), "distortion", 5, cc);
-    std::copy(dist.begin(), dist.end(), cam.distortion.begin());
-    cam.R = matrix(item, "R", cc);
-    const auto t = numbers(need(item, "t", cc), "t", 3, cc);
-    cam.t = Vector3d(t[0], t[1], t[2]);
-    if (const YAML::Node im = item["images"]; im && im.IsSequence()) {
-      for (const auto& f : im) cam.images.push_back(f.as<std::string>());
-    } else if (const YAML::Node one = item["image"]; one && one.IsScalar()) {
-      cam.images.push_back(one.as<std::string>());
-    }
-    rig.cameras.push_back(cam);
+    rig.cameras.push_back(load_camera(item, cc));
     ++index;
   }
   try {
@@ -246,11 +281,12 @@ std::string to_yaml(const Rig& rig, const std::string& comment) {
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << rig.name;
-  if (rig.rectified.focal_px > 0 || rig.rectified.cx >= 0 || rig.rectified.cy >= 0) {
+  const RectifiedView& rv = rig.rectified;
+  if (rv.focal_px || rv.cx || rv.cy) {
     out << YAML::Key << "rectified" << YAML::Value << YAML::BeginMap;
-    if (rig.rectified.focal_px > 0) out << YAML::Key << "focal_px" << YAML::Value << rig.rectified.focal_px;
-    if (rig.rectified.cx >= 0) out << YAML::Key << "cx" << YAML::Value << rig.rectified.cx;
-    if (rig.rectified.cy >= 0) out << YAML::Key << "cy" << YAML::Value << rig.rectified.cy;
+    if (rv.focal_px) out << YAML::Key << "focal_px" << YAML::Value << *rv.focal_px;
+    if (rv.cx) out << YAML::Key << "cx" << YAML::Value << *rv.cx;
+    if (rv.cy) out << YAML::Key << "cy" << YAML::Value << *rv.cy;
     out << YAML::EndMap;
   }
   out << YAML::Key << "cameras" << YAML::Value << YAML::BeginSeq;
@@ -294,7 +330,20 @@ Rectification rectify(const Rig& rig) {
   Rectification r;
   r.unit_baseline = b1.norm();
   Vector3d x = b1 / r.unit_baseline;
-  if (x.dot(base.R.row(0).transpose()) < 0) x = -x;  // keep the base camera's left-to-right
+  // Sign: along the base camera's axis (+x, else +y) closest to the baseline, so that a small roll
+  // never flips it; near the diagonal the choice is ambiguous (a warning, docs/lut.md).
+  const double ax = x.dot(base.R.row(0).transpose()), ay = x.dot(base.R.row(1).transpose());
+  const double axis = std::abs(ax) >= std::abs(ay) ? ax : ay;
+  if (axis < 0) x = -x;
+  const double angle = std::atan2(std::abs(ay), std::abs(ax)) * 180.0 / M_PI;  // 0: along rows
+  r.ambiguous_x = std::abs(angle - 45.0) < 5.0;
+  if (r.ambiguous_x) {
+    std::fprintf(stderr,
+                 "warning: camera 1 '%s' baseline runs at %.1f degrees to the base camera's rows, "
+                 "within 5 degrees of the diagonal: the rectified x axis follows the base's %s "
+                 "axis, and a rotation of a few degrees would switch it\n",
+                 rig.cameras[1].name.c_str(), angle, angle <= 45.0 ? "+x" : "+y");
+  }
   Vector3d z0 = Vector3d::Zero();
   for (const Camera& cam : rig.cameras) z0 += cam.R.row(2).transpose();
   z0.normalize();
@@ -323,10 +372,10 @@ Rectification rectify(const Rig& rig) {
   r.R.row(2) = z.transpose();
   r.width = base.width;
   r.height = base.height;
-  const double f = rig.rectified.focal_px > 0 ? rig.rectified.focal_px
-                                              : 0.5 * (base.K(0, 0) + base.K(1, 1));
-  r.K << f, 0, rig.rectified.cx >= 0 ? rig.rectified.cx : (base.width - 1) / 2.0, 0, f,
-      rig.rectified.cy >= 0 ? rig.rectified.cy : (base.height - 1) / 2.0, 0, 0, 1;
+  const RectifiedView& rv = rig.rectified;
+  const double f = rv.focal_px.value_or(0.5 * (base.K(0, 0) + base.K(1, 1)));
+  r.K << f, 0, rv.cx.value_or((base.width - 1) / 2.0), 0, f,
+      rv.cy.value_or((base.height - 1) / 2.0), 0, 0, 1;
   for (const Camera& cam : rig.cameras) {
     r.baseline.push_back(r.R * (cam.centre() - c0) / r.unit_baseline);
   }
@@ -349,6 +398,48 @@ RigMapping::RigMapping(Rig rig, int disparities, int min_disparity)
   for (const Camera& cam : rig_.cameras) {
     m_.push_back(cam.R * rect_.R.transpose() * rect_.K.inverse());
     v_.push_back((cam.R * c0 + cam.t) / fb);
+  }
+  for (int c = 0; c < num_cameras(); ++c) check_distortion(c);
+}
+
+double RigMapping::used_radius(int camera) const {
+  const auto c = static_cast<std::size_t>(camera);
+  const Camera& cam = rig_.cameras[c];
+  const int step = 4;
+  double r_max = 0.0;
+  const int last = camera == 0 ? 0 : disparities_ - 1;
+  for (int k : {0, last / 2, last}) {
+    const double d = camera == 0 ? 0.0 : min_disparity_ + k;
+    for (int y = 0; y < height() + step - 1; y += step) {
+      for (int x = 0; x < width() + step - 1; x += step) {
+        const double xs = std::min(x, width() - 1), ys = std::min(y, height() - 1);
+        const Vector3d xc = m_[c] * Vector3d(xs, ys, 1.0) + d * v_[c];
+        if (!(xc.z() > 0)) continue;  // behind the camera: counted with the table
+        const Vector2d p = cam.project(xc);
+        if (p.x() < 0 || p.x() > cam.width - 1 || p.y() < 0 || p.y() > cam.height - 1) continue;
+        r_max = std::max(r_max, std::hypot(xc.x() / xc.z(), xc.y() / xc.z()));
+      }
+    }
+  }
+  return r_max;
+}
+
+void RigMapping::check_distortion(int camera) const {
+  const Camera& cam = rig_.cameras[static_cast<std::size_t>(camera)];
+  const double k1 = cam.distortion[0], k2 = cam.distortion[1], k3 = cam.distortion[4];
+  const double r_max = used_radius(camera);
+  const int steps = 1024;
+  for (int i = 1; i <= steps; ++i) {
+    const double r = r_max * i / steps, r2 = r * r;
+    // d/dr of r (1 + k1 r^2 + k2 r^4 + k3 r^6)
+    if (!(1 + r2 * (3 * k1 + r2 * (5 * k2 + r2 * 7 * k3)) > 0)) {
+      throw std::invalid_argument(
+          "camera '" + cam.name + "' distortion (k1 = " + num(k1) + ", k2 = " + num(k2) +
+          ", k3 = " + num(k3) + ") folds over inside the used image area: the radius r (1 + k1 "
+          "r^2 + k2 r^4 + k3 r^6) stops growing at r = " + num(std::round(r * 1e4) / 1e4) +
+          " (normalised) but table points inside the image reach r = " +
+          num(std::round(r_max * 1e4) / 1e4));
+    }
   }
 }
 

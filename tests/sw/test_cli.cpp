@@ -14,36 +14,28 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_run.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
+using Result = sm::test::CliResult;
 
-Result run(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("sm_cli_test_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(SM_CLI) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream is(log);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+Result run(const std::string& args) { return sm::test::run_cli(args); }
 
 /// A fresh scratch directory with two 32x24 images and one 30x24 image.
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("sm_cli_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = sm::test::fresh_dir("sm_cli_");
   cv::Mat a(24, 32, CV_8UC3), b(24, 30, CV_8UC3);
   cv::randu(a, 0, 255);
   cv::randu(b, 0, 255);
   cv::imwrite((dir / "a.png").string(), a);
   cv::imwrite((dir / "a2.png").string(), a);
   cv::imwrite((dir / "b.png").string(), b);
+  cv::Mat b_grey;
+  cv::extractChannel(b, b_grey, 0);
+  cv::imwrite((dir / "b_grey.png").string(), b_grey);
   return dir;
 }
 
@@ -70,7 +62,8 @@ TEST_CASE("run on the built-in scene writes disparity PNGs and a report", "[cli]
 TEST_CASE("bad input exits with 2, names the field and writes nothing", "[cli][sw]") {
   const fs::path dir = scratch();
   const std::string a = (dir / "a.png").string(), a2 = (dir / "a2.png").string(),
-                    b = (dir / "b.png").string(), out = (dir / "out").string();
+                    b = (dir / "b.png").string(), b_grey = (dir / "b_grey.png").string(),
+                    out = (dir / "out").string();
   struct Case {
     const char* name;
     std::string args;
@@ -88,8 +81,10 @@ TEST_CASE("bad input exits with 2, names the field and writes nothing", "[cli][s
       {"a missing baseline", "run " + a + " " + a2 + " " + a2 + " -b 1,0", "--baseline: expected 2"},
       {"a malformed baseline", "run " + a + " " + a2 + " -b 1x0", "--baseline #1 = '1x0'"},
       {"an unknown option", "run " + a + " " + a2 + " -b 1,0 --windw 3", "windw"},
-      {"mismatched ground truth", "run " + a + " " + a2 + " -b 1,0 --ground-truth " + b,
+      {"mismatched ground truth", "run " + a + " " + a2 + " -b 1,0 --ground-truth " + b_grey,
        "ground truth is 30x24"},
+      {"colour ground truth", "run " + a + " " + a2 + " -b 1,0 --ground-truth " + b,
+       "is 8-bit with 3 channels: ground truth is one 8- or 16-bit channel"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args + " -o " + out);

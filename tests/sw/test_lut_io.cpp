@@ -17,10 +17,12 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/random.hpp"
+#include "cli_run.hpp"
 #include "sm/golden/compact.hpp"
 #include "sm/sw/compact_report.hpp"
 #include "sm/sw/lut.hpp"
 #include "sm/sw/lut_io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/rig.hpp"
 
 namespace fs = std::filesystem;
@@ -43,28 +45,11 @@ sm::GcTable random_table(int w, int h, int cams, int disp, std::uint32_t salt) {
   return t;
 }
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
+using Result = sm::test::CliResult;
 
-Result run(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("sm_lut_test_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(SM_CLI) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream is(log);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  fs::remove(log);
-  return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+Result run(const std::string& args) { return sm::test::run_cli(args); }
 
-fs::path scratch(const char* name) {
-  const fs::path dir = fs::temp_directory_path() / (std::string(name) + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const char* name) { return sm::test::fresh_dir(name); }
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream os(p, std::ios::binary);
@@ -174,13 +159,13 @@ TEST_CASE("the compact binary file round-trips", "[lut_io][sw]") {
 TEST_CASE("output sets are written all or nothing", "[lut_io][sw]") {
   const fs::path dir = scratch("sm_outset_");
   {
-    sm::lut_io::OutputSet out;
+    sm::io::OutputTransaction out;
     out.add((dir / "a.bin").string(), "abc");
     out.add((dir / "b.bin").string(), "def");
   }  // never committed
   CHECK(fs::is_empty(dir));
   {
-    sm::lut_io::OutputSet out;
+    sm::io::OutputTransaction out;
     out.add((dir / "a.bin").string(), "abc");
     out.commit();
   }
@@ -222,7 +207,7 @@ TEST_CASE("rig files: round trip and bad fields", "[rig][sw]") {
       {rig_text(camera_yaml("left", 0) + "  -\n" + camera_yaml("right", 0.1)), "camera #1 is missing"},
       {"name: x\n", "cameras is missing"},
       {rig_text(camera_yaml("left", 0) + camera_yaml("left", 0.1)), "name is used twice"},
-      {rig_text(camera_yaml("left", 0) + camera_yaml("right", 0)), "has the same centre"},
+      {rig_text(camera_yaml("left", 0) + camera_yaml("right", 0)), "the cameras coincide"},
   };
   for (const auto& [text, message] : bad) {
     write(dir / "bad.yaml", text);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -35,6 +36,11 @@ struct CameraError {
   std::uint64_t entries_differing = 0;
   std::uint64_t entries = 0;
   std::uint64_t non_finite = 0;      ///< exact positions behind the camera (not measured)
+  std::uint64_t beyond_margin = 0;   ///< exact positions beyond the table margin (not measured)
+  /// Entries no table can represent (behind the camera or beyond the margin): not measured.
+  std::uint64_t not_representable() const { return non_finite + beyond_margin; }
+  /// Entries whose error max16 and mean16 describe; 0: there is no error figure at all.
+  std::uint64_t measured() const { return entries - not_representable(); }
 };
 
 struct Evaluation {
@@ -65,12 +71,12 @@ struct Choice {
   bool tolerance_met = false;
 };
 
-/// Tries grid shifts 3..6 and segment shifts 2..ceil(log2 D) (or only the given ones when >= 0)
+/// Tries grid shifts 3..6 and segment shifts 2..ceil(log2 D) (or only the given ones)
 /// and keeps the smallest table whose worst error is <= tolerance16 (1/16 px), else the most
 /// accurate one. Candidates are screened on every 8th row, then measured on every row in order of
 /// size until one meets the tolerance; the chosen one is always measured on every row.
-Choice choose(const lut::Mapping& m, double tolerance16, int grid_shift = -1,
-              int segment_shift = -1);
+Choice choose(const lut::Mapping& m, double tolerance16, std::optional<int> grid_shift = {},
+              std::optional<int> segment_shift = {});
 
 /// Heat map of worst16 (TURBO, 0..max), with a scale bar and the maximum written on it.
 cv::Mat error_picture(const Image<float>& worst16);

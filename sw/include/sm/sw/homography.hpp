@@ -37,8 +37,11 @@ struct Region {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+inline constexpr double kMinSigma = 0.1;  ///< px, smallest refinement smoothing
+inline constexpr double kMaxSigma = 20.0;  ///< px, largest
+
 struct RefineOptions {
-  double sigma = 1.0;        ///< px, Gaussian pre-smoothing of both images (widens convergence)
+  double sigma = 1.0;        ///< px, kMinSigma..kMaxSigma, Gaussian pre-smoothing of both images
   int max_iterations = 50;
   double tolerance = 1e-8;   ///< stop when the relative cost decrease is below this
 };

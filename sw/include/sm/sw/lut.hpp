@@ -45,9 +45,16 @@ class Mapping {
 
 /// \brief What happened while a mapping was rounded into a table.
 struct TableStats {
+  /// Where an entry lies: camera, plane, base pixel.
+  struct At {
+    int camera = 0, plane = 0, x = 0, y = 0;
+  };
+  std::uint64_t entries = 0;     ///< all entries of all cameras
   std::uint64_t saturated = 0;   ///< entries beyond the kGcMargin band, saturated into it
   std::uint64_t non_finite = 0;  ///< points behind a camera (stored as the band's low corner)
   std::uint64_t outside = 0;     ///< entries outside the image (the sample clamps them)
+  At first_saturated;            ///< the first of each kind, in table order
+  At first_non_finite;
 };
 
 /// One coordinate in px to a table entry: lround(16 v) (half away from zero), saturated into the

@@ -2,7 +2,7 @@
 // Files of geometry-compensation tables (docs/lut.md): the full table as a small binary file and as
 // $readmemh hex files (one per camera and memory), the compact form likewise; readers that check
 // every field (a table pointing outside the margin is rejected naming camera, disparity, pixel and
-// value); and an all-or-nothing set of output files.
+// value). Output files are written all or nothing with io::OutputTransaction (sm/sw/output.hpp).
 #pragma once
 
 #include <cstdint>
@@ -48,24 +48,6 @@ compact::CompactTable read_compact(const std::string& path);
 /// or x, y, sx, sy (others), nodes in segment, row, column order.
 std::string compact_hex(const compact::CompactTable& t, int camera);
 std::string compact_hex_name(const std::string& prefix, int camera);
-
-/// \brief Output files written all or nothing: each add() writes a temporary file beside its
-/// target; commit() renames them all. Destroyed uncommitted, it removes the temporaries.
-class OutputSet {
- public:
-  OutputSet() = default;
-  OutputSet(const OutputSet&) = delete;
-  OutputSet& operator=(const OutputSet&) = delete;
-  ~OutputSet();
-  void add(const std::string& path, const std::string& bytes);
-  void commit();
-  const std::vector<std::string>& paths() const { return targets_; }
-
- private:
-  std::vector<std::string> targets_;
-  std::vector<std::string> temps_;
-  bool committed_ = false;
-};
 
 std::string read_file(const std::string& path);
 

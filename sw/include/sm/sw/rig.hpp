@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,35 +32,46 @@ struct Camera {
   Eigen::Vector2d project(const Eigen::Vector3d& xc) const;
 };
 
-/// \brief Optional choice of the rectified view; defaults derive from the base camera.
+/// \brief Optional choice of the rectified view; what is not given derives from the base camera.
 struct RectifiedView {
-  double focal_px = 0.0;  ///< 0: mean of the base camera's fx and fy
-  double cx = -1.0;       ///< < 0: (width - 1) / 2
-  double cy = -1.0;       ///< < 0: (height - 1) / 2
+  std::optional<double> focal_px;  ///< px, 1..100000; not given: mean of the base's fx and fy
+  std::optional<double> cx;        ///< px, 0..width - 1; not given: (width - 1) / 2
+  std::optional<double> cy;        ///< px, 0..height - 1; not given: (height - 1) / 2
 };
+
+/// Smallest distance between two camera centres, relative to max(1 unit of t, the centres'
+/// distance from the rig origin): 1e-6 (1 micrometre when t is in metres). Closer centres are one
+/// place: a calibration of the same images for two cameras gives |t| ~ 1e-12, and tables built
+/// from such a baseline are rounding noise.
+inline constexpr double kMinRelativeBaseline = 1e-6;
 
 struct Rig {
   std::string name;
   std::vector<Camera> cameras;  ///< base first
   RectifiedView rectified;
   /// 2..6 cameras, all of one size (1..2048 px), K with zero skew and positive focal lengths, R a
-  /// rotation, distinct centres. Throws std::invalid_argument naming the camera and the field.
+  /// rotation, centres at least kMinRelativeBaseline apart, the rectified view in range. Throws
+  /// std::invalid_argument naming the camera and the field.
   void validate() const;
   /// The named cameras in the given order (the base first). Throws std::invalid_argument naming a
   /// camera that is not in the rig and listing those that are.
   Rig select(const std::vector<std::string>& names) const;
 };
 
-/// Reads a rig file; every missing or malformed field is an std::invalid_argument naming the file,
-/// the camera and the field. Relative image paths stay as written. Validates.
+/// Reads a rig file; every missing, malformed, unknown or repeated field is an
+/// std::invalid_argument naming the file, the camera and the field. Relative image paths stay as
+/// written. Validates.
 Rig load(const std::string& path);
 /// The YAML text of a rig (full double precision), with an optional comment block on top.
 std::string to_yaml(const Rig& rig, const std::string& comment = "");
 
 /// \brief A common rectification of all cameras: one rotation and one pinhole K for every
-/// rectified view. x runs along camera 1's baseline (pointing to the base camera's right); when the
-/// centres clearly span a plane (off-line spread > 10 % of the extent) z is its normal, otherwise the
-/// mean optical axis made orthogonal to x; y = z x x.
+/// rectified view. x runs along camera 1's baseline, pointing along whichever of the base camera's
+/// +x and +y axes the baseline is closer to (+x when a baseline within 45 degrees of the base's
+/// rows, +y for a vertical pair), so a small roll never flips it; rectify() warns on stderr when
+/// the baseline is within 5 degrees of the diagonal where that choice changes. When the centres
+/// clearly span a plane (off-line spread > 10 % of the extent) z is its normal, otherwise the mean
+/// optical axis made orthogonal to x; y = z x x.
 struct Rectification {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< world -> rectified
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< rectified intrinsics (all cameras)
@@ -67,6 +79,7 @@ struct Rectification {
   int height = 0;
   double unit_baseline = 1.0;                       ///< |C1 - C0|, world units
   std::vector<Eigen::Vector3d> baseline;            ///< per camera: rectified (C_c - C_0) / unit
+  bool ambiguous_x = false;                         ///< baseline within 5 degrees of the diagonal
   /// Rotation from camera c's frame into the rectified frame: what cv::initUndistortRectifyMap
   /// takes as R (with K as the new camera matrix).
   Eigen::Matrix3d camera_rotation(const Rig& rig, int c) const;
@@ -79,6 +92,7 @@ Rectification rectify(const Rig& rig);
 /// rectified frame, d = 0 at infinity); its position in camera c is that 3-D point projected
 /// through camera c's pose, K and distortion. On a coplanar rig, camera c's rectified view sees it
 /// at (x - bx d, y - by d) and the table plane equals initUndistortRectifyMap of that view there.
+/// The constructor refuses a lens whose distortion folds over inside the used image area.
 class RigMapping : public lut::Mapping {
  public:
   RigMapping(Rig rig, int disparities, int min_disparity = 0);
@@ -91,6 +105,12 @@ class RigMapping : public lut::Mapping {
   const Rectification& rectification() const { return rect_; }
 
  private:
+  /// Largest normalised radius |(x/z, y/z)| of table points (every 4th pixel of the first, middle
+  /// and last planes) that land inside camera's image: the used area of its lens model.
+  double used_radius(int camera) const;
+  /// Throws std::invalid_argument when the radial distortion is not monotonic over [0,
+  /// used_radius()]: folded lenses map two rays to one pixel (k1 = -2 folds at r = 0.41).
+  void check_distortion(int camera) const;
   Rig rig_;
   Rectification rect_;
   int disparities_;
