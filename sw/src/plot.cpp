@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <plplot.h>
 
@@ -115,13 +116,22 @@ std::pair<double, double> limits(const Axis& a, Range r, bool from_zero) {
   return {a.min.value_or(lo), a.max.value_or(hi)};
 }
 
-/// Tick labels of a log2 axis: the value itself (2^k).
+/// Tick labels of a log2 x axis: the value itself (2^k).
 void log2_label(PLINT axis, PLFLT value, char* out, PLINT len, PLPointer) {
-  if (axis == PL_X_AXIS) {
-    std::snprintf(out, static_cast<std::size_t>(len), "%.6g", std::exp2(value));
-  } else {
-    std::snprintf(out, static_cast<std::size_t>(len), "%.6g", value);
+  std::snprintf(out, static_cast<std::size_t>(len), "%.6g", axis == PL_X_AXIS ? std::exp2(value) : value);
+}
+
+/// Tick labels of a categorical x axis: the name at each integer position.
+void category_label(PLINT axis, PLFLT value, char* out, PLINT len, PLPointer data) {
+  const auto& names = *static_cast<const std::vector<std::string>*>(data);
+  const long i = std::lround(value);
+  std::string text;
+  if (axis != PL_X_AXIS) {
+    text = std::to_string(value);
+  } else if (i >= 0 && i < static_cast<long>(names.size()) && std::abs(value - i) < 1e-6) {
+    text = escaped(names[static_cast<std::size_t>(i)]);
   }
+  std::snprintf(out, static_cast<std::size_t>(len), "%s", text.c_str());
 }
 
 void draw_series(const Series& s, const Axis& xa) {
@@ -205,8 +215,13 @@ cv::Mat render(const Figure& f) {
   plvpor(0.10, f.y2 ? 0.88 : 0.95, 0.13, 0.84);
   colour({0, 0, 0});
   plwind(x0, x1, y0, y1);
+  const bool custom = f.x.log2 || !f.x.categories.empty();
   if (f.x.log2) plslabelfunc(log2_label, nullptr);
-  plbox(f.x.log2 ? "bcnstog" : "bcnstg", f.x.log2 ? 1.0 : 0.0, 0, f.y2 ? "bnstvg" : "bcnstvg", 0, 0);
+  if (!f.x.categories.empty()) {
+    plslabelfunc(category_label, const_cast<std::vector<std::string>*>(&f.x.categories));
+  }
+  plbox(custom ? "bcnstog" : "bcnstg", custom ? 1.0 : 0.0, custom ? 1 : 0,
+        f.y2 ? "bnstvg" : "bcnstvg", 0, 0);
   plslabelfunc(nullptr, nullptr);
   pllab(escaped(f.x.label).c_str(), escaped(f.y.label).c_str(), "");
   plmtex("t", 4.5, 0.5, 0.5, escaped(f.title).c_str());
@@ -268,6 +283,12 @@ cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, in
   plbox("bcnst", 0, 0, "bc", 0, 0);
   plmtex("b", 3.2, 0.5, 0.5, escaped(label).c_str());
   return canvas.finish();
+}
+
+std::string png_bytes(const cv::Mat& img) {
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
+  return std::string(buf.begin(), buf.end());
 }
 
 }  // namespace sm::plot

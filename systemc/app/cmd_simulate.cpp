@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,8 @@
 
 #include "sim_common.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/sw/lut_io.hpp"
+#include "sm/sw/plot.hpp"
 #include "sm/sw/post.hpp"
 
 namespace {
@@ -23,7 +27,7 @@ using sm::cli::InputError;
 struct SimOptions {
   std::string board;
   std::vector<std::string> images, baselines, sets;
-  int frames = 0;
+  std::optional<int> frames;  ///< --frames (not given: board.frames)
   std::string engine = "systemc-fused";
   unsigned quantum = sm::board::app::kDefaultQuantum;
   bool quantum_given = false;  ///< --quantum on the command line
@@ -33,36 +37,69 @@ struct SimOptions {
   bool no_progress = false;
 };
 
+/// The waveforms are written to this name and renamed to --trace when the run has succeeded
+/// (a killed or failed run leaves nothing under the final name).
+std::string trace_temp(const std::string& trace) { return trace + ".part"; }
+
+/// Refuses a --trace path that cannot be created, before the run: it must end in .fst and its
+/// directory must exist or be creatable (its nearest existing ancestor a writable directory).
+void check_trace(const std::string& trace) {
+  if (trace.empty()) return;
+  const fs::path p(trace);
+  if (p.extension() != ".fst" || p.filename() == ".fst") {
+    throw InputError("--trace = '" + trace + "' must end in .fst (the waveforms are FST)");
+  }
+  if (fs::is_directory(p)) throw InputError("--trace = '" + trace + "' is a directory");
+  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  while (!fs::exists(dir) && dir.has_parent_path() && dir.parent_path() != dir) {
+    dir = dir.parent_path();
+  }
+  if (!fs::exists(dir)) dir = ".";
+  if (!fs::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
+    throw InputError("--trace = '" + trace + "' cannot be created: '" + dir.string() +
+                     "' is not a writable directory");
+  }
+}
+
+/// Builds the board and its golden data; running out of memory is a clear error naming the size.
+std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
+                                           const sm::board::BoardInput& in) {
+  try {
+    const sm::PipelineConfig config = sm::board::make_config(b, in);
+    sm::board::install_rtl_units();
+    return std::make_unique<sm::board::BoardSim>(b, config, sm::digitize(in.cams));
+  } catch (const std::bad_alloc&) {
+    throw InputError("board memory = " + sm::board::app::gib(sm::board::memory_estimate(b)) +
+                     " (estimated) could not be allocated: out of memory");
+  }
+}
+
 int cmd_simulate(const SimOptions& o) {
-  sm::board::Board b = sm::board::app::load(o.board, sm::board::app::parse_sets(o.sets));
-  if (o.frames != 0) {
-    b.frames = o.frames;
-    sm::board::validate(b);
-  }
+  const sm::board::Board b =
+      sm::board::app::load(o.board, sm::board::app::parse_sets(o.sets), o.frames);
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
-  if (!o.trace.empty() && fs::path(o.trace).extension() != ".fst") {
-    throw InputError("--trace = '" + o.trace + "' must end in .fst (the waveforms are FST)");
-  }
+  check_trace(o.trace);
+  sm::board::app::check_memory(b);
   const sm::board::BoardInput in = sm::board::app::inputs(b, o.images, o.baselines);
-  const sm::PipelineConfig config = sm::board::make_config(b, in);
-  sm::board::install_rtl_units();
-  sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
+  const std::unique_ptr<sm::board::BoardSim> sim = build(b, in);
   const bool progress = !o.no_progress && isatty(2);
+  const std::string trace_tmp = o.trace.empty() ? "" : trace_temp(o.trace);
   if (!o.trace.empty() && fs::path(o.trace).has_parent_path()) {
     fs::create_directories(fs::path(o.trace).parent_path());
   }
   sm::board::Report r;
   try {
-    r = sm::board::app::run_engine(sim, o.engine, o.quantum, o.trace, progress);
+    r = sm::board::app::run_engine(*sim, o.engine, o.quantum, trace_tmp, progress);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulation failed: %s\n", e.what());
-    sim.stop_trace();
-    if (!o.trace.empty() && fs::exists(o.trace)) {
-      std::fprintf(stderr, "waveforms up to the failure: %s\n", o.trace.c_str());
+    sim->stop_trace();
+    if (!trace_tmp.empty() && fs::exists(trace_tmp)) {
+      std::fprintf(stderr, "waveforms up to the failure (FST, not renamed to --trace): %s\n",
+                   trace_tmp.c_str());
     }
     return 1;
   }
-  // outputs
+  // outputs: all written to temporary names, renamed together
   const fs::path dir(o.out_dir);
   fs::create_directories(dir);
   const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
@@ -70,18 +107,20 @@ int cmd_simulate(const SimOptions& o) {
   const fs::path f_rep = dir / (o.prefix + "_report.json");
   sm::post::DisparityOptions dopt;
   dopt.min_disparity = b.min_disparity;
-  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim.sink().last_frame(), dopt);
-  sm::io::write_png(f_disp.string(), sm::io::to_mat(disp));
-  sm::io::write_png(f_col.string(),
-                    sm::io::colorize_disparity(disp, sm::limits::kSubpix *
-                                                         (b.min_disparity + b.params.disparities - 1)));
+  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim->sink().last_frame(), dopt);
+  sm::lut_io::OutputSet out;
+  out.add(f_disp.string(), sm::plot::png_bytes(sm::io::to_mat(disp)));
+  out.add(f_col.string(), sm::plot::png_bytes(sm::io::colorize_disparity(
+                              disp, sm::limits::kSubpix * (b.min_disparity + b.params.disparities - 1))));
   nlohmann::json j = r.to_json();
   j["tool"] = "stereomachine simulate";
   j["input"] = in.description;
   j["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
                   {"report", f_rep.string()}};
   if (!o.trace.empty()) j["outputs"]["trace"] = o.trace;
-  sm::io::write_text_atomic(f_rep.string(), j.dump(2) + "\n");
+  out.add(f_rep.string(), j.dump(2) + "\n");
+  out.commit();
+  if (!o.trace.empty()) fs::rename(trace_tmp, o.trace);
   std::printf("stereomachine simulate: %s\n%s", in.description.c_str(), r.to_table().c_str());
   if (!o.trace.empty()) {
     std::printf("  waveforms: %s (every cycle: FIFO levels, push/pop strobes, module states 0 "
@@ -101,7 +140,8 @@ const sm::cli::Registrar kSimulate(
       sub.add_option("--board", o->board, "board configuration file (configs/*.yaml)")->required();
       sub.add_option("images", o->images, "camera images, base first (default: built-in scene)");
       sub.add_option("-b,--baseline", o->baselines, "baseline bx,by of each non-base image");
-      sub.add_option("--frames", o->frames, "frames to simulate (overrides board.frames)");
+      sub.add_option("--frames", o->frames,
+                     "frames to simulate, >= 1 (overrides board.frames; a frame rate needs 2)");
       sub.add_option("--set", o->sets, "override a field, e.g. --set cameras.width=128 (repeat)");
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("--trace", o->trace, "write every cycle's waveforms to FILE.fst (any engine)");

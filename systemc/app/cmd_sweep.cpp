@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "sim_common.hpp"
 #include "sm/board/plot.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/sw/lut_io.hpp"
+#include "sm/sw/plot.hpp"
 
 namespace {
 
@@ -25,7 +28,7 @@ using sm::cli::InputError;
 
 struct SweepOptions {
   std::vector<std::string> boards, sets;
-  int frames = 0;
+  std::optional<int> frames;  ///< --frames (not given: each board's own board.frames)
   std::string engine = "systemc-fused";
   unsigned quantum = sm::board::app::kDefaultQuantum;
   bool quantum_given = false;  ///< --quantum on the command line
@@ -38,12 +41,28 @@ struct Point {
   std::vector<std::pair<std::string, std::string>> kv;
 };
 
-json run_point(const Point& p, int frames, const std::string& engine, unsigned quantum) {
-  sm::board::Board b = sm::board::app::load(p.board, p.kv);
-  if (frames != 0) {
-    b.frames = frames;
-    sm::board::validate(b);
+/// The board of a point, checked (fields, frames, memory).
+sm::board::Board point_board(const Point& p, std::optional<int> frames) {
+  sm::board::Board b = sm::board::app::load(p.board, p.kv, frames);
+  if (b.frames < 2) {
+    throw InputError("board.frames = " + std::to_string(b.frames) + " (" + p.label +
+                     "): a sweep measures frame rates, which need at least 2 frames");
   }
+  sm::board::app::check_memory(b);
+  return b;
+}
+
+/// A CSV field, quoted when it holds a comma, quote or newline.
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+json run_point(const Point& p, std::optional<int> frames, const std::string& engine,
+               unsigned quantum) {
+  const sm::board::Board b = point_board(p, frames);
   const sm::board::BoardInput in = sm::board::builtin_input(b);
   const sm::PipelineConfig config = sm::board::make_config(b, in);
   sm::board::install_rtl_units();
@@ -53,7 +72,7 @@ json run_point(const Point& p, int frames, const std::string& engine, unsigned q
 }
 
 /// Runs one point in a child process; returns its report (or {"error": ...}).
-json run_forked(const Point& p, int frames, const std::string& engine, unsigned quantum) {
+json run_forked(const Point& p, std::optional<int> frames, const std::string& engine, unsigned quantum) {
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("sweep: pipe() failed");
   std::fflush(stdout);
@@ -64,6 +83,10 @@ json run_forked(const Point& p, int frames, const std::string& engine, unsigned 
     std::string out;
     try {
       out = run_point(p, frames, engine, quantum).dump();
+    } catch (const std::bad_alloc&) {
+      out = json{{"error", "out of memory (the estimate is " +
+                               sm::board::app::gib(sm::board::memory_estimate(point_board(p, frames))) +
+                               ")"}}.dump();
     } catch (const std::exception& e) {
       out = json{{"error", e.what()}}.dump();
     }
@@ -84,12 +107,20 @@ json run_forked(const Point& p, int frames, const std::string& engine, unsigned 
   close(fd[0]);
   int status = 0;
   waitpid(pid, &status, 0);
-  if (text.empty()) return json{{"error", "the simulation process died"}};
+  if (text.empty()) {
+    std::string why = "the simulation process died";
+    if (WIFSIGNALED(status)) why += " (signal " + std::to_string(WTERMSIG(status)) + ")";
+    return json{{"error", why}};
+  }
   return json::parse(text);
 }
 
 int cmd_sweep(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
+  if (o.frames && *o.frames < 2) {
+    throw InputError("--frames = " + std::to_string(*o.frames) +
+                     " is below 2: a sweep measures frame rates, which need at least 2 frames");
+  }
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   std::vector<Point> points;
   std::string xlabel = "board";
@@ -129,50 +160,87 @@ int cmd_sweep(const SweepOptions& o) {
       points.push_back(p);
     }
   }
-  // validate every point before running any (bad input: exit 2, nothing written)
-  for (const Point& p : points) {
-    sm::board::Board b = sm::board::app::load(p.board, p.kv);
-    (void)b;
-  }
+  // check every point before running any (bad input: exit 2, nothing written)
+  std::string board_name;
+  for (const Point& p : points) board_name = point_board(p, o.frames).name;
+  if (o.boards.size() > 1) board_name = "list of " + std::to_string(o.boards.size()) + " boards";
+  const fs::path dir(o.out_dir);
   json all = json::array();
   std::vector<sm::board::SweepPoint> plot;
-  std::ostringstream table;
-  char line[512];
-  std::snprintf(line, sizeof line, "%-20s %12s %10s %10s %10s %8s  %-10s %s\n", xlabel.c_str(),
-                "cycles/frame", "frames/s", "Mpds/s", "ideal f/s", "ratio", "bit-exact",
-                "bottleneck");
+  std::ostringstream table, csv;
+  char line[1024];
+  std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s %s\n",
+                xlabel.c_str(), "status", "cycles/frame", "frames/s", "Mpds/s", "bound f/s",
+                "limit", "ratio", "bit-exact", "bottleneck / error");
   table << line;
+  csv << "label,status,cycles_per_frame,fps,mpds_per_s,bound_fps,limit,ratio,bit_exact,"
+         "bottleneck,error\n";
+  int failed = 0;
   for (const Point& p : points) {
     std::fprintf(stderr, "  sweep point %s ...\n", p.label.c_str());
-    json r = o.engine != "direct" ? run_forked(p, o.frames, o.engine, o.quantum)
-                                   : run_point(p, o.frames, o.engine, o.quantum);
-    r["label"] = p.label;
-    if (r.contains("error")) {
-      std::snprintf(line, sizeof line, "%-20s error: %s\n", p.label.c_str(),
-                    r["error"].get<std::string>().c_str());
+    json r;
+    if (o.engine != "direct") {
+      r = run_forked(p, o.frames, o.engine, o.quantum);
     } else {
-      std::snprintf(line, sizeof line, "%-20s %12.0f %10.2f %10.1f %10.2f %8.3f  %-10s %s\n",
-                    p.label.c_str(), r["cycles_per_frame"].get<double>(), r["fps"].get<double>(),
-                    r["mpds_per_s"].get<double>(), r["ideal"]["ideal_fps"].get<double>(),
-                    r["ideal"]["ratio"].get<double>(), r["bit_exact"].get<bool>() ? "yes" : "no",
-                    r["bottleneck"].get<std::string>().c_str());
-      plot.push_back({p.label, r["fps"].get<double>(), r["mpds_per_s"].get<double>(),
-                      r["ideal"]["ideal_fps"].get<double>()});
+      try {
+        r = run_point(p, o.frames, o.engine, o.quantum);
+      } catch (const std::exception& e) {
+        r = json{{"error", e.what()}};
+      }
+    }
+    r["label"] = p.label;
+    sm::board::SweepPoint sp{p.label, {}, {}, {}, ""};
+    const bool ok = !r.contains("error") && r["bit_exact"].get<bool>();
+    r["status"] = ok ? "ok" : "failed";
+    if (r.contains("error")) {
+      ++failed;
+      const std::string err = r["error"].get<std::string>();
+      std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s error: %s\n",
+                    p.label.c_str(), "failed", "-", "-", "-", "-", "-", "-", "-", err.c_str());
+      csv << csv_field(p.label) << ",failed,,,,,,,,," << csv_field(err) << "\n";
+    } else {
+      if (!ok) {
+        ++failed;
+        r["error"] = "not bit-exact: " + std::to_string(r["mismatches"].get<std::uint64_t>()) +
+                     " mismatches";
+      }
+      sp.fps = r["fps"].get<double>();
+      sp.mpds = r["mpds_per_s"].get<double>();
+      sp.bound_fps = r["bound_fps"].get<double>();
+      sp.limit = r["limit"].get<std::string>();
+      const double cpf = r["cycles_per_frame"].get<double>(), ratio = r["ratio"].get<double>();
+      const std::string bn = r["bottleneck"].get<std::string>();
+      const std::string err = ok ? "" : r["error"].get<std::string>();
+      std::snprintf(line, sizeof line, "%-20s %-7s %12.0f %10.2f %10.1f %10.2f %-9s %7.3f  %-9s %s\n",
+                    p.label.c_str(), ok ? "ok" : "failed", cpf, *sp.fps, *sp.mpds, *sp.bound_fps,
+                    sp.limit.c_str(), ratio, r["bit_exact"].get<bool>() ? "yes" : "no",
+                    ok ? bn.c_str() : err.c_str());
+      csv << csv_field(p.label) << "," << (ok ? "ok" : "failed") << "," << cpf << "," << *sp.fps
+          << "," << *sp.mpds << "," << *sp.bound_fps << "," << sp.limit << "," << ratio << ","
+          << (r["bit_exact"].get<bool>() ? "yes" : "no") << "," << csv_field(bn) << ","
+          << csv_field(err) << "\n";
     }
     table << line;
+    plot.push_back(sp);
     all.push_back(r);
   }
-  const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
-  sm::io::write_text_atomic((dir / "sweep.txt").string(), table.str());
-  sm::io::write_text_atomic((dir / "sweep.json").string(), json{{"tool", "stereomachine sweep"}, {"x", xlabel}, {"points", all}}.dump(2) + "\n");
-  sm::board::write_sweep_plot((dir / "sweep.png").string(), "stereomachine sweep", xlabel, plot);
-  std::printf("%s  wrote %s, %s, %s\n", table.str().c_str(), (dir / "sweep.txt").c_str(),
-              (dir / "sweep.json").c_str(), (dir / "sweep.png").c_str());
-  for (const auto& r : all) {
-    if (r.contains("error")) return 1;
+  if (failed > 0) {
+    table << failed << " of " << points.size() << " point(s) failed: see the status column\n";
   }
-  return 0;
+  fs::create_directories(dir);
+  const json summary{{"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel},
+                     {"failed", failed}, {"points", all}};
+  sm::lut_io::OutputSet out;  // all files or none
+  out.add((dir / "sweep.txt").string(), table.str());
+  out.add((dir / "sweep.csv").string(), csv.str());
+  out.add((dir / "sweep.json").string(), summary.dump(2) + "\n");
+  out.add((dir / "sweep.png").string(),
+          sm::plot::png_bytes(sm::board::sweep_plot(board_name, xlabel, plot)));
+  out.commit();
+  std::printf("%s  wrote %s, %s, %s, %s\n", table.str().c_str(), (dir / "sweep.txt").c_str(),
+              (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str(),
+              (dir / "sweep.png").c_str());
+  return failed > 0 ? 1 : 0;
 }
 
 const sm::cli::Registrar kSweep(
@@ -184,7 +252,8 @@ const sm::cli::Registrar kSweep(
       sub.add_option("--board", o->boards, "board file(s): a list, or the base of a --set grid")
           ->required();
       sub.add_option("--set", o->sets, "grid axis key=v1,v2,... (e.g. matching.chains=1,2,4)");
-      sub.add_option("--frames", o->frames, "frames per point (overrides board.frames)");
+      sub.add_option("--frames", o->frames,
+                     "frames per point, >= 2 (overrides board.frames; a rate needs 2 frames)");
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
       return [o, q] {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -95,11 +96,43 @@ inline std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+/// The board file with --set overrides and --frames (if given), validated.
 inline Board load(const std::string& path,
-                  const std::vector<std::pair<std::string, std::string>>& kv) {
+                  const std::vector<std::pair<std::string, std::string>>& kv,
+                  std::optional<int> frames = {}) {
   std::string text = read_text(path);
   if (!kv.empty()) text = apply_overrides(text, kv);
-  return parse_board(text, path);
+  Board b = parse_board(text, path);
+  if (frames) {
+    if (*frames < 1) throw cli::InputError("--frames = " + std::to_string(*frames) + " is below 1");
+    b.frames = *frames;
+    validate(b);
+  }
+  return b;
+}
+
+/// Bytes in GiB (or MiB below 1 GiB) for messages.
+inline std::string gib(std::uint64_t bytes) {
+  char buf[64];
+  if (bytes >= (std::uint64_t{1} << 30)) {
+    std::snprintf(buf, sizeof buf, "%.2f GiB", double(bytes) / double(std::uint64_t{1} << 30));
+  } else {
+    std::snprintf(buf, sizeof buf, "%.1f MiB", double(bytes) / double(1 << 20));
+  }
+  return buf;
+}
+
+/// Refuses a board whose run would not fit in the memory this process may allocate.
+inline void check_memory(const Board& b) {
+  const std::uint64_t need = memory_estimate(b), have = memory_available();
+  if (need > have) {
+    throw cli::InputError("board memory = " + gib(need) + " needed (" + std::to_string(b.width) +
+                          "x" + std::to_string(b.height) + ", " + std::to_string(b.cameras) +
+                          " cameras, " + std::to_string(b.params.disparities) +
+                          " disparities: the rectified table alone is (1 + (cameras - 1) x "
+                          "disparities) x W x H x 4 bytes) but only " + gib(have) +
+                          " is available");
+  }
 }
 
 

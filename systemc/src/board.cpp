@@ -6,9 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "sm/sw/render.hpp"
 
@@ -65,10 +69,60 @@ PipelineConfig make_config(const Board& b, const BoardInput& in) {
                                                              b.params.disparities, b.min_disparity));
 }
 
+// ------------------------------------------------------------------------------------ memory
+std::uint64_t memory_estimate(const Board& b) {
+  const std::uint64_t P = std::uint64_t(b.width) * std::uint64_t(b.height);
+  const std::uint64_t N = std::uint64_t(b.cameras), D = std::uint64_t(b.params.disparities);
+  std::uint64_t bytes = (1 + (N - 1) * D) * P * sizeof(GcEntry);  // the rectified table
+  bytes += P * N * (3 + 1 + 1 + 1 + 1);  // RGB, digitized, FrameData's copy, codes, remapped base
+  bytes += P * (sizeof(MinFindOut) + sizeof(MinFindStream) + 2 * sizeof(std::uint32_t) + 2);
+  std::vector<std::pair<int, int>> subs;
+  for (const Slot& s : b.slots) {
+    if (s.kind == Kind::MinFind &&
+        std::find(subs.begin(), subs.end(), std::make_pair(s.d0, s.d1)) == subs.end()) {
+      subs.push_back({s.d0, s.d1});
+    }
+  }
+  bytes += subs.size() * P * (sizeof(MinFindStream) + sizeof(MfExt));
+  if (P * D <= (std::uint64_t{1} << 22)) bytes += P * D * 6;  // SAD and SSAD volumes (small)
+  bytes += 3 * P * (sizeof(MinFindOut) + 1);  // host link: two frames being assembled, the last
+  bytes += P * (2 + 3);                       // disparity and colour pictures
+  return bytes;
+}
+
+std::uint64_t memory_available() {
+  std::uint64_t avail = 0;
+  std::ifstream mi("/proc/meminfo");
+  std::string key;
+  std::uint64_t kb = 0;
+  while (mi >> key >> kb) {
+    if (key == "MemAvailable:") avail = kb * 1024;
+    mi.ignore(64, '\n');
+  }
+  if (avail == 0) {
+    avail = std::uint64_t(sysconf(_SC_AVPHYS_PAGES)) * std::uint64_t(sysconf(_SC_PAGESIZE));
+  }
+  rlimit lim{};
+  if (getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY) {
+    std::uint64_t mapped = 0;  // VmSize of /proc/self/status
+    std::ifstream st("/proc/self/status");
+    while (st >> key >> kb) {
+      if (key == "VmSize:") mapped = kb * 1024;
+      st.ignore(256, '\n');
+    }
+    const std::uint64_t cap = lim.rlim_cur > mapped ? lim.rlim_cur - mapped : 0;
+    avail = std::min(avail, cap);
+  }
+  return avail;
+}
+
 // ------------------------------------------------------------------------------------ board
-BeatBuffer* BoardSim::make_buffer(const std::string& name, unsigned depth) {
-  const unsigned lat = 1 + static_cast<unsigned>(board_.link_latency);
-  buffers_.push_back(std::make_unique<BeatBuffer>(name, depth + lat - 1, lat));
+BeatBuffer* BoardSim::make_buffer(const std::string& name, unsigned depth, std::string from) {
+  const unsigned links = static_cast<unsigned>(board_.link_latency);
+  if (links > 0) from += " + " + std::to_string(links) + " link register" + (links > 1 ? "s" : "");
+  buffers_.push_back(std::make_unique<BeatBuffer>(name, depth + links, links + 1));
+  buffers_.back()->count_pushes_in(&moves_);
+  buffer_from_.push_back(std::move(from));
   return buffers_.back().get();
 }
 
@@ -140,11 +194,14 @@ BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
     for (const auto& [ts, tp] : r.to) {
       const Slot& dsl = b.slot(ts);
       int depth = dsl.fifo_depth > 0 ? dsl.fifo_depth : b.fifo_depth;
-      if (dsl.kind == Kind::Merge && static_cast<MergeModel*>(by_name.at(ts))->stripes() > 1) {
-        depth = std::max(depth, b.width + 2);  // a line buffer per input of a striped merge
+      std::string from = "fifo_depth " + std::to_string(depth);
+      if (dsl.kind == Kind::Merge && static_cast<MergeModel*>(by_name.at(ts))->stripes() > 1 &&
+          depth < b.width + 2) {
+        depth = b.width + 2;  // a line buffer per input of a striped merge
+        from = "line buffer W + 2 = " + std::to_string(depth) + " (not fifo_depth)";
       }
       BeatBuffer* buf = make_buffer(r.from_slot + "." + r.from_port + "->" + ts + "." + tp,
-                                    static_cast<unsigned>(depth));
+                                    static_cast<unsigned>(depth), from);
       buffer_bits_.push_back(bits);
       src->output()->bind(buf);
       bool bound = false;
@@ -170,15 +227,7 @@ BoardSim::~BoardSim() = default;
 
 bool BoardSim::finished() const { return sink_->frames_done() >= board_.frames; }
 
-void BoardSim::watchdog(std::uint64_t now) {
-  std::uint64_t moves = dig_->activity().busy;
-  for (const auto& c : buffers_) moves += c->pushes();
-  if (moves != last_moves_) {
-    last_moves_ = moves;
-    last_move_cycle_ = now;
-    return;
-  }
-  if (now - last_move_cycle_ < watchdog_limit_) return;
+void BoardSim::stalled(std::uint64_t now) const {
   // the root of the stall: a full FIFO whose consumer is not itself held by a full output
   std::ostringstream os;
   os << "watchdog: no beat moved for " << (now - last_move_cycle_) << " cycles (at cycle " << now
@@ -193,9 +242,8 @@ void BoardSim::watchdog(std::uint64_t now) {
     Unit* u = consumer[c.get()];
     const bool held = u->output() != nullptr && u->output()->first_full() != nullptr;
     if (held) continue;
-    os << ": FIFO '" << c->name() << "' is full (" << c->level() << "/" << c->capacity()
-       << ") and its consumer, module '" << u->name() << "', does not take beats: "
-       << u->waiting_for();
+    os << ": FIFO '" << c->name() << "' " << c->full_text() << " and its consumer, module '"
+       << u->name() << "', does not take beats: " << u->waiting_for();
     named = true;
     break;
   }
@@ -219,6 +267,91 @@ Report BoardSim::run_direct(const std::function<void(std::uint64_t, int)>& progr
   return report("direct", wall);
 }
 
+// ------------------------------------------------------------------------------------ bounds
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0, double e = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d, e);
+  return buf;
+}
+
+int groups_of(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
+
+/// The gc slot of the chain that ends in min-finder `mf` (same sub-range and stripe).
+const Slot* chain_gc(const Board& b, const Slot& mf) {
+  for (const Slot& s : b.slots) {
+    if (s.kind == Kind::Gc && s.d0 == mf.d0 && s.d1 == mf.d1 && s.y0 == mf.y0 && s.y1 == mf.y1) {
+      return &s;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+const Bound& Bounds::lowest() const {
+  return *std::min_element(limits.begin(), limits.end(),
+                           [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
+}
+
+Bounds board_bounds(const Board& b) {
+  Bounds out;
+  const double clk = b.clock_mhz * 1e6, W = b.width, H = b.height, r = b.params.window / 2;
+  out.limits.push_back({"camera", b.pixel_clock_mhz * 1e6 / double(b.camera_frame_clocks()),
+                        fmt("%g MHz pixel clock / ((%g + %g) x (%g + %g))", b.pixel_clock_mhz, W,
+                            b.h_blank, H, b.v_blank)});
+  out.limits.push_back({"front", clk / (W * H), fmt("%g MHz / (%g x %g) beats", b.clock_mhz, W, H)});
+  Bound table{"table", 1e300, ""};
+  double merge_rows = 0;
+  std::vector<std::pair<int, int>> stripes;
+  out.peak_fps = 1e300;
+  for (const Slot& s : b.slots) {
+    if (s.kind != Kind::MinFind) continue;
+    const double rows = stripe_rows(b, s), G = groups_of(s);
+    const double slots = G * (W * rows + r * (W + rows));
+    out.chains.push_back(
+        {s.name, clk / slots,
+         fmt("%g MHz / (ceil(%g / %g) = %g groups", b.clock_mhz, s.d1 - s.d0, s.lanes, G) +
+             fmt(" x (%g x %g + %g x (%g + %g)) SSAD slots)", W, rows, r, W, rows)});
+    out.peak_fps = std::min(out.peak_fps, s.lanes * clk / (W * (s.y1 - s.y0) * (s.d1 - s.d0)));
+    if (const Slot* gc = chain_gc(b, s); gc != nullptr && gc->table_ports > 0) {
+      const int reads = 1 + s.lanes * (b.cameras - 1);
+      const int ii = (reads + gc->table_ports - 1) / gc->table_ports;
+      const double fps = clk / (W * rows * G * ii);
+      if (ii > 1 && fps < table.fps) {
+        table = {"table", fps, fmt("%g MHz / (%g x %g rows x %g groups", b.clock_mhz, W, rows, G) +
+                                   fmt(" x ceil(%g reads / %g ports) = %g cycles per beat)", reads,
+                                       gc->table_ports, ii)};
+      }
+    }
+    if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
+      stripes.push_back({s.y0, s.y1});
+      merge_rows += rows;
+    }
+  }
+  const Bound& match = *std::min_element(out.chains.begin(), out.chains.end(),
+                                         [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
+  out.limits.push_back({"matching", match.fps, match.name + ": " + match.formula});
+  if (table.fps < 1e300) out.limits.push_back(table);
+  bool merge = false;
+  for (const Slot& s : b.slots) merge = merge || s.kind == Kind::Merge;
+  if (merge) {
+    out.limits.push_back({"merge", clk / (W * merge_rows),
+                          fmt("%g MHz / (%g x %g beats: the rows of %g stripe(s), overlaps "
+                              "included)", b.clock_mhz, W, merge_rows, double(stripes.size()))});
+  }
+  for (const Slot& s : b.slots) {
+    if (s.kind != Kind::DspLink || s.link_mbytes_s <= 0) continue;
+    const double bytes = (beat_bits(Stream::MinFind, b.cameras, 1, false) + 7) / 8;
+    const double beats_s = std::min(s.link_mbytes_s * 1e6 / bytes, clk);
+    out.limits.push_back({"link", beats_s / (W * H),
+                          fmt("%g MB/s / (%g bytes per result x %g x %g)", s.link_mbytes_s, bytes, W,
+                              H)});
+  }
+  return out;
+}
+
 // ------------------------------------------------------------------------------------ report
 Report BoardSim::report(const std::string& engine, double wall_s) const {
   const Board& b = board_;
@@ -237,31 +370,22 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
   r.disparities = b.params.disparities;
   r.window = b.params.window;
   const int F = r.frames;
-  if (F >= 2) {
-    r.cycles_per_frame = double(sink_->frame_done(F - 1) - sink_->frame_done(0)) / double(F - 1);
-  } else if (F == 1) {
-    r.cycles_per_frame = double(sink_->frame_done(0) - dig_->frame_start(0) + 1);
-  }
   const double clk = b.clock_mhz * 1e6;
-  r.fps = r.cycles_per_frame > 0 ? clk / r.cycles_per_frame : 0;
-  r.mpds = double(b.width) * b.height * b.params.disparities * r.fps / 1e6;
+  r.bounds = board_bounds(b);
+  r.chains = static_cast<int>(r.bounds.chains.size());
+  r.limit = r.bounds.lowest().name;
+  r.bound_fps = r.bounds.lowest().fps;
+  if (F >= 2) {
+    const double cpf = double(sink_->frame_done(F - 1) - sink_->frame_done(0)) / double(F - 1);
+    r.cycles_per_frame = cpf;
+    r.fps = clk / cpf;
+    r.mpds = double(b.width) * b.height * b.params.disparities * *r.fps / 1e6;
+    r.ratio = *r.fps / r.bound_fps;
+  }
   if (F >= 1) {
     r.latency_cycles = double(sink_->frame_done(0) - dig_->frame_start(0) + 1);
     r.latency_first_cycles = double(sink_->first_beat(0) - dig_->frame_start(0) + 1);
   }
-  // ideal bounds
-  r.camera_fps = b.pixel_clock_mhz * 1e6 / double(b.camera_frame_clocks());
-  double match = 1e300;
-  for (const Slot& s : b.slots) {
-    if (s.kind != Kind::MinFind) continue;
-    ++r.chains;
-    const double pds = double(b.width) * (s.y1 - s.y0) * (s.d1 - s.d0);
-    match = std::min(match, s.lanes * clk / pds);
-  }
-  r.matching_bound_fps = match;
-  r.ideal_fps = std::min(r.camera_fps, match);
-  r.ideal_limit = r.camera_fps <= match ? "camera" : "matching";
-  r.ratio = r.ideal_fps > 0 ? r.fps / r.ideal_fps : 0;
   // modules
   const Unit* top = nullptr;
   for (const auto& u : units_) {
@@ -276,37 +400,7 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
     if (top == nullptr || u->activity().busy > top->activity().busy) top = u.get();
   }
   r.bottleneck = top != nullptr ? top->name() : "";
-  {
-    std::ostringstream os;
-    const double busy = r.cycles > 0 ? double(top->activity().busy) / double(r.cycles) : 0;
-    os << "'" << top->name() << "' (" << kind_name(top->kind()) << ") is busy " << std::fixed;
-    os.precision(1);
-    os << 100 * busy << " % of the cycles";
-    if (top->kind() == Kind::Digitizer) {
-      os << ": the board is camera-limited (frame period " << top->frame_cycles()
-         << " cycles including blanking)";
-    } else if (top->kind() == Kind::Merge || top->kind() == Kind::Front) {
-      os << "; it handles W x H = " << b.width * b.height << " beats per frame at most one per cycle";
-    } else if (top->kind() == Kind::DspLink) {
-      os << ": the host link is the limit";
-    } else if (top->frame_cycles() > 0) {
-      const Slot& s = b.slot(top->name());
-      const double ideal = double(b.width) * (s.y1 - s.y0) * (s.d1 - s.d0) / std::max(1, s.lanes);
-      os << "; its own work is " << top->frame_cycles() << " cycles per frame vs the ideal "
-         << std::llround(ideal) << " (W x rows x D / lanes)";
-      const int G = (s.d1 - s.d0 + s.lanes - 1) / s.lanes;
-      if (G * s.lanes != s.d1 - s.d0) {
-        os << "; lanes do not divide the sub-range (" << s.d1 - s.d0 << " disparities in " << G
-           << " groups of " << s.lanes << ")";
-      }
-      if (top->kind() == Kind::Ssad) {
-        os << "; the SSAD flush slots r (W + rows) per group add "
-           << (b.params.window / 2) * (b.width + (s.y1 - s.y0)) << " slots per group";
-      }
-      if (s.y1 - s.y0 < b.height) os << "; its stripe re-reads the window overlap rows";
-    }
-    r.explanation = os.str();
-  }
+  r.explanation = explain(*top, r.cycles);
   // FIFOs and links (and the conservation of beats: nothing dropped, nothing invented)
   for (std::size_t i = 0; i < buffers_.size(); ++i) {
     const BeatBuffer& c = *buffers_[i];
@@ -317,7 +411,8 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
     }
     FifoReport f;
     f.name = c.name();
-    f.capacity = c.capacity();
+    f.depth = c.capacity();
+    f.depth_from = buffer_from_[i];
     f.high_water = c.high_water();
     f.beats = c.pushes();
     f.full_cycles = c.full_cycles();
@@ -335,8 +430,53 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
   return r;
 }
 
+std::string BoardSim::explain(const Unit& top, std::uint64_t cycles) const {
+  const Board& b = board_;
+  std::ostringstream os;
+  const double busy = cycles > 0 ? double(top.activity().busy) / double(cycles) : 0;
+  os << "'" << top.name() << "' (" << kind_name(top.kind()) << ") is busy " << std::fixed;
+  os.precision(1);
+  os << 100 * busy << " % of the cycles";
+  if (top.kind() == Kind::Digitizer) {
+    os << ": the board is camera-limited (frame period " << top.frame_cycles()
+       << " cycles including blanking)";
+  } else if (top.kind() == Kind::Merge || top.kind() == Kind::Front) {
+    os << "; it handles at most one beat per cycle (bound 'front' / 'merge')";
+  } else if (top.kind() == Kind::DspLink) {
+    os << ": the host link is the limit";
+  } else if (top.kind() == Kind::Gc || top.kind() == Kind::Sad || top.kind() == Kind::Ssad ||
+             top.kind() == Kind::MinFind) {
+    const Slot& s = b.slot(top.name());
+    const int G = groups_of(s);
+    os << "; its chain's matching bound counts ceil(D / lanes) = " << G << " groups";
+    if (G * s.lanes != s.d1 - s.d0) {
+      os << " (lanes do not divide the " << s.d1 - s.d0 << " disparities)";
+    }
+    os << " and the SSAD's r (W + rows) = " << (b.params.window / 2) * (b.width + stripe_rows(b, s))
+       << " flush slots per group";
+    if (s.y1 - s.y0 < b.height) os << "; its stripe re-reads the window overlap rows";
+  }
+  return os.str();
+}
+
+namespace {
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+}  // namespace
+
 nlohmann::json Report::to_json() const {
   using nlohmann::json;
+  json bj{{"camera", nullptr}, {"front", nullptr}, {"matching", nullptr},
+          {"table", nullptr},  {"merge", nullptr}, {"link", nullptr}};
+  json formulas = json::object(), chain_j = json::array();
+  for (const Bound& x : bounds.limits) {
+    bj[x.name] = x.fps;
+    formulas[x.name] = x.formula;
+  }
+  for (const Bound& x : bounds.chains) {
+    chain_j.push_back({{"min_find", x.name}, {"fps", x.fps}, {"formula", x.formula}});
+  }
   json j{{"board", board},
          {"source", source},
          {"engine", engine},
@@ -352,23 +492,25 @@ nlohmann::json Report::to_json() const {
          {"frames", frames},
          {"frames_dropped", frames_dropped},
          {"cycles", cycles},
-         {"cycles_per_frame", cycles_per_frame},
-         {"fps", fps},
-         {"mpds_per_s", mpds},
+         {"cycles_per_frame", opt(cycles_per_frame)},
+         {"fps", opt(fps)},
+         {"mpds_per_s", opt(mpds)},
          {"latency_cycles", latency_cycles},
          {"latency_us", latency_cycles / clock_mhz},
          {"latency_first_result_cycles", latency_first_cycles},
-         {"ideal",
-          {{"camera_fps", camera_fps},
-           {"matching_bound_fps", matching_bound_fps},
-           {"ideal_fps", ideal_fps},
-           {"limit", ideal_limit},
-           {"ratio", ratio}}},
+         {"bounds", bj},
+         {"bound_formulas", formulas},
+         {"matching_per_chain", chain_j},
+         {"limit", limit},
+         {"bound_fps", bound_fps},
+         {"ratio", opt(ratio)},
+         {"peak_lanes_x_clock_fps", bounds.peak_fps},
          {"bottleneck", bottleneck},
          {"explanation", explanation},
          {"bit_exact", bit_exact},
          {"mismatches", mismatches},
          {"simulation", {{"wall_s", wall_s}, {"cycles_per_s", cycles_per_s}}}};
+  if (!fps) j["steady_state"] = "not measured: a frame rate needs at least 2 frames";
   if (mismatches > 0) j["first_mismatch"] = {first_x, first_y};
   json mods = json::array();
   for (const ModuleReport& m : modules) {
@@ -385,7 +527,8 @@ nlohmann::json Report::to_json() const {
   json fs = json::array();
   for (const FifoReport& f : fifos) {
     fs.push_back({{"name", f.name},
-                  {"capacity", f.capacity},
+                  {"depth", f.depth},
+                  {"depth_from", f.depth_from},
                   {"high_water", f.high_water},
                   {"beats", f.beats},
                   {"full_cycles", f.full_cycles},
@@ -405,16 +548,43 @@ std::string Report::to_table() const {
                 "%.3g MHz, %d matching chain(s)\n",
                 cameras, width, height, disparities, window, clock_mhz, pixel_clock_mhz, chains);
   os << line;
-  std::snprintf(line, sizeof line,
-                "  frames %d (dropped %d), %llu cycles\n  cycles/frame %.0f   frame rate %.2f "
-                "frames/s   %.1f Mpds/s\n",
-                frames, frames_dropped, static_cast<unsigned long long>(cycles), cycles_per_frame,
-                fps, mpds);
+  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", frames, frames_dropped,
+                static_cast<unsigned long long>(cycles));
   os << line;
+  if (fps) {
+    std::snprintf(line, sizeof line,
+                  "  cycles/frame %.0f   frame rate %.2f frames/s   %.1f Mpds/s (steady state, "
+                  "first to last frame)\n", *cycles_per_frame, *fps, *mpds);
+  } else {
+    std::snprintf(line, sizeof line,
+                  "  frame rate: not measured -- a rate needs at least 2 frames (the time of one "
+                  "frame is its latency, below); run --frames 2 or more\n");
+  }
+  os << line;
+  os << "  bounds (frames/s; docs/board.md \"Bounds\"):\n";
+  for (const Bound& x : bounds.limits) {
+    std::snprintf(line, sizeof line, "    %-9s %10.2f  %s%s\n", x.name.c_str(), x.fps,
+                  x.formula.c_str(), x.name == limit ? "  <- limit" : "");
+    os << line;
+  }
+  if (bounds.chains.size() > 1) {
+    for (const Bound& x : bounds.chains) {
+      std::snprintf(line, sizeof line, "      chain %-6s %8.2f  %s\n", x.name.c_str(), x.fps,
+                    x.formula.c_str());
+      os << line;
+    }
+  }
   std::snprintf(line, sizeof line,
-                "  ideal: camera %.2f frames/s, matching %.2f frames/s -> %.2f (%s); simulated / "
-                "ideal = %.3f\n",
-                camera_fps, matching_bound_fps, ideal_fps, ideal_limit.c_str(), ratio);
+                "    peak (lanes x clock) %.2f frames/s: no group rounding, flush slots or overlap "
+                "rows\n", bounds.peak_fps);
+  os << line;
+  if (ratio) {
+    std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit = %.3f\n",
+                  limit.c_str(), bound_fps, *ratio);
+  } else {
+    std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit: not measured "
+                  "(1 frame)\n", limit.c_str(), bound_fps);
+  }
   os << line;
   std::snprintf(line, sizeof line, "  latency %.0f cycles (%.1f us) camera start to last result, "
                 "%.0f to the first\n", latency_cycles, latency_cycles / clock_mhz,
@@ -441,11 +611,12 @@ std::string Report::to_table() const {
                   m.name == bottleneck ? "  <- bottleneck" : "");
     os << line;
   }
-  os << "\n  FIFO / link                          depth  high-water  full cycles  bits  link use %\n";
+  os << "\n  FIFO / link                          depth  high-water  full cycles  bits  link use %"
+        "  depth is\n";
   for (const FifoReport& f : fifos) {
-    std::snprintf(line, sizeof line, "  %-36s %5u  %10u  %11llu  %4d  %9.1f\n", f.name.c_str(),
-                  f.capacity, f.high_water, static_cast<unsigned long long>(f.full_cycles), f.bits,
-                  100 * f.link_utilisation);
+    std::snprintf(line, sizeof line, "  %-36s %5u  %10u  %11llu  %4d  %9.1f  %s\n", f.name.c_str(),
+                  f.depth, f.high_water, static_cast<unsigned long long>(f.full_cycles), f.bits,
+                  100 * f.link_utilisation, f.depth_from.c_str());
     os << line;
   }
   return os.str();

@@ -26,8 +26,7 @@ bool step_raster(int& x, int& y, int w, int h) { return step_line(x, w) && step_
 std::string Unit::waiting_for() const {
   if (out_ != nullptr) {
     if (const BeatBuffer* f = out_->first_full()) {
-      return "stalled: its output FIFO '" + f->name() + "' is full (" +
-             std::to_string(f->level()) + "/" + std::to_string(f->capacity()) + ")";
+      return "stalled: its output FIFO '" + f->name() + "' " + f->full_text();
     }
   }
   for (const auto& [port, in] : ins_) {
@@ -99,9 +98,11 @@ void DigitizerModel::tick(std::uint64_t now) {
     if (reg_.full()) {
       throw chan::ChannelError("overflow: camera pixel (" + std::to_string(x) + ", " +
                                std::to_string(y) + ") of frame " + std::to_string(frame_) +
-                               " lost: digitizer '" + name() + "' output register is full and FIFO '" +
-                               out.buffers().front()->name() + "' is full (" +
-                               std::to_string(out.buffers().front()->level()) + " beats)");
+                               " lost: digitizer '" + name() + "' output register is full: FIFO '" +
+                               out.buffers().front()->name() + "' (depth " +
+                               std::to_string(out.buffers().front()->capacity()) +
+                               " beats) did not take its beats (it holds " +
+                               std::to_string(out.buffers().front()->level()) + ")");
     }
     push = true;
     ++k_;

@@ -36,6 +36,16 @@ inline std::string small_board(int width = 40, int height = 24, int disparities 
          "  - {name: link, module: dsp_link}\n";
 }
 
+/// small_board() whose host stops reading after `stall_after` beats, watchdog_cycles set.
+inline std::string stuck_board(int stall_after, int watchdog_cycles) {
+  std::string t = small_board();
+  t.replace(t.find("{name: link, module: dsp_link}"), 30,
+            "{name: link, module: dsp_link, stall_after: " + std::to_string(stall_after) + "}");
+  t.replace(t.find("frames: 2}"), 10,
+            "frames: 2, watchdog_cycles: " + std::to_string(watchdog_cycles) + "}");
+  return t;
+}
+
 /// The matching shorthand with `chains` chains split by `split`.
 inline std::string chains_board(int chains, const std::string& split, int width = 40,
                                 int height = 24, int disparities = 16, int lanes = 4) {

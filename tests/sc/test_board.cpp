@@ -64,7 +64,7 @@ TEST_CASE("one chain: bit-exact, cycles per frame = the SSAD slot count", "[sc][
   // SSAD is the bottleneck: (W H + r (W + H)) G = (960 + 2 * 64) * 4 slots per frame
   CHECK(r.cycles_per_frame == Approx(4352));
   CHECK(r.bottleneck == "ssad0");
-  for (const auto& f : r.fifos) CHECK(f.high_water <= f.capacity);
+  for (const auto& f : r.fifos) CHECK(f.high_water <= f.depth);
 }
 
 TEST_CASE("disparity range split across chains: the merge is bit-exact", "[sc][board]") {
@@ -95,8 +95,10 @@ TEST_CASE("doubling the matching modules on a matching-limited board: >= 1.8x", 
   INFO(r1.to_table() << r2.to_table());
   CHECK(r1.bit_exact);
   CHECK(r2.bit_exact);
-  CHECK(r1.ideal_limit == "matching");
-  CHECK(r2.fps >= 1.8 * r1.fps);
+  CHECK(r1.limit == "matching");
+  REQUIRE(r1.fps);
+  REQUIRE(r2.fps);
+  CHECK(*r2.fps >= 1.8 * *r1.fps);
 }
 
 TEST_CASE("watchdog: a host that stops reading is named", "[sc][board]") {

@@ -27,8 +27,8 @@ int count_colour(const cv::Mat& bgr, const Rgb& c) {
 TEST_CASE("plot: the bound drawn after the measured line stays visible", "[sc][plot]") {
   Figure f;
   f.title = "test";
-  f.x = {"lanes", true, {}, {}};
-  f.y = {"frame rate (frames/s)", false, {}, {}};
+  f.x = {"lanes", true, {}, {}, {}};
+  f.y = {"frame rate (frames/s)", false, {}, {}, {}};
   const std::vector<double> x{1, 2, 4, 8}, y{10, 20, 40, 80};
   Series measured{x, y, "", {0, 0, 255}, Line::solid, Marker::none, 4.0};
   Series bound{x, y, "", {255, 0, 0}, Line::dashed, Marker::none, 1.5};

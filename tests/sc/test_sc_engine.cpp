@@ -2,6 +2,8 @@
 // The SystemC engine gives the same cycles, activity and data as the plain clock loop.
 #include <unistd.h>
 
+#include <functional>
+
 #include <catch2/catch.hpp>
 
 #include "board_text.hpp"
@@ -65,6 +67,41 @@ TEST_CASE("SystemC engine: a bad quantum is rejected", "[sc][engine]") {
   so.fused = true;
   so.quantum = 0;
   CHECK_THROWS_WITH(run_systemc(*a.sim, so), Catch::Contains("--quantum = 0 is not in 1.."));
+}
+
+namespace {
+
+/// The watchdog's message on a board whose host stops reading, watchdog_cycles 5000.
+std::string watchdog_message(const std::function<void(BoardSim&)>& run) {
+  auto a = test::make_sim(test::stuck_board(100, 5000));
+  try {
+    run(*a.sim);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no watchdog";
+}
+
+/// The engine fires on the same cycle as the plain loop, after exactly 5000 idle cycles.
+void check_watchdog(const ScOptions& so) {
+  const std::string direct = watchdog_message([](BoardSim& s) { s.run_direct(); });
+  const std::string sc = watchdog_message([&](BoardSim& s) { run_systemc(s, so); });
+  INFO(direct << "\n" << sc);
+  CHECK(direct.find("no beat moved for 5000 cycles (at cycle ") != std::string::npos);
+  CHECK(sc == direct);
+}
+
+}  // namespace
+
+TEST_CASE("SystemC engine: the watchdog fires on the plain loop's cycle", "[sc][engine]") {
+  check_watchdog(ScOptions{});
+}
+
+TEST_CASE("SystemC fused engine, quantum 256: the watchdog fires on the exact cycle", "[sc][engine]") {
+  ScOptions so;
+  so.fused = true;
+  so.quantum = 256;
+  check_watchdog(so);
 }
 
 // ---------------------------------------------------------------- waveforms (FST)
@@ -241,6 +278,13 @@ std::string cli_log() {
   return ss.str();
 }
 
+/// An output directory for one test, removed first.
+std::string fresh_dir(const std::string& name) {
+  const std::string out = std::string(SM_TEST_TMP) + "/" + name;
+  fs::remove_all(out);
+  return out;
+}
+
 std::string write_board(const std::string& name, const std::string& text) {
   fs::create_directories(SM_TEST_TMP);
   const std::string p = std::string(SM_TEST_TMP) + "/" + name;
@@ -269,6 +313,7 @@ TEST_CASE("simulate: table, JSON, PNGs, bit-exact, trace", "[sc][cli]") {
   CHECK(j["cycles_per_frame"].get<double>() == Approx((40 * 24 + 2 * (40 + 24)) * 4));
   CHECK(j["modules"].size() == 7);
   CHECK(j["outputs"]["trace"].get<std::string>() == out + "/w.fst");
+  CHECK_FALSE(fs::exists(out + "/w.fst.part"));
   CHECK(j["engine"].get<std::string>() == "systemc-fused (quantum 256)");
 }
 
@@ -318,4 +363,100 @@ TEST_CASE("sweep: a grid over the chain count, table and plot", "[sc][cli]") {
   const double f1 = j["points"][0]["fps"].get<double>(), f2 = j["points"][1]["fps"].get<double>();
   CHECK(f2 >= 1.8 * f1);
   CHECK(j["points"][1]["bit_exact"].get<bool>());
+  CHECK(j["points"][1]["status"] == "ok");
+  CHECK(j["points"][1]["ratio"].get<double>() <= 1.0 + 1e-9);
+}
+
+TEST_CASE("simulate --trace: refused before the run when it cannot be created", "[sc][cli]") {
+  const std::string good = write_board("cli_trace.yaml", test::small_board());
+  const std::string out = fresh_dir("cli_trace");
+  fs::create_directories(out + "/w.fst");  // a directory under the trace's name
+  CHECK(run_cli("simulate --board " + good + " -o " + out + "/res --trace " + out + "/w.fst") == 2);
+  CHECK(cli_log().find("error: --trace = '" + out + "/w.fst' is a directory") != std::string::npos);
+  std::ofstream(out + "/file") << "x";  // a file where the trace's directory would be
+  CHECK(run_cli("simulate --board " + good + " -o " + out + "/res --trace " + out + "/file/w.fst") ==
+        2);
+  CHECK(cli_log().find("cannot be created") != std::string::npos);
+  CHECK_FALSE(fs::exists(out + "/res"));
+}
+
+TEST_CASE("simulate --trace: a failed run leaves nothing under the final names", "[sc][cli]") {
+  const std::string board = write_board("cli_trace_fail.yaml", test::stuck_board(50, 5000));
+  const std::string out = fresh_dir("cli_trace_fail");
+  CHECK(run_cli("simulate --board " + board + " -o " + out + " --trace " + out + "/w.fst") == 1);
+  INFO(cli_log());
+  CHECK_FALSE(fs::exists(out + "/w.fst"));
+  CHECK(fs::exists(out + "/w.fst.part"));  // the waveforms up to the failure, not as a result
+  CHECK_FALSE(fs::exists(out + "/sim_report.json"));
+}
+
+TEST_CASE("simulate --frames 1: latency only, the table says why", "[sc][cli]") {
+  const std::string good = write_board("cli_one.yaml", test::small_board());
+  const std::string out = fresh_dir("cli_one");
+  REQUIRE(run_cli("simulate --board " + good + " -o " + out + " --frames 1") == 0);
+  CHECK(cli_log().find("frame rate: not measured") != std::string::npos);
+  std::ifstream f(out + "/sim_report.json");
+  const auto j = nlohmann::json::parse(f);
+  CHECK(j["fps"].is_null());
+  CHECK(j["ratio"].is_null());
+  CHECK(j["latency_cycles"].get<double>() > 0);
+}
+
+TEST_CASE("simulate: a board larger than the memory is refused with its size", "[sc][cli]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SUCCEED("SKIPPED: AddressSanitizer does not run under an address-space limit");
+#else
+  const std::string out = fresh_dir("cli_mem");
+  // 2048 x 2048, 3 cameras, 128 disparities: the table alone is 257 x 4 M x 4 bytes = 4 GiB
+  const std::string board =
+      write_board("cli_mem.yaml", test::chains_board(1, "disparity", 2048, 2048, 128, 8));
+  const std::string cmd = "sh -c 'ulimit -v 2000000; exec " + std::string(SM_CLI) +
+                          " simulate --board " + board + " -o " + out + "' > " + cli_log_path() +
+                          " 2>&1";
+  const int st = std::system(cmd.c_str());
+  INFO(cli_log());
+  CHECK((WIFEXITED(st) ? WEXITSTATUS(st) : -1) == 2);
+  CHECK(cli_log().find("error: board memory = ") != std::string::npos);
+  CHECK(cli_log().find("GiB needed") != std::string::npos);
+  CHECK(cli_log().find("internal error") == std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+#endif
+}
+
+TEST_CASE("sweep: bad arguments are refused before the first point", "[sc][cli]") {
+  const std::string board = write_board("cli_sweep_bad.yaml", test::small_board());
+  const std::string out = fresh_dir("cli_sweep_bad");
+  CHECK(run_cli("sweep --board " + board + " --frames -1 -o " + out) == 2);
+  CHECK(cli_log().find("error: --frames = -1") != std::string::npos);
+  CHECK(cli_log().find("sweep point") == std::string::npos);
+  CHECK(run_cli("sweep --board " + board + " --frames 1 -o " + out) == 2);
+  CHECK(run_cli("sweep --board " + board + " --set cameras.width=40,0 -o " + out) == 2);
+  CHECK(cli_log().find("sweep point") == std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("sweep: failed points are marked in every file and the exit code", "[sc][cli]") {
+  std::string t = test::small_board();
+  t.replace(t.find("frames: 2}"), 10, "frames: 2, watchdog_cycles: 5000}");
+  const std::string board = write_board("cli_sweep_fail.yaml", t);
+  const std::string out = fresh_dir("cli_sweep_fail");
+  CHECK(run_cli("sweep --board " + board + " --set slots.link.stall_after=100000,50 --engine "
+                "direct -o " + out) == 1);
+  INFO(cli_log());
+  std::ifstream f(out + "/sweep.json");
+  const auto j = nlohmann::json::parse(f);
+  REQUIRE(j["points"].size() == 2);
+  CHECK(j["points"][0]["status"] == "ok");
+  CHECK(j["points"][1]["status"] == "failed");
+  CHECK(j["points"][1]["error"].get<std::string>().find("watchdog") != std::string::npos);
+  CHECK(j["failed"] == 1);
+  std::ifstream c(out + "/sweep.csv");
+  std::stringstream csv;
+  csv << c.rdbuf();
+  CHECK(csv.str().find("\n50,failed,") != std::string::npos);
+  std::ifstream tx(out + "/sweep.txt");
+  std::stringstream txt;
+  txt << tx.rdbuf();
+  CHECK(txt.str().find("1 of 2 point(s) failed") != std::string::npos);
+  CHECK(fs::exists(out + "/sweep.png"));
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Line plots and colour bars drawn with PLplot (cairo memory device) into OpenCV images, so that
-// callers keep writing them with io::write_png (atomic, all-or-nothing).
+// callers write them with their other outputs (png_bytes, lut_io::OutputSet).
 #pragma once
 
 #include <optional>
@@ -40,6 +40,8 @@ struct Note {
 struct Axis {
   std::string label;            ///< include the unit, e.g. "frame rate (frames/s)"
   bool log2 = false;            ///< x only: positions are log2(value), ticks at powers of two
+  /// x only: names at positions 0, 1, 2 ... (a categorical axis, e.g. board names)
+  std::vector<std::string> categories;
   std::optional<double> min, max;  ///< not given: from the data (y axes start at 0)
 };
 
@@ -60,5 +62,8 @@ cv::Mat render(const Figure& f);
 /// to hi (right), with ticks and the label (give the unit) below. Returns CV_8UC3 BGR; stack it
 /// under a picture with cv::vconcat.
 cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, int colormap);
+
+/// The image encoded as PNG bytes (for all-or-nothing output sets, lut_io::OutputSet).
+std::string png_bytes(const cv::Mat& img);
 
 }  // namespace sm::plot

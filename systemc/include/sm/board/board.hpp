@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,20 +30,43 @@ struct ModuleReport {
 };
 struct FifoReport {
   std::string name;
-  unsigned capacity = 0, high_water = 0;
+  /// Beats the FIFO holds when full: its depth (fifo_depth, or the line buffer of a striped
+  /// merge's input) plus the crossbar's link registers (docs/board.md "FIFO depth").
+  unsigned depth = 0, high_water = 0;
+  std::string depth_from;  ///< how depth came about, e.g. "fifo_depth 4 + 1 link register"
   std::uint64_t beats = 0, full_cycles = 0;
   int bits = 0;
   double link_utilisation = 0;  ///< beats x bits / (cycles x link width)
 };
 
+/// One limit of the board's frame rate in frames/s (docs/board.md "Bounds").
+struct Bound {
+  std::string name;     ///< camera, front, matching, table, merge or link (or a chain's slot)
+  double fps = 0;
+  std::string formula;  ///< the formula with the board's numbers
+};
+
+/// Every limit of a board's steady-state frame rate that the models have.
+struct Bounds {
+  std::vector<Bound> limits;  ///< camera, front, matching, then table, merge, link if they apply
+  std::vector<Bound> chains;  ///< matching per chain (named by its min-finder slot)
+  double peak_fps = 0;        ///< lanes x clock / (W x rows x D) per chain, lowest: no overheads
+  /// The lowest limit.
+  const Bound& lowest() const;
+};
+Bounds board_bounds(const Board& b);
+
 struct Report {
   std::string board, source, engine;
   int frames = 0, frames_dropped = 0;
   std::uint64_t cycles = 0;
-  double cycles_per_frame = 0, fps = 0, mpds = 0;
+  /// Steady state: from the first to the last frame's end over frames - 1; none with one frame
+  /// (the time of a single frame is its latency, not a rate).
+  std::optional<double> cycles_per_frame, fps, mpds, ratio;
   double latency_cycles = 0, latency_first_cycles = 0;
-  double camera_fps = 0, matching_bound_fps = 0, ideal_fps = 0, ratio = 0;
-  std::string ideal_limit;  ///< "camera" or "matching"
+  Bounds bounds;
+  std::string limit;     ///< name of the lowest bound
+  double bound_fps = 0;  ///< the lowest bound; ratio = fps / bound_fps
   std::string bottleneck, explanation;
   std::vector<ModuleReport> modules;
   std::vector<FifoReport> fifos;
@@ -83,15 +107,25 @@ class BoardSim {
 
   /// All frames received.
   bool finished() const;
-  /// Called every few thousand cycles: throws std::runtime_error naming the stalled FIFO and
-  /// module when no beat has moved for watchdog_cycles.
-  void watchdog(std::uint64_t now);
+  /// Called after every edge: throws std::runtime_error naming the stalled FIFO and module on
+  /// the cycle when no beat has moved for exactly watchdog_cycles (cycles last_move + 1 ..
+  /// last_move + watchdog_cycles, where last_move is the cycle count after the last edge that
+  /// moved a beat into a FIFO or took a camera pixel).
+  void watchdog(std::uint64_t now) {
+    const std::uint64_t moves = moves_ + dig_->activity().busy;
+    if (moves != last_moves_) {
+      last_moves_ = moves;
+      last_move_cycle_ = now;
+    } else if (now - last_move_cycle_ >= watchdog_limit_) {
+      stalled(now);
+    }
+  }
   /// Bookkeeping after every clock edge, whatever the engine: the waveform sample (if tracing),
-  /// the watchdog every 4096 cycles. Returns finished().
+  /// the watchdog. Returns finished().
   bool after_edge() {
     const std::uint64_t now = kernel_.now();
     if (trace_ != nullptr) trace_->sample(now - 1);
-    if ((now & 4095) == 0) watchdog(now);
+    watchdog(now);
     return finished();
   }
   /// Waveforms of every following cycle go to the FST file `path` (any engine samples them in
@@ -107,20 +141,35 @@ class BoardSim {
   std::uint64_t watchdog_limit() const { return watchdog_limit_; }
 
  private:
-  BeatBuffer* make_buffer(const std::string& name, unsigned depth);
+  /// A FIFO of `depth` beats plus the crossbar's link registers; `from` says where depth came from.
+  BeatBuffer* make_buffer(const std::string& name, unsigned depth, std::string from);
+  /// The explanation of the bottleneck `top` (busy the most) after `cycles`.
+  std::string explain(const Unit& top, std::uint64_t cycles) const;
   Board board_;
   std::unique_ptr<FrameData> data_;
   FrameGate gate_;
   std::vector<std::unique_ptr<Unit>> units_;
   std::vector<std::unique_ptr<BeatBuffer>> buffers_;
   std::vector<int> buffer_bits_;
+  std::vector<std::string> buffer_from_;
   DigitizerModel* dig_ = nullptr;
   DspLinkModel* sink_ = nullptr;
   chan::Kernel kernel_;
   std::uint64_t watchdog_limit_ = 0;
   std::uint64_t last_moves_ = 0, last_move_cycle_ = 0;
+  std::uint64_t moves_ = 0;  ///< beats pushed into any FIFO (Buffer::count_pushes_in)
+  /// Throws the watchdog's error: the root of the stall at cycle `now`.
+  [[noreturn]] void stalled(std::uint64_t now) const;
   std::unique_ptr<WaveTrace> trace_;
 };
+
+/// Bytes a run of the board allocates, estimated from its sizes before anything is allocated
+/// (docs/board.md "Memory"): the rectified table, the golden planes and sub-range results, the
+/// images and the frames the host link assembles.
+std::uint64_t memory_estimate(const Board& b);
+/// Bytes this process may still allocate: MemAvailable of /proc/meminfo (else the free pages of
+/// sysconf), and no more than the address-space limit (ulimit -v) minus what is mapped already.
+std::uint64_t memory_available();
 
 /// Input images for a board: files (base first) or, when empty, the built-in scene rendered at
 /// the board's size with the board's camera count (baselines 1, -1, 2, -2, 3 along x).

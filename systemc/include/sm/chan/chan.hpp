@@ -72,6 +72,11 @@ class Buffer : public Channel {
   std::uint64_t pops() const { return pops_; }
   /// Cycles in which the buffer was full (its producer could not push).
   std::uint64_t full_cycles() const { return full_cycles_; }
+  /// Every push committed also increments *counter (shared by several buffers: a board's count
+  /// of moved beats, read by its watchdog every cycle).
+  void count_pushes_in(std::uint64_t* counter) { moves_ = counter; }
+  /// "is full (depth N beats)": the one depth printed everywhere (the capacity).
+  std::string full_text() const { return "is full (depth " + std::to_string(cap_) + " beats)"; }
 
   // ---- producer side
   bool Full() const { return cnt_ == cap_; }
@@ -87,8 +92,8 @@ class Buffer : public Channel {
   /// Push that must succeed (a source that cannot wait, e.g. a camera): throws on overflow.
   void Push(const T& beat, const std::string& producer) {
     if (!PushNB(beat)) {
-      throw ChannelError("overflow: FIFO '" + name_ + "' is full (" + std::to_string(cap_) +
-                         " beats) and '" + producer + "' cannot wait: a beat would be dropped");
+      throw ChannelError("overflow: FIFO '" + name_ + "' " + full_text() + " and '" + producer +
+                         "' cannot wait: a beat would be dropped");
     }
   }
 
@@ -120,6 +125,7 @@ class Buffer : public Channel {
       wptr_ = wptr_ + 1 == cap_ ? 0 : wptr_ + 1;
       ++cnt_;
       ++pushes_;
+      if (moves_ != nullptr) ++*moves_;
     }
     if (popped_) {
       rptr_ = rptr_ + 1 == cap_ ? 0 : rptr_ + 1;
@@ -143,6 +149,7 @@ class Buffer : public Channel {
   bool pushed_ = false, popped_ = false;
   std::uint64_t now_ = 0;
   std::uint64_t pushes_ = 0, pops_ = 0, full_cycles_ = 0;
+  std::uint64_t* moves_ = nullptr;
 };
 
 /// \brief Consumer port: bound to one Buffer.
