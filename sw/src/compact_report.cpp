@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sm/sw/plot.hpp"
+
 namespace sm::compact_report {
 
 namespace {
@@ -221,20 +223,14 @@ cv::Mat error_picture(const Image<float>& worst16) {
   }
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_TURBO);
-  // Scale bar below the map.
-  const int bar = 40;
-  cv::Mat out(colour.rows + bar, std::max(colour.cols, 320), CV_8UC3, cv::Scalar(255, 255, 255));
-  colour.copyTo(out(cv::Rect(0, 0, colour.cols, colour.rows)));
-  for (int x = 0; x < 256; ++x) {
-    cv::Mat one(1, 1, CV_8UC1, cv::Scalar(x)), c;
-    cv::applyColorMap(one, c, cv::COLORMAP_TURBO);
-    cv::line(out, cv::Point(10 + x, colour.rows + 5), cv::Point(10 + x, colour.rows + 15),
-             cv::Scalar(c.at<cv::Vec3b>(0, 0)));
-  }
+  // The colour bar (PLplot) below the map, as wide as the map and at least 320 px.
+  const int width = std::max(colour.cols, 320);
+  cv::Mat map(colour.rows, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  colour.copyTo(map(cv::Rect(0, 0, colour.cols, colour.rows)));
   char text[128];
-  std::snprintf(text, sizeof text, "0 .. %.3f /16 px (max compact error per pixel)", top);
-  cv::putText(out, text, cv::Point(10, colour.rows + 32), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::snprintf(text, sizeof text, "max compact error per pixel (1/16 px), 0 .. %.3f", top);
+  cv::Mat out;
+  cv::vconcat(map, plot::colour_bar(width, 0.0, top > 0 ? top : 1.0, text, cv::COLORMAP_TURBO), out);
   return out;
 }
 
@@ -265,40 +261,32 @@ cv::Mat column_plot(const GcTable& t, int camera, int column) {
     }
   }
   if (hi - lo < 1.0) hi = lo + 1.0;
-  const int pw = 800, ph = 600, ml = 70, mr = 20, mt = 40, mb = 50;
-  cv::Mat img(ph, pw, CV_8UC3, cv::Scalar(255, 255, 255));
-  auto px = [&](double row) { return ml + static_cast<int>(std::lround(row / std::max(h - 1, 1) * (pw - ml - mr))); };
-  auto py = [&](double v) { return ph - mb - static_cast<int>(std::lround((v - lo) / (hi - lo) * (ph - mt - mb))); };
-  cv::rectangle(img, cv::Point(ml, mt), cv::Point(pw - mr, ph - mb), cv::Scalar(0, 0, 0));
+  plot::Figure f;
+  f.title = "camera " + std::to_string(camera) + ": matching " + (use_x ? "x" : "y") +
+            " position along base column " + std::to_string(column) + ", one line per disparity";
+  f.x.label = "base row (px)";
+  f.x.min = 0;
+  f.x.max = std::max(h - 1, 1);
+  f.y.label = std::string("matching ") + (use_x ? "x" : "y") + " position (px)";
+  f.y.min = lo - 0.05 * (hi - lo);
+  f.y.max = hi + 0.05 * (hi - lo);
+  cv::Mat ramp(1, d, CV_8UC1), turbo;
   for (int k = 0; k < d; ++k) {
-    cv::Mat one(1, 1, CV_8UC1, cv::Scalar(d > 1 ? k * 255 / (d - 1) : 0)), c;
-    cv::applyColorMap(one, c, cv::COLORMAP_TURBO);
-    const cv::Scalar colour(c.at<cv::Vec3b>(0, 0));
-    for (int y = 1; y < h; ++y) {
-      const GcEntry a = t.at(camera, k, column, y - 1), b = t.at(camera, k, column, y);
-      cv::line(img, cv::Point(px(y - 1), py((use_x ? a.x16 : a.y16) / 16.0)),
-               cv::Point(px(y), py((use_x ? b.x16 : b.y16) / 16.0)), colour, 1, cv::LINE_AA);
+    ramp.at<std::uint8_t>(0, k) = static_cast<std::uint8_t>(d > 1 ? k * 255 / (d - 1) : 0);
+  }
+  cv::applyColorMap(ramp, turbo, cv::COLORMAP_TURBO);
+  for (int k = 0; k < d; ++k) {
+    const cv::Vec3b c = turbo.at<cv::Vec3b>(0, k);
+    plot::Series s{{}, {}, "", {c[2], c[1], c[0]}, plot::Line::solid, plot::Marker::none, 1.0, false};
+    if (k == 0 || k == d - 1) s.label = "disparity " + std::to_string(k);
+    for (int y = 0; y < h; ++y) {
+      const GcEntry e = t.at(camera, k, column, y);
+      s.x.push_back(y);
+      s.y.push_back((use_x ? e.x16 : e.y16) / 16.0);
     }
+    f.series.push_back(std::move(s));
   }
-  char text[160];
-  for (int i = 0; i <= 4; ++i) {
-    const double row = (h - 1) * i / 4.0, v = lo + (hi - lo) * i / 4.0;
-    std::snprintf(text, sizeof text, "%.0f", row);
-    cv::putText(img, text, cv::Point(px(row) - 10, ph - mb + 18), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    std::snprintf(text, sizeof text, "%.1f", v);
-    cv::putText(img, text, cv::Point(5, py(v) + 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  std::snprintf(text, sizeof text, "base row (column %d)", column);
-  cv::putText(img, text, cv::Point(pw / 2 - 70, ph - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  std::snprintf(text, sizeof text,
-                "camera %d: matching %s position, px, one line per disparity (blue 0 .. red %d)",
-                camera, use_x ? "x" : "y", d - 1);
-  cv::putText(img, text, cv::Point(ml, 25), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
-  return img;
+  return plot::render(f);
 }
 
 }  // namespace sm::compact_report

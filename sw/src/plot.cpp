@@ -81,7 +81,7 @@ const char* glyph(Marker m) {
   switch (m) {
     case Marker::circle: return "#(840)";
     case Marker::square: return "#(841)";
-    case Marker::cross: return "#(229)";
+    case Marker::cross: return "\u00d7";  // multiplication sign
     case Marker::triangle: return "#(842)";
     default: return "";
   }
@@ -187,11 +187,13 @@ void draw_legend(const std::vector<Series>& all) {
   }
   plscol0(15, 0, 0, 0);
   PLFLT lw = 0, lh = 0;
-  // One row above the plot, under the title: it never hides a curve or a note.
-  pllegend(&lw, &lh, 0, PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0.0, 0.01, 0.1, 0, 15, 1, 1, n, n,
-           opt.data(), 1.0, 0.8, 2.0, 1.0,
-           tcol.data(), ptext.data(), zero.data(), zero.data(), zerof.data(), zerof.data(), lcol.data(),
-           lsty.data(), lwid.data(), scol.data(), sscale.data(), snum.data(), psym.data());
+  // Above the plot, under the title, two entries per row: it never hides a curve or a note.
+  const PLINT columns = std::min<PLINT>(n, 2), rows = (n + columns - 1) / columns;
+  plschr(0, 0.8);
+  pllegend(&lw, &lh, 0, PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0.0, 0.01, 0.08, 0, 15, 1, rows,
+           columns, n, opt.data(), 1.0, 1.0, 2.0, 0.0, tcol.data(), ptext.data(), zero.data(),
+           zero.data(), zerof.data(), zerof.data(), lcol.data(), lsty.data(), lwid.data(),
+           scol.data(), sscale.data(), snum.data(), psym.data());
 }
 
 }  // namespace
@@ -212,7 +214,7 @@ cv::Mat render(const Figure& f) {
   const std::lock_guard<std::mutex> lock(g_plplot);
   Canvas canvas(f.width, f.height);
   plschr(0, 0.9);
-  plvpor(0.10, f.y2 ? 0.88 : 0.95, 0.13, 0.84);
+  plvpor(0.10, f.y2 ? 0.88 : 0.95, 0.13, 0.80);
   colour({0, 0, 0});
   plwind(x0, x1, y0, y1);
   const bool custom = f.x.log2 || !f.x.categories.empty();
@@ -224,7 +226,7 @@ cv::Mat render(const Figure& f) {
         f.y2 ? "bnstvg" : "bcnstvg", 0, 0);
   plslabelfunc(nullptr, nullptr);
   pllab(escaped(f.x.label).c_str(), escaped(f.y.label).c_str(), "");
-  plmtex("t", 4.5, 0.5, 0.5, escaped(f.title).c_str());
+  plmtex("t", 6.0, 0.5, 0.5, escaped(f.title).c_str());
   for (const auto& s : f.series) {
     if (!s.right_axis) draw_series(s, f.x);
   }

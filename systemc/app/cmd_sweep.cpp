@@ -162,7 +162,12 @@ int cmd_sweep(const SweepOptions& o) {
   }
   // check every point before running any (bad input: exit 2, nothing written)
   std::string board_name;
-  for (const Point& p : points) board_name = point_board(p, o.frames).name;
+  std::vector<sm::board::Bound> lowest;  // per point, known without running it
+  for (const Point& p : points) {
+    const sm::board::Board b = point_board(p, o.frames);
+    board_name = b.name;
+    lowest.push_back(sm::board::board_bounds(b).lowest());
+  }
   if (o.boards.size() > 1) board_name = "list of " + std::to_string(o.boards.size()) + " boards";
   const fs::path dir(o.out_dir);
   json all = json::array();
@@ -176,7 +181,8 @@ int cmd_sweep(const SweepOptions& o) {
   csv << "label,status,cycles_per_frame,fps,mpds_per_s,bound_fps,limit,ratio,bit_exact,"
          "bottleneck,error\n";
   int failed = 0;
-  for (const Point& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point& p = points[i];
     std::fprintf(stderr, "  sweep point %s ...\n", p.label.c_str());
     json r;
     if (o.engine != "direct") {
@@ -189,15 +195,19 @@ int cmd_sweep(const SweepOptions& o) {
       }
     }
     r["label"] = p.label;
-    sm::board::SweepPoint sp{p.label, {}, {}, {}, ""};
+    sm::board::SweepPoint sp{p.label, {}, {}, lowest[i].fps, lowest[i].name};
     const bool ok = !r.contains("error") && r["bit_exact"].get<bool>();
     r["status"] = ok ? "ok" : "failed";
     if (r.contains("error")) {
       ++failed;
+      r["bound_fps"] = lowest[i].fps;
+      r["limit"] = lowest[i].name;
       const std::string err = r["error"].get<std::string>();
-      std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s error: %s\n",
-                    p.label.c_str(), "failed", "-", "-", "-", "-", "-", "-", "-", err.c_str());
-      csv << csv_field(p.label) << ",failed,,,,,,,,," << csv_field(err) << "\n";
+      std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10.2f %-9s %7s  %-9s error: %s\n",
+                    p.label.c_str(), "failed", "-", "-", "-", lowest[i].fps,
+                    lowest[i].name.c_str(), "-", "-", err.c_str());
+      csv << csv_field(p.label) << ",failed,,,," << lowest[i].fps << "," << lowest[i].name
+          << ",,,," << csv_field(err) << "\n";
     } else {
       if (!ok) {
         ++failed;
@@ -206,8 +216,6 @@ int cmd_sweep(const SweepOptions& o) {
       }
       sp.fps = r["fps"].get<double>();
       sp.mpds = r["mpds_per_s"].get<double>();
-      sp.bound_fps = r["bound_fps"].get<double>();
-      sp.limit = r["limit"].get<std::string>();
       const double cpf = r["cycles_per_frame"].get<double>(), ratio = r["ratio"].get<double>();
       const std::string bn = r["bottleneck"].get<std::string>();
       const std::string err = ok ? "" : r["error"].get<std::string>();

@@ -579,7 +579,7 @@ std::string Report::to_table() const {
                 "rows\n", bounds.peak_fps);
   os << line;
   if (ratio) {
-    std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit = %.3f\n",
+    std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit = %.4f\n",
                   limit.c_str(), bound_fps, *ratio);
   } else {
     std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit: not measured "

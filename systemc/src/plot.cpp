@@ -64,6 +64,7 @@ cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
     if (!p.fps) {
       failed.x.push_back(ax.x[i]);
       failed.y.push_back(0.0);
+      f.notes.push_back({ax.x[i], 0.0, "failed", {210, 0, 0}});
     }
     if (p.bound_fps && p.limit != last_limit) {
       f.notes.push_back({ax.x[i], *p.bound_fps, p.limit, {210, 0, 0}});
