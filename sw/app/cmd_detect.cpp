@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,13 +18,113 @@
 #include "command.hpp"
 #include "sm/sw/highway.hpp"
 #include "sm/sw/io.hpp"
+#include "sm/sw/lut_io.hpp"
 #include "sm/sw/obstacle.hpp"
+#include "sm/sw/text.hpp"
 
 namespace {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 using sm::cli::InputError;
+using sm::text::num;
+
+/// \brief A documented range: [lo, hi], either end open when told.
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool open_lo = false;
+  bool open_hi = false;
+  bool contains(double v) const {
+    return (open_lo ? v > lo : v >= lo) && (open_hi ? v < hi : v <= hi);
+  }
+  std::string text() const {
+    return std::string(open_lo ? "(" : "[") + num(lo) + ", " + num(hi) + (open_hi ? ")" : "]");
+  }
+};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+/// \brief detect's options with their ranges and words: each range goes into its option's
+/// --help text, and each value given is checked against the text the user typed (CLI11 reads ""
+/// as 0 and takes nan and inf): empty, NaN, infinite, out of range or not one of the words is an
+/// InputError `<option> = <value> ...`.
+class CheckedOptions {
+ public:
+  explicit CheckedOptions(CLI::App& sub) : sub_(sub) {}
+
+  template <typename T>
+  CLI::Option* number(const std::string& names, T& var, const std::string& help, Range r,
+                      const std::string& unit = "") {
+    CLI::Option* opt =
+        sub_.add_option(names, var, help + ", " + r.text() + (unit.empty() ? "" : " " + unit));
+    numbers_.push_back(Number{opt, [&var] { return static_cast<double>(var); }, r});
+    return opt;
+  }
+  /// A word: non-empty, and one of `choices` when there are any (listed in the help).
+  CLI::Option* word(const std::string& names, std::string& var, const std::string& help,
+                    std::vector<std::string> choices = {}) {
+    CLI::Option* opt =
+        sub_.add_option(names, var, help + (choices.empty() ? "" : ": " + join(choices)));
+    words_.push_back(Word{opt, &var, std::move(choices)});
+    return opt;
+  }
+  void check() const {
+    for (const Number& n : numbers_) {
+      if (n.opt->count() == 0) continue;
+      const std::string raw = n.opt->results().back();
+      const std::string name = n.opt->get_name();
+      if (raw.find_first_not_of(" \t") == std::string::npos) {
+        throw InputError(name + " = '" + raw + "' is empty: give a value in " + n.range.text());
+      }
+      const double v = n.get();
+      if (std::isnan(v)) {
+        throw InputError(name + " = " + raw + " is not a number in " + n.range.text());
+      }
+      if (!n.range.contains(v)) {
+        throw InputError(name + " = " + raw + " is out of range " + n.range.text());
+      }
+    }
+    for (const Word& w : words_) {
+      if (w.opt->count() == 0) continue;
+      bool ok = !w.var->empty() && w.choices.empty();
+      for (const auto& c : w.choices) ok = ok || c == *w.var;
+      if (!ok) {
+        throw InputError(w.opt->get_name() + " = '" + *w.var + "' " +
+                         (w.choices.empty() ? "is empty" : "is not one of " + join(w.choices)));
+      }
+    }
+  }
+  bool given(const std::string& name) const { return sub_.count(name) > 0; }
+  /// Throws when any of `names` was given, saying they need `what`.
+  void refuse(const std::vector<std::string>& names, const std::string& what) const {
+    for (const auto& n : names) {
+      if (!given(n)) continue;
+      const CLI::Option* opt = sub_.get_option(n);
+      const bool flag = opt->get_type_size_max() == 0 || opt->results().empty();
+      throw InputError(n + (flag ? "" : " = '" + opt->results().back() + "'") + " needs " + what);
+    }
+  }
+
+ private:
+  struct Number {
+    CLI::Option* opt;
+    std::function<double()> get;
+    Range range;
+  };
+  struct Word {
+    CLI::Option* opt;
+    const std::string* var;
+    std::vector<std::string> choices;
+  };
+  CLI::App& sub_;
+  std::vector<Number> numbers_;
+  std::vector<Word> words_;
+};
 
 struct DetectCliOptions {
   // input: images or a scene
@@ -33,8 +135,8 @@ struct DetectCliOptions {
   double focal_px = 3500.0;
   double baseline_m = 1.0;
   double camera_height_m = 2.0;
-  double cx = std::nan("");
-  double cy = std::nan("");
+  double cx = 0.0;  // used only when given (else the image centre)
+  double cy = 0.0;
   int downscale = 1;
   int min_disparity = 0;
   // the highway scene
@@ -45,6 +147,7 @@ struct DetectCliOptions {
   double obstacle_width_m = 0.5;
   double lateral_m = 0.0;
   std::vector<std::string> obstacles;
+  bool no_obstacle = false;
   int frames = 1;
   double speed_mps = 25.0;
   double pitch_jitter_deg = 0.05;
@@ -52,7 +155,7 @@ struct DetectCliOptions {
   int supersample = 2;
   bool no_rails = false;
   bool no_markings = false;
-  unsigned seed = 1;
+  std::uint32_t seed = 1;
   // machine
   std::string table = "road";
   int disparities = 48;
@@ -66,13 +169,17 @@ struct DetectCliOptions {
   double max_range_m = 150.0;
   double min_range_m = 5.0;
   int min_pixels = 10;
-  double max_lateral_m = 0.0;
+  double max_lateral_m = 0.0;  // used only when given (else no limit)
   double row_fraction = 0.15;
+  double min_road_seen = 0.5;
   // output
   std::string out_dir = "out/detect";
   std::string prefix = "detect";
 };
 
+/// The scene's ranges (sm::highway::SceneSpec::validate checks the same).
+const Range kObstacleRange{5, 1000}, kObstacleHeight{0.01, 5}, kObstacleWidth{0.05, 10},
+    kLateral{-50, 50};
 
 /// "kind,range,height,width,lateral", e.g. "cone,50,0.3,0.3,-1.8".
 sm::highway::ObstacleSpec parse_obstacle(const std::string& text, std::size_t index) {
@@ -82,13 +189,27 @@ sm::highway::ObstacleSpec parse_obstacle(const std::string& text, std::size_t in
   std::getline(is, kind, ',');
   char c1 = 0, c2 = 0, c3 = 0;
   std::string rest;
+  const std::string name = "--obstacle #" + std::to_string(index + 1);
   if (!(is >> o.range_m >> c1 >> o.height_m >> c2 >> o.width_m >> c3 >> o.lateral_m) || c1 != ',' ||
       c2 != ',' || c3 != ',' || (is >> rest)) {
-    throw InputError(
-        "--obstacle #" + std::to_string(index + 1) + " = '" + text +
-        "' is not of the form kind,range,height,width,lateral (e.g. box,100,0.2,0.5,0)");
+    throw InputError(name + " = '" + text +
+                     "' is not of the form kind,range,height,width,lateral (e.g. box,100,0.2,0.5,0)");
+  }
+  if (kind != "box" && kind != "cone") {
+    throw InputError(name + " kind = '" + kind + "' is not one of box, cone");
   }
   o.kind = sm::highway::parse_obstacle_kind(kind);
+  const std::pair<const char*, std::pair<double, Range>> fields[] = {
+      {"range", {o.range_m, kObstacleRange}},
+      {"height", {o.height_m, kObstacleHeight}},
+      {"width", {o.width_m, kObstacleWidth}},
+      {"lateral", {o.lateral_m, kLateral}}};
+  for (const auto& [field, vr] : fields) {
+    if (!vr.second.contains(vr.first)) {
+      throw InputError(name + " " + field + " = " + num(vr.first) + " is out of range " +
+                       vr.second.text());
+    }
+  }
   return o;
 }
 
@@ -103,81 +224,127 @@ json obstacle_json(const sm::highway::TrueObstacle& t) {
               {"bbox", {t.x0, t.y0, t.x1, t.y1}}};
 }
 
-int cmd_detect(const DetectCliOptions& o) {
-  // ---- gather and check every input before anything is written
-  const bool use_scene = !o.scene.empty();
-  if (use_scene && o.scene != "highway") {
-    throw InputError("--scene = '" + o.scene + "' is not one of highway");
-  }
+const std::vector<std::string> kSceneOnly{
+    "--rig",   "--kind",  "--range",        "--height", "--obstacle-width", "--lateral",
+    "--obstacle", "--no-obstacle", "--frames", "--speed",  "--pitch-jitter",   "--noise",
+    "--supersample", "--no-rails", "--no-markings", "--seed"};
+const std::vector<std::string> kImagesOnly{"--baseline", "--focal-px", "--cx", "--cy",
+                                           "--downscale", "--min-disparity"};
+
+/// The checks between options (each option's own range is CheckedOptions::check's).
+void check_combinations(const DetectCliOptions& o, const CheckedOptions& c) {
+  const bool use_scene = c.given("--scene");
   if (use_scene && !o.images.empty()) throw InputError("give either images or --scene, not both");
   if (!use_scene && o.images.empty()) {
     throw InputError(
         "no input: give camera images (base first) with --baseline, or --scene highway");
   }
-  sm::highway::MachineSpec ms;
-  ms.table = sm::highway::parse_table_kind(o.table);
-  ms.disparities = o.disparities;
-  ms.below_px = o.below_px;
-  ms.window = o.window;
-  ms.subpixel = !o.no_subpixel;
-  ms.validate();
-  if (o.method != "plane" && o.method != "rows") {
-    throw InputError("--method = '" + o.method + "' is not one of plane, rows");
+  c.refuse(use_scene ? kImagesOnly : kSceneOnly,
+           use_scene ? "camera images (the scene's rig is --rig)" : "--scene highway");
+  if (o.no_obstacle) {
+    c.refuse({"--obstacle", "--kind", "--range", "--height", "--obstacle-width", "--lateral"},
+             "an obstacle, but --no-obstacle is given");
+  } else if (!o.obstacles.empty()) {
+    c.refuse({"--kind", "--range", "--height", "--obstacle-width", "--lateral"},
+             "no --obstacle (--obstacle gives every field)");
   }
-  sm::obstacle::DetectOptions dopt;
-  dopt.min_height_m = o.min_height_m;
-  dopt.min_confidence = o.min_confidence;
-  dopt.hough.min_confidence = o.min_confidence;
-  dopt.min_range_m = o.min_range_m;
-  dopt.max_range_m = o.max_range_m;
-  dopt.min_pixels = o.min_pixels;
-  dopt.max_lateral_m = o.max_lateral_m;
-  dopt.validate();
-  sm::obstacle::RowOptions ropt;
-  ropt.min_confidence = o.min_confidence;
-  ropt.min_range_m = o.min_range_m;
-  ropt.max_range_m = o.max_range_m;
-  ropt.min_pixels = o.min_pixels;
-  ropt.max_lateral_m = o.max_lateral_m;
-  ropt.min_fraction = o.row_fraction;
-  ropt.validate();
+  if (o.table == "road") {
+    c.refuse({"--min-disparity"}, "--table rectified (the road table starts at the road)");
+    if (o.below_px >= o.disparities) {
+      throw InputError("--below = " + std::to_string(o.below_px) +
+                       (c.given("--below") ? "" : " (the default)") + " must be less than " +
+                       "--disparities = " + std::to_string(o.disparities) +
+                       " (the road plane must be one of the planes searched)");
+    }
+  } else {
+    c.refuse({"--below"}, "--table road");
+  }
+  if (o.window % 2 == 0) {
+    throw InputError("--window = " + std::to_string(o.window) + " is not odd (the SSAD window "
+                     "has a centre pixel)");
+  }
+  if (!(o.max_range_m > o.min_range_m)) {
+    throw InputError("--max-range = " + num(o.max_range_m) + " must exceed --min-range = " +
+                     num(o.min_range_m));
+  }
+  c.refuse({o.method == "plane" ? "--row-fraction" : "--min-height"},
+           o.method == "plane" ? "--method rows" : "--method plane");
+  if (o.prefix.find('/') != std::string::npos) {
+    throw InputError("--prefix = '" + o.prefix + "' holds a '/' (give the directory with -o)");
+  }
+  if (fs::exists(o.out_dir) && !fs::is_directory(o.out_dir)) {
+    throw InputError("--out = '" + o.out_dir + "' exists and is not a directory");
+  }
+}
 
-  json input;
+/// \brief Everything checked and built before the first frame is computed.
+struct Setup {
+  bool use_scene = false;
   sm::highway::SceneSpec spec;
   std::vector<sm::RgbImage> cams;
-  std::vector<sm::lut::Baseline> baselines;
-  sm::obstacle::Geometry geo;
+  sm::highway::MachineSpec ms;
+  sm::obstacle::DetectOptions dopt;
+  sm::obstacle::RowOptions ropt;
+  json input;
   int frames = 1;
-  if (use_scene) {
-    if (!o.baselines.empty()) throw InputError("--baseline given with --scene (the rig is --rig)");
-    spec.rig.shape = sm::highway::parse_rig_shape(o.rig);
-    spec.rig.noise_sigma = o.noise;
-    spec.rig.supersample = o.supersample;
-    spec.rig.camera_height_m = o.camera_height_m;
-    spec.rig.baseline_m = o.baseline_m;
-    spec.guard_rails = !o.no_rails;
-    spec.lane_markings = !o.no_markings;
-    spec.speed_mps = o.speed_mps;
-    spec.pitch_jitter_deg = o.pitch_jitter_deg;
-    spec.seed = o.seed;
-    if (o.obstacles.empty()) {
-      sm::highway::ObstacleSpec ob;
-      ob.kind = sm::highway::parse_obstacle_kind(o.kind);
-      ob.range_m = o.range_m;
-      ob.height_m = o.height_m;
-      ob.width_m = o.obstacle_width_m;
-      ob.lateral_m = o.lateral_m;
-      spec.obstacles.push_back(ob);
-    } else {
-      for (std::size_t i = 0; i < o.obstacles.size(); ++i) {
-        spec.obstacles.push_back(parse_obstacle(o.obstacles[i], i));
-      }
-    }
-    frames = o.frames;
-    spec.validate(frames);
-    input = {{"scene", "highway"},
+};
+
+void detector_options(const DetectCliOptions& o, const CheckedOptions& c, Setup& s) {
+  s.dopt.min_height_m = o.min_height_m;
+  s.dopt.min_confidence = o.min_confidence;
+  s.dopt.hough.min_confidence = o.min_confidence;
+  s.dopt.min_range_m = o.min_range_m;
+  s.dopt.max_range_m = o.max_range_m;
+  s.dopt.min_pixels = o.min_pixels;
+  if (c.given("--max-lateral")) s.dopt.max_lateral_m = o.max_lateral_m;
+  s.dopt.min_road_seen = o.min_road_seen;
+  s.dopt.validate();
+  s.ropt.min_confidence = o.min_confidence;
+  s.ropt.min_range_m = o.min_range_m;
+  s.ropt.max_range_m = o.max_range_m;
+  s.ropt.min_pixels = o.min_pixels;
+  s.ropt.max_lateral_m = s.dopt.max_lateral_m;
+  s.ropt.min_fraction = o.row_fraction;
+  s.ropt.min_road_seen = o.min_road_seen;
+  s.ropt.validate();
+  s.ms.table = sm::highway::parse_table_kind(o.table);
+  s.ms.disparities = o.disparities;
+  s.ms.below_px = o.below_px;
+  s.ms.window = o.window;
+  s.ms.subpixel = !o.no_subpixel;
+  s.ms.validate();
+}
+
+void scene_setup(const DetectCliOptions& o, Setup& s) {
+  sm::highway::SceneSpec& spec = s.spec;
+  spec.rig.shape = sm::highway::parse_rig_shape(o.rig);
+  spec.rig.noise_sigma = o.noise;
+  spec.rig.supersample = o.supersample;
+  spec.rig.camera_height_m = o.camera_height_m;
+  spec.rig.baseline_m = o.baseline_m;
+  spec.guard_rails = !o.no_rails;
+  spec.lane_markings = !o.no_markings;
+  spec.speed_mps = o.speed_mps;
+  spec.pitch_jitter_deg = o.pitch_jitter_deg;
+  spec.seed = o.seed;
+  if (!o.no_obstacle && o.obstacles.empty()) {
+    sm::highway::ObstacleSpec ob;
+    ob.kind = sm::highway::parse_obstacle_kind(o.kind);
+    ob.range_m = o.range_m;
+    ob.height_m = o.height_m;
+    ob.width_m = o.obstacle_width_m;
+    ob.lateral_m = o.lateral_m;
+    spec.obstacles.push_back(ob);
+  }
+  for (std::size_t i = 0; i < o.obstacles.size(); ++i) {
+    spec.obstacles.push_back(parse_obstacle(o.obstacles[i], i));
+  }
+  s.frames = o.frames;
+  spec.validate(s.frames);
+  s.input = {{"scene", "highway"},
              {"rig", sm::highway::to_string(spec.rig.shape)},
-             {"frames", frames},
+             {"obstacles", spec.obstacles.size()},
+             {"frames", s.frames},
              {"speed_mps", spec.speed_mps},
              {"pitch_jitter_deg", spec.pitch_jitter_deg},
              {"noise_sigma", spec.rig.noise_sigma},
@@ -187,151 +354,362 @@ int cmd_detect(const DetectCliOptions& o) {
              {"focal_px", spec.rig.focal_px()},
              {"baseline_m", spec.rig.baseline_m},
              {"camera_height_m", spec.rig.camera_height_m}};
-  } else {
-    if (o.frames != 1)
-      throw InputError("--frames = " + std::to_string(o.frames) + " needs --scene");
-    sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
-    cams = std::move(in.cams);
-    baselines = std::move(in.baselines);
-    geo.focal_px = o.focal_px / o.downscale;
-    geo.baseline_m = o.baseline_m;
-    geo.camera_height_m = o.camera_height_m;
-    geo.cx = std::isnan(o.cx) ? (cams[0].width() - 1) / 2.0 : o.cx / o.downscale;
-    geo.cy = std::isnan(o.cy) ? (cams[0].height() - 1) / 2.0 : o.cy / o.downscale;
-    geo.validate();
-    json files = json::array();
-    for (std::size_t i = 0; i < o.images.size(); ++i) {
-      files.push_back(
-          {{"file", o.images[i]},
-           {"baseline", i == 0 ? json{0, 0} : json{baselines[i - 1].bx, baselines[i - 1].by}}});
+}
+
+sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const CheckedOptions& c, Setup& s,
+                                   std::vector<sm::lut::Baseline>& baselines) {
+  sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
+  s.cams = std::move(in.cams);
+  baselines = std::move(in.baselines);
+  for (std::size_t i = 0; i < baselines.size(); ++i) {
+    if (!(std::hypot(baselines[i].bx, baselines[i].by) > 0)) {
+      throw InputError("--baseline #" + std::to_string(i + 1) + " = '" + o.baselines[i] +
+                       "' is zero: the camera would see no disparity");
     }
-    input = {{"images", files},
+  }
+  const int w = s.cams[0].width(), h = s.cams[0].height();
+  const Range cx_range{0, w * o.downscale - 1.0}, cy_range{0, h * o.downscale - 1.0};
+  if (c.given("--cx") && !cx_range.contains(o.cx)) {
+    throw InputError("--cx = " + num(o.cx) + " is outside the image, " + cx_range.text() + " px");
+  }
+  if (c.given("--cy") && !cy_range.contains(o.cy)) {
+    throw InputError("--cy = " + num(o.cy) + " is outside the image, " + cy_range.text() + " px");
+  }
+  sm::obstacle::Geometry geo;
+  geo.focal_px = o.focal_px / o.downscale;
+  geo.baseline_m = o.baseline_m;
+  geo.camera_height_m = o.camera_height_m;
+  geo.cx = c.given("--cx") ? o.cx / o.downscale : (w - 1) / 2.0;
+  geo.cy = c.given("--cy") ? o.cy / o.downscale : (h - 1) / 2.0;
+  geo.validate();
+  json files = json::array();
+  for (std::size_t i = 0; i < o.images.size(); ++i) {
+    files.push_back(
+        {{"file", o.images[i]},
+         {"baseline", i == 0 ? json{0, 0} : json{baselines[i - 1].bx, baselines[i - 1].by}}});
+  }
+  s.input = {{"images", files},
              {"downscale", o.downscale},
              {"focal_px", geo.focal_px},
              {"cx", geo.cx},
              {"cy", geo.cy},
              {"baseline_m", geo.baseline_m},
              {"camera_height_m", geo.camera_height_m}};
+  return geo;
+}
+
+std::string png_bytes(const cv::Mat& img) {
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
+  return std::string(buf.begin(), buf.end());
+}
+
+/// \brief Totals over the frames of a run.
+struct Totals {
+  int blind = 0, visible = 0, detected = 0, false_obstacles = 0, structure = 0, duplicates = 0;
+  int clear = 0;  ///< frames not blind and without a false obstacle
+  double abs_range_error = 0.0, max_range_error = 0.0, post_ms = 0.0;
+};
+
+/// The frame's score into its JSON (with each detection's class) and the totals.
+void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s, json& fj,
+               Totals& t) {
+  json truth = json::array();
+  for (const auto& o : frame.obstacles) truth.push_back(obstacle_json(o));
+  fj["truth"] = truth;
+  fj["travelled_m"] = frame.travelled_m;
+  fj["pitch_deg"] = frame.pitch_deg;
+  for (std::size_t i = 0; i < s.classes.size(); ++i) {
+    fj["obstacles"][i]["class"] = sm::obstacle::to_string(s.classes[i]);
+    fj["obstacles"][i]["truth_id"] = s.truth_id[i] > 0 ? json(s.truth_id[i]) : json(nullptr);
+  }
+  fj["score"] = {{"visible", s.visible},       {"detected", s.detected},
+                 {"duplicates", s.duplicates}, {"false_obstacles", s.false_obstacles},
+                 {"structure", s.structure},   {"range_error", s.range_error},
+                 {"height_error_m", s.height_error}};
+  t.visible += s.visible;
+  t.detected += s.detected;
+  t.false_obstacles += s.false_obstacles;
+  t.structure += s.structure;
+  t.duplicates += s.duplicates;
+  t.clear += !s.blind && s.false_obstacles == 0;
+  for (double e : s.range_error) {
+    t.abs_range_error += std::abs(e);
+    t.max_range_error = std::max(t.max_range_error, std::abs(e));
+  }
+}
+
+/// One frame: process, score (scene), print, stage its pictures; returns its JSON.
+json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Machine& machine,
+               int f, sm::lut_io::OutputSet& out, Totals& t) {
+  sm::highway::Frame frame;
+  if (s.use_scene) frame = sm::highway::render_frame(s.spec, f);
+  const sm::highway::Processed p =
+      machine.process(s.use_scene ? frame.views.images : s.cams, s.dopt, s.ropt, o.method);
+  const sm::obstacle::Detection& det = p.detection;
+  t.post_ms += p.post_ms;
+  sm::highway::FrameScore sc;
+  if (s.use_scene) sc = sm::highway::score(frame, det, s.ms.window / 2 + 1);
+  const std::string stem =
+      (fs::path(o.out_dir) /
+       (s.frames > 1 ? o.prefix + "_f" + std::to_string(1000 + f).substr(1) : o.prefix))
+          .string();
+  const int top16 = machine.row_base16().back() + sm::limits::kSubpix * (s.ms.disparities - 1);
+  out.add(stem + "_obstacles.png", png_bytes(sm::obstacle::overlay(p.base, det, sc.classes)));
+  out.add(stem + "_confidence.png", png_bytes(sm::obstacle::confidence_image(p.confidence.combined)));
+  out.add(stem + "_disparity_color.png",
+          png_bytes(sm::io::colorize_disparity(sm::obstacle::to_disparity16(p.disparity), top16)));
+  out.add(stem + "_free_space.png", png_bytes(sm::obstacle::free_space_image(p.base, det)));
+  json fj = sm::obstacle::to_json(det);
+  fj["frame"] = f;
+  fj["timings_ms"] = {{"pipeline", p.pipeline_ms}, {"post", p.post_ms}};
+  fj["outputs"] = {{"obstacles", stem + "_obstacles.png"},
+                   {"confidence", stem + "_confidence.png"},
+                   {"disparity_color", stem + "_disparity_color.png"},
+                   {"free_space", stem + "_free_space.png"}};
+  if (s.use_scene) add_score(frame, sc, fj, t);
+  t.blind += det.blind();
+  std::printf("  frame %d: %s, road seen %.0f %%, %zu detections", f, det.status().c_str(),
+              100 * det.road_seen, det.obstacles.size());
+  if (s.use_scene) {
+    std::printf(" (%d obstacle, %d structure, %d duplicate, %d false)", sc.detected, sc.structure,
+                sc.duplicates, sc.false_obstacles);
+  }
+  std::printf(", post-processing %.1f ms\n", p.post_ms);
+  if (det.blind()) {
+    std::fprintf(stderr, "warning: frame %d is blind (%s): free range unknown\n", f,
+                 det.blind_reason.c_str());
+  }
+  for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
+    const auto& ob = det.obstacles[i];
+    std::printf("    %-9s range %6.1f m  height %5.2f m  lateral %6.2f m  box (%d,%d)-(%d,%d)\n",
+                s.use_scene ? sm::obstacle::to_string(sc.classes[i]).c_str() : "obstacle",
+                ob.range_m, ob.height_m, ob.lateral_m, ob.x0, ob.y0, ob.x1, ob.y1);
+  }
+  return fj;
+}
+
+/// The summary over the frames read (blind ones included: their obstacles count as missed and
+/// none of them as a clear road); printed and returned as JSON.
+json summary(const Setup& s, const Totals& t) {
+  const double frames = s.frames;
+  json j{{"frames", s.frames}, {"blind_frames", t.blind}, {"mean_post_ms", t.post_ms / frames}};
+  if (!s.use_scene) return j;
+  j["visible"] = t.visible;
+  j["detected"] = t.detected;
+  j["detection_rate"] = t.visible > 0 ? json(static_cast<double>(t.detected) / t.visible)
+                                      : json(nullptr);
+  j["false_per_frame"] = t.false_obstacles / frames;
+  j["structure_per_frame"] = t.structure / frames;
+  j["duplicates_per_frame"] = t.duplicates / frames;
+  j["clear_frames"] = t.clear;
+  j["mean_abs_range_error"] = t.detected > 0 ? json(t.abs_range_error / t.detected) : json(nullptr);
+  j["max_abs_range_error"] = t.detected > 0 ? json(t.max_range_error) : json(nullptr);
+  std::printf("  summary over %d frames (%d blind): ", s.frames, t.blind);
+  if (t.visible > 0) {
+    std::printf("detected %d of %d (%.0f %%), ", t.detected, t.visible,
+                100.0 * t.detected / t.visible);
+  } else {
+    std::printf("no obstacle in the scene, ");
+  }
+  std::printf(
+      "false obstacles %.2f / frame, roadside structure %.2f / frame, duplicates %.2f / frame, "
+      "%d of %d frames clear of false obstacles (blind frames are not)",
+      t.false_obstacles / frames, t.structure / frames, t.duplicates / frames, t.clear, s.frames);
+  if (t.detected > 0) {
+    std::printf(", mean |range error| %.2f %%", 100 * t.abs_range_error / t.detected);
+  }
+  std::printf("\n");
+  // One line for scripts/detection_table: rig range height frames visible detected false
+  // structure duplicates blind mean|range error| (the first obstacle's range and height; - -
+  // without an obstacle).
+  const auto& obs = s.spec.obstacles;
+  std::printf("TABLEROW %s %s %s %d %d %d %d %d %d %d %.5f\n",
+              sm::highway::to_string(s.spec.rig.shape).c_str(),
+              obs.empty() ? "-" : num(obs[0].range_m).c_str(),
+              obs.empty() ? "-" : num(obs[0].height_m).c_str(), s.frames, t.visible, t.detected,
+              t.false_obstacles, t.structure, t.duplicates, t.blind,
+              t.detected > 0 ? t.abs_range_error / t.detected : 0.0);
+  return j;
+}
+
+/// Creates the output directory; at destruction, unless released, removes the directories it
+/// created if they are still empty (the OutputSet removes its staged files first).
+class DirGuard {
+ public:
+  explicit DirGuard(const fs::path& dir) {
+    for (fs::path p = dir; !p.empty() && !fs::exists(p); p = p.parent_path()) created_.push_back(p);
+    fs::create_directories(dir);
+  }
+  DirGuard(const DirGuard&) = delete;
+  DirGuard& operator=(const DirGuard&) = delete;
+  ~DirGuard() {
+    std::error_code ec;
+    for (const fs::path& p : created_) fs::remove(p, ec);  // innermost first; keeps non-empty
+  }
+  void release() { created_.clear(); }
+
+ private:
+  std::vector<fs::path> created_;
+};
+
+int cmd_detect(const DetectCliOptions& o, const CheckedOptions& checks) {
+  // ---- gather and check every input before anything is written
+  checks.check();
+  check_combinations(o, checks);
+  Setup s;
+  s.use_scene = checks.given("--scene");
+  detector_options(o, checks, s);
+  std::vector<sm::lut::Baseline> baselines;
+  sm::obstacle::Geometry geo;
+  if (s.use_scene) {
+    scene_setup(o, s);
+  } else {
+    geo = image_setup(o, checks, s, baselines);
   }
   const sm::highway::Machine machine =
-      use_scene ? sm::highway::Machine(spec.rig, ms)
-                : sm::highway::Machine(cams[0].width(), cams[0].height(), baselines, geo, ms,
-                                       o.min_disparity);
+      s.use_scene ? sm::highway::Machine(s.spec.rig, s.ms)
+                  : sm::highway::Machine(s.cams[0].width(), s.cams[0].height(), baselines, geo,
+                                         s.ms, o.min_disparity);
 
-  // ---- compute and write, frame by frame (every input was checked above)
-  const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
-  json frames_json = json::array();
-  int visible = 0, detected = 0, false_obstacles = 0, structure = 0;
-  double abs_range_error = 0.0, max_range_error = 0.0;
-  double post_ms = 0.0;
+  // ---- compute every frame, staging each file; all are renamed only when all are written
+  DirGuard guard(o.out_dir);  // declared before the OutputSet: destroyed after it
+  sm::lut_io::OutputSet out;
   std::printf("stereomachine detect: %s, %s table, %d disparities, window %d, method %s\n",
-              use_scene
-                  ? ("highway scene, " + sm::highway::to_string(spec.rig.shape) + " rig").c_str()
-                  : (std::to_string(o.images.size()) + " images").c_str(),
-              o.table.c_str(), ms.disparities, ms.window, o.method.c_str());
-  for (int f = 0; f < frames; ++f) {
-    sm::highway::Frame frame;
-    if (use_scene) frame = sm::highway::render_frame(spec, f);
-    const std::vector<sm::RgbImage>& images = use_scene ? frame.views.images : cams;
-    const sm::highway::Processed p = machine.process(images, dopt, ropt, o.method);
-    post_ms += p.post_ms;
-    const std::string stem =
-        frames > 1 ? o.prefix + "_f" + std::to_string(1000 + f).substr(1) : o.prefix;
-    const fs::path f_obs = dir / (stem + "_obstacles.png");
-    const fs::path f_conf = dir / (stem + "_confidence.png");
-    const fs::path f_disp = dir / (stem + "_disparity_color.png");
-    const fs::path f_free = dir / (stem + "_free_space.png");
-    sm::io::write_png(f_obs.string(), sm::obstacle::overlay(p.base, p.detection));
-    sm::io::write_png(f_conf.string(), sm::obstacle::confidence_image(p.confidence.combined));
-    const int top16 = machine.row_base16().back() + sm::limits::kSubpix * (ms.disparities - 1);
-    sm::io::write_png(f_disp.string(),
-                      sm::io::colorize_disparity(sm::obstacle::to_disparity16(p.disparity), top16));
-    sm::io::write_png(f_free.string(), sm::obstacle::free_space_image(p.base, p.detection));
-    json fj = sm::obstacle::to_json(p.detection);
-    fj["frame"] = f;
-    fj["timings_ms"] = {{"pipeline", p.pipeline_ms}, {"post", p.post_ms}};
-    fj["outputs"] = {{"obstacles", f_obs.string()},
-                     {"confidence", f_conf.string()},
-                     {"disparity_color", f_disp.string()},
-                     {"free_space", f_free.string()}};
-    std::printf("  frame %d: %zu obstacles, post-processing %.1f ms\n", f,
-                p.detection.obstacles.size(), p.post_ms);
-    for (const auto& ob : p.detection.obstacles) {
-      std::printf("    range %6.1f m  height %5.2f m  lateral %6.2f m  box (%d,%d)-(%d,%d)\n",
-                  ob.range_m, ob.height_m, ob.lateral_m, ob.x0, ob.y0, ob.x1, ob.y1);
-    }
-    if (use_scene) {
-      const sm::highway::FrameScore s = sm::highway::score(frame, p.detection, ms.window / 2 + 1);
-      json truth = json::array();
-      for (const auto& t : frame.obstacles) truth.push_back(obstacle_json(t));
-      fj["truth"] = truth;
-      fj["travelled_m"] = frame.travelled_m;
-      fj["pitch_deg"] = frame.pitch_deg;
-      fj["score"] = {{"visible", s.visible},
-                     {"detected", s.detected},
-                     {"false_obstacles", s.false_obstacles},
-                     {"structure", s.structure},
-                     {"range_error", s.range_error},
-                     {"height_error_m", s.height_error}};
-      visible += s.visible;
-      detected += s.detected;
-      false_obstacles += s.false_obstacles;
-      structure += s.structure;
-      for (double e : s.range_error) {
-        abs_range_error += std::abs(e);
-        max_range_error = std::max(max_range_error, std::abs(e));
-      }
-    }
-    frames_json.push_back(fj);
-  }
+              s.use_scene ? ("highway scene, " + sm::highway::to_string(s.spec.rig.shape) +
+                             " rig, " + std::to_string(s.spec.obstacles.size()) + " obstacles")
+                                .c_str()
+                          : (std::to_string(o.images.size()) + " images").c_str(),
+              o.table.c_str(), s.ms.disparities, s.ms.window, o.method.c_str());
+  json frames_json = json::array();
+  Totals t;
+  for (int f = 0; f < s.frames; ++f) frames_json.push_back(run_frame(o, s, machine, f, out, t));
   json report{{"tool", "stereomachine detect"},
-              {"input", input},
+              {"input", s.input},
               {"machine",
                {{"table", o.table},
-                {"disparities", ms.disparities},
-                {"below_px", ms.below_px},
-                {"window", ms.window},
-                {"subpixel", ms.subpixel},
+                {"disparities", s.ms.disparities},
+                {"below_px", s.ms.table == sm::highway::TableKind::kRoadPlane
+                                 ? json(s.ms.below_px)
+                                 : json(nullptr)},
+                {"window", s.ms.window},
+                {"subpixel", s.ms.subpixel},
                 {"min_disparity", o.min_disparity}}},
               {"detector",
                {{"method", o.method},
-                {"min_height_m", o.min_height_m},
+                {"min_height_m", o.method == "plane" ? json(o.min_height_m) : json(nullptr)},
                 {"min_confidence", o.min_confidence},
                 {"min_range_m", o.min_range_m},
                 {"max_range_m", o.max_range_m},
                 {"min_pixels", o.min_pixels},
-                {"max_lateral_m", o.max_lateral_m},
-                {"row_fraction", o.row_fraction}}},
+                {"max_lateral_m",
+                 s.dopt.max_lateral_m ? json(*s.dopt.max_lateral_m) : json(nullptr)},
+                {"row_fraction", o.method == "rows" ? json(o.row_fraction) : json(nullptr)},
+                {"min_road_seen", o.min_road_seen}}},
               {"frames", frames_json}};
-  if (use_scene) {
-    const json summary{
-        {"frames", frames},
-        {"visible", visible},
-        {"detection_rate", visible > 0 ? static_cast<double>(detected) / visible : 0.0},
-        {"false_per_frame", static_cast<double>(false_obstacles) / frames},
-        {"structure_per_frame", static_cast<double>(structure) / frames},
-        {"mean_abs_range_error", detected > 0 ? abs_range_error / detected : 0.0},
-        {"max_abs_range_error", max_range_error},
-        {"mean_post_ms", post_ms / frames}};
-    report["summary"] = summary;
-    std::printf(
-        "  summary: detected %d of %d (%.0f %%), false obstacles %.2f / frame, guard-rail "
-        "detections %.2f / frame, mean |range error| %.2f %%\n",
-        detected, visible, visible > 0 ? 100.0 * detected / visible : 0.0,
-        static_cast<double>(false_obstacles) / frames, static_cast<double>(structure) / frames,
-        detected > 0 ? 100 * abs_range_error / detected : 0.0);
-    // One line for scripts/detection_table: rig range height frames visible detected false
-    // structure mean|range error| (the first obstacle's range and height).
-    std::printf("TABLEROW %s %.0f %.2f %d %d %d %d %d %.5f\n",
-                sm::highway::to_string(spec.rig.shape).c_str(), spec.obstacles[0].range_m,
-                spec.obstacles[0].height_m, frames, visible, detected, false_obstacles, structure,
-                detected > 0 ? abs_range_error / detected : 0.0);
-  }
-  const fs::path f_json = dir / (o.prefix + "_obstacles.json");
-  sm::io::write_text_atomic(f_json.string(), report.dump(2) + "\n");
+  report["summary"] = summary(s, t);
+  const std::string f_json = (fs::path(o.out_dir) / (o.prefix + "_obstacles.json")).string();
+  out.add(f_json, report.dump(2) + "\n");
+  out.commit();
+  guard.release();
   std::printf("  wrote %s and the PNGs beside it\n", f_json.c_str());
   return 0;
+}
+
+constexpr double kBig = 1e6;
+
+void add_options(CLI::App& sub, DetectCliOptions& r, CheckedOptions& c) {
+  sub.add_option("images", r.images, "camera images, base first (2..6)");
+  sub.add_option("-b,--baseline", r.baselines,
+                 "images: baseline bx,by of each non-base image in order, in unit baselines: a "
+                 "point at x in the base appears at x - bx*d (repeat the option)");
+  c.number("--focal-px", r.focal_px, "images: focal length of the base camera", {1, kBig}, "px")
+      ->capture_default_str();
+  c.number("--cx", r.cx, "images: principal point x (default: image centre)", {0, kBig}, "px");
+  c.number("--cy", r.cy, "images: principal point y (default: image centre)", {0, kBig}, "px");
+  c.number("--downscale", r.downscale, "images: integer area downscale", {1, 8})
+      ->capture_default_str();
+  c.number("--min-disparity", r.min_disparity,
+           "images, rectified table: disparity of plane 0", {0, 1024}, "px")
+      ->capture_default_str();
+  c.number("--baseline-m", r.baseline_m, "length of the unit baseline", {0.01, 10}, "m")
+      ->capture_default_str();
+  c.number("--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20}, "m")
+      ->capture_default_str();
+  c.word("--scene", r.scene, "built-in scene instead of images", {"highway"});
+  c.word("--rig", r.rig, "scene: three cameras in a line or an L", {"line", "L"})
+      ->capture_default_str();
+  c.word("--kind", r.kind, "scene: obstacle kind", {"box", "cone"})->capture_default_str();
+  c.number("--range", r.range_m, "scene: obstacle range at frame 0", kObstacleRange, "m")
+      ->capture_default_str();
+  c.number("--height", r.height_m, "scene: obstacle height", kObstacleHeight, "m")
+      ->capture_default_str();
+  c.number("--obstacle-width", r.obstacle_width_m, "scene: obstacle width", kObstacleWidth, "m")
+      ->capture_default_str();
+  c.number("--lateral", r.lateral_m, "scene: obstacle centre right of the camera", kLateral, "m")
+      ->capture_default_str();
+  sub.add_option("--obstacle", r.obstacles,
+                 "scene: kind,range,height,width,lateral of one obstacle, ranges as --kind, "
+                 "--range, --height, --obstacle-width, --lateral (repeat; replaces them)");
+  sub.add_flag("--no-obstacle", r.no_obstacle,
+               "scene: no obstacle at all (false-alarm runs: every detection is structure, a "
+               "duplicate or false)");
+  c.number("--frames", r.frames, "scene: frames of the moving vehicle", {1, 100000})
+      ->capture_default_str();
+  c.number("--speed", r.speed_mps, "scene: vehicle speed (30 frames/s)", {0, 100}, "m/s")
+      ->capture_default_str();
+  c.number("--pitch-jitter", r.pitch_jitter_deg, "scene: s.d. of the random per-frame pitch",
+           {0, 2}, "degrees")
+      ->capture_default_str();
+  c.number("--noise", r.noise, "scene: sensor noise", {0, 50}, "grey levels")
+      ->capture_default_str();
+  c.number("--supersample", r.supersample, "scene: rays per pixel per axis", {1, 8})
+      ->capture_default_str();
+  sub.add_flag("--no-rails", r.no_rails, "scene: no guard rails");
+  sub.add_flag("--no-markings", r.no_markings, "scene: no lane markings");
+  c.number("--seed", r.seed, "scene: textures, noise and pitch", {0, 4294967295.0})
+      ->capture_default_str();
+  c.word("--table", r.table,
+         "geometry compensation: disparity 0.. from the horizon, or planes around the road "
+         "plane (seed 3.3.2)",
+         {"rectified", "road"})
+      ->capture_default_str();
+  c.number("-d,--disparities", r.disparities, "disparity planes searched", {1, 256})
+      ->capture_default_str();
+  c.number("--below", r.below_px, "road table: planes below the road plane, below --disparities",
+           {0, 255})
+      ->capture_default_str();
+  c.number("-w,--window", r.window, "odd SSAD window side", {1, 13})->capture_default_str();
+  sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
+  c.word("--method", r.method,
+         "detector: Hough ground plane (seed 000) or row accumulation (seed 003)",
+         {"plane", "rows"})
+      ->capture_default_str();
+  c.number("--min-height", r.min_height_m, "plane: obstacle pixels above the road",
+           {0, 4, true, true}, "m (4 m: the highest obstacle)")
+      ->capture_default_str();
+  c.number("--min-confidence", r.min_confidence,
+           "combined confidence below which pixels are not processed", {0, 1})
+      ->capture_default_str();
+  c.number("--min-range", r.min_range_m, "nearest processed range, below --max-range",
+           {0.1, 1000}, "m")
+      ->capture_default_str();
+  c.number("--max-range", r.max_range_m, "farthest processed range", {0.1, 1000}, "m")
+      ->capture_default_str();
+  c.number("--min-pixels", r.min_pixels, "smallest obstacle", {1, kBig}, "px")
+      ->capture_default_str();
+  c.number("--max-lateral", r.max_lateral_m,
+           "ignore obstacles farther to the side (default: no limit)", {0, 100, true}, "m");
+  c.number("--row-fraction", r.row_fraction,
+           "rows: share of a row's pixels that makes a disparity ground", {0, 1, true})
+      ->capture_default_str();
+  c.number("--min-road-seen", r.min_road_seen,
+           "share of the road region (rows of the level road between --min-range and "
+           "--max-range) that must be processed, else the frame is blind",
+           {0, 1})
+      ->capture_default_str();
+  c.word("-o,--out", r.out_dir, "output directory")->capture_default_str();
+  c.word("--prefix", r.prefix, "output file prefix")->capture_default_str();
 }
 
 const sm::cli::Registrar kDetect(
@@ -339,98 +717,28 @@ const sm::cli::Registrar kDetect(
     "Obstacle detection: the golden pipeline, then sub-pixel disparity, confidence and the "
     "ground-plane (or row-accumulation) detector, on camera images (base first, with --baseline) "
     "or on the built-in highway scene (--scene highway); writes PREFIX_obstacles.png (obstacles "
-    "red, unprocessed tinted blue), PREFIX_confidence.png, PREFIX_disparity_color.png, "
-    "PREFIX_free_space.png and PREFIX_obstacles.json",
+    "red, roadside structure yellow, unprocessed tinted blue, with a legend), "
+    "PREFIX_confidence.png (with a colour bar), PREFIX_disparity_color.png, "
+    "PREFIX_free_space.png and PREFIX_obstacles.json, all or none",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<DetectCliOptions>();
-      DetectCliOptions& r = *o;
+      auto checks = std::make_shared<CheckedOptions>(sub);
       sub.footer(
           "Examples:\n"
           "  stereomachine detect --scene highway --range 100 --height 0.2 --rig L --frames 5 "
           "-o out/detect\n"
           "  stereomachine detect --scene highway --obstacle cone,60,0.4,0.3,-1.8 "
           "--obstacle box,100,0.2,0.5,0 --method rows\n"
+          "  stereomachine detect --scene highway --no-obstacle --frames 30   (false alarms)\n"
           "  stereomachine detect base.png c1.png c2.png -b 0.5,0 -b 1,0 --focal-px 3500 "
           "--camera-height 2 -o out/road\n"
-          "Scene runs print a summary against the ground truth (detection rate, false obstacles "
-          "per frame, range error) and store it in the JSON.");
-      sub.add_option("images", r.images, "camera images, base first (2..6)");
-      sub.add_option("-b,--baseline", r.baselines,
-                     "baseline bx,by of each non-base image in order, in unit baselines: a point "
-                     "at x in the base appears at x - bx*d (repeat the option)");
-      sub.add_option("--focal-px", r.focal_px, "images: focal length of the base camera, px")
-          ->capture_default_str();
-      sub.add_option("--cx", r.cx, "images: principal point x, px (default: image centre)");
-      sub.add_option("--cy", r.cy, "images: principal point y, px (default: image centre)");
-      sub.add_option("--downscale", r.downscale, "images: integer area downscale, 1..8")
-          ->capture_default_str();
-      sub.add_option("--min-disparity", r.min_disparity,
-                     "images, rectified table: disparity of plane 0, px")
-          ->capture_default_str();
-      sub.add_option("--baseline-m", r.baseline_m, "length of the unit baseline, m")
-          ->capture_default_str();
-      sub.add_option("--camera-height", r.camera_height_m, "camera height above the road, m")
-          ->capture_default_str();
-      sub.add_option("--scene", r.scene, "built-in scene instead of images: highway");
-      sub.add_option("--rig", r.rig, "scene: three cameras in a 'line' or an 'L'")
-          ->capture_default_str();
-      sub.add_option("--kind", r.kind, "scene: obstacle kind, box or cone")->capture_default_str();
-      sub.add_option("--range", r.range_m, "scene: obstacle range at frame 0, m")
-          ->capture_default_str();
-      sub.add_option("--height", r.height_m, "scene: obstacle height, m")->capture_default_str();
-      sub.add_option("--obstacle-width", r.obstacle_width_m, "scene: obstacle width, m")
-          ->capture_default_str();
-      sub.add_option("--lateral", r.lateral_m, "scene: obstacle centre, m right of the camera")
-          ->capture_default_str();
-      sub.add_option("--obstacle", r.obstacles,
-                     "scene: kind,range,height,width,lateral of one obstacle (repeat; replaces "
-                     "--kind/--range/--height/--obstacle-width/--lateral)");
-      sub.add_option("--frames", r.frames, "scene: frames of the moving vehicle")
-          ->capture_default_str();
-      sub.add_option("--speed", r.speed_mps, "scene: vehicle speed, m/s (30 frames/s)")
-          ->capture_default_str();
-      sub.add_option("--pitch-jitter", r.pitch_jitter_deg,
-                     "scene: s.d. of the random per-frame pitch, degrees")
-          ->capture_default_str();
-      sub.add_option("--noise", r.noise, "scene: sensor noise, grey levels")->capture_default_str();
-      sub.add_option("--supersample", r.supersample, "scene: rays per pixel per axis, 1..8")
-          ->capture_default_str();
-      sub.add_flag("--no-rails", r.no_rails, "scene: no guard rails");
-      sub.add_flag("--no-markings", r.no_markings, "scene: no lane markings");
-      sub.add_option("--seed", r.seed, "scene: textures, noise and pitch")->capture_default_str();
-      sub.add_option("--table", r.table,
-                     "geometry compensation: 'rectified' (disparity 0.. from the horizon) or "
-                     "'road' (planes around the road plane, seed 3.3.2)")
-          ->capture_default_str();
-      sub.add_option("-d,--disparities", r.disparities, "disparity planes searched, 1..256")
-          ->capture_default_str();
-      sub.add_option("--below", r.below_px, "road table: planes below the road plane")
-          ->capture_default_str();
-      sub.add_option("-w,--window", r.window, "odd SSAD window side, 1..13")->capture_default_str();
-      sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
-      sub.add_option("--method", r.method,
-                     "detector: 'plane' (Hough ground plane, seed 000) or 'rows' (row "
-                     "accumulation, seed 003)")
-          ->capture_default_str();
-      sub.add_option("--min-height", r.min_height_m, "plane: obstacle pixels above the road, m")
-          ->capture_default_str();
-      sub.add_option("--min-confidence", r.min_confidence,
-                     "combined confidence below which pixels are not processed, 0..1")
-          ->capture_default_str();
-      sub.add_option("--min-range", r.min_range_m, "nearest processed range, m")
-          ->capture_default_str();
-      sub.add_option("--max-range", r.max_range_m, "farthest processed range, m")
-          ->capture_default_str();
-      sub.add_option("--min-pixels", r.min_pixels, "smallest obstacle, px")->capture_default_str();
-      sub.add_option("--max-lateral", r.max_lateral_m,
-                     "ignore obstacles farther to the side, m (0 = no limit)")
-          ->capture_default_str();
-      sub.add_option("--row-fraction", r.row_fraction,
-                     "rows: share of a row's pixels that makes a disparity ground, 0..1")
-          ->capture_default_str();
-      sub.add_option("-o,--out", r.out_dir, "output directory")->capture_default_str();
-      sub.add_option("--prefix", r.prefix, "output file prefix")->capture_default_str();
-      return [o] { return cmd_detect(*o); };
+          "Every frame has a status: ok, or blind (the ground plane not found, or less than "
+          "--min-road-seen of the road processed; its free range is unknown). Scene runs score "
+          "each detection against the ground truth (obstacle, roadside structure, duplicate, "
+          "false) and print a summary (detection rate, false obstacles, structure and duplicates "
+          "per frame, blind frames, range error) also stored in the JSON.");
+      add_options(sub, *o, *checks);
+      return [o, checks] { return cmd_detect(*o, *checks); };
     });
 
 }  // namespace

@@ -403,43 +403,86 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
   return out;
 }
 
-FrameScore score(const Frame& frame, const obstacle::Detection& det, int grow_px) {
-  FrameScore s;
-  std::vector<bool> used(det.obstacles.size(), false);
-  const Image<std::uint16_t>& ids = frame.views.ids;
-  for (const TrueObstacle& t : frame.obstacles) {
-    if (t.pixels == 0) continue;
-    ++s.visible;
-    int best = -1;
-    for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
-      const obstacle::Obstacle& o = det.obstacles[i];
-      const bool meet = o.x1 >= t.x0 - grow_px && o.x0 <= t.x1 + grow_px &&
-                        o.y1 >= t.y0 - grow_px && o.y0 <= t.y1 + grow_px;
-      if (!meet) continue;
-      used[i] = true;
-      if (best < 0 || o.pixels > det.obstacles[static_cast<std::size_t>(best)].pixels) {
-        best = static_cast<int>(i);
-      }
-    }
-    if (best >= 0) {
-      ++s.detected;
-      const obstacle::Obstacle& o = det.obstacles[static_cast<std::size_t>(best)];
-      s.range_error.push_back((o.range_m - t.range_m) / t.range_m);
-      s.height_error.push_back(o.height_m - t.spec.height_m);
+namespace {
+
+bool boxes_meet(const obstacle::Obstacle& o, const TrueObstacle& t, int grow) {
+  return o.x1 >= t.x0 - grow && o.x0 <= t.x1 + grow && o.y1 >= t.y0 - grow && o.y0 <= t.y1 + grow;
+}
+
+/// Kuhn's augmenting path from obstacle t: meets[t] lists its detections, match_of[i] the
+/// obstacle detection i is matched with (-1 none).
+bool augment(std::size_t t, const std::vector<std::vector<std::size_t>>& meets,
+             std::vector<int>& match_of, std::vector<char>& seen) {
+  for (std::size_t i : meets[t]) {
+    if (seen[i]) continue;
+    seen[i] = 1;
+    if (match_of[i] < 0 ||
+        augment(static_cast<std::size_t>(match_of[i]), meets, match_of, seen)) {
+      match_of[i] = static_cast<int>(t);
+      return true;
     }
   }
-  for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
-    if (used[i]) continue;
-    const obstacle::Obstacle& o = det.obstacles[i];
-    bool rail = false;
-    for (int y = std::max(0, o.y0 - grow_px);
-         y <= std::min(ids.height() - 1, o.y1 + grow_px) && !rail; ++y) {
-      for (int x = std::max(0, o.x0 - grow_px);
-           x <= std::min(ids.width() - 1, o.x1 + grow_px) && !rail; ++x) {
-        rail = ids.at(x, y) == kRailId;
-      }
+  return false;
+}
+
+bool box_holds_rail(const obstacle::Obstacle& o, const Image<std::uint16_t>& ids, int grow) {
+  for (int y = std::max(0, o.y0 - grow); y <= std::min(ids.height() - 1, o.y1 + grow); ++y) {
+    for (int x = std::max(0, o.x0 - grow); x <= std::min(ids.width() - 1, o.x1 + grow); ++x) {
+      if (ids.at(x, y) == kRailId) return true;
     }
-    if (rail) {
+  }
+  return false;
+}
+
+}  // namespace
+
+FrameScore score(const Frame& frame, const obstacle::Detection& det, int grow_px) {
+  using obstacle::DetectionClass;
+  FrameScore s;
+  s.blind = det.blind();
+  const std::size_t n = det.obstacles.size();
+  // Detections by size, largest first: the order in which each obstacle tries them.
+  std::vector<std::size_t> by_size(n);
+  for (std::size_t i = 0; i < n; ++i) by_size[i] = i;
+  std::stable_sort(by_size.begin(), by_size.end(), [&](std::size_t a, std::size_t b) {
+    return det.obstacles[a].pixels > det.obstacles[b].pixels;
+  });
+  std::vector<std::vector<std::size_t>> meets(frame.obstacles.size());
+  s.truth_id.assign(n, 0);
+  for (std::size_t t = 0; t < frame.obstacles.size(); ++t) {
+    if (frame.obstacles[t].pixels == 0) continue;
+    ++s.visible;
+    for (std::size_t i : by_size) {
+      if (!boxes_meet(det.obstacles[i], frame.obstacles[t], grow_px)) continue;
+      meets[t].push_back(i);
+      if (s.truth_id[i] == 0) s.truth_id[i] = frame.obstacles[t].id;
+    }
+  }
+  std::vector<int> match_of(n, -1);
+  for (std::size_t t = 0; t < meets.size(); ++t) {
+    std::vector<char> seen(n, 0);
+    augment(t, meets, match_of, seen);
+  }
+  s.classes.assign(n, DetectionClass::kFalse);
+  for (std::size_t t = 0; t < frame.obstacles.size(); ++t) {  // errors in obstacle order
+    for (std::size_t i = 0; i < n; ++i) {
+      if (match_of[i] != static_cast<int>(t)) continue;
+      const TrueObstacle& truth = frame.obstacles[t];
+      const obstacle::Obstacle& o = det.obstacles[i];
+      ++s.detected;
+      s.classes[i] = DetectionClass::kObstacle;
+      s.truth_id[i] = truth.id;
+      s.range_error.push_back((o.range_m - truth.range_m) / truth.range_m);
+      s.height_error.push_back(o.height_m - truth.spec.height_m);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (match_of[i] >= 0) continue;
+    if (s.truth_id[i] != 0) {
+      s.classes[i] = DetectionClass::kDuplicate;
+      ++s.duplicates;
+    } else if (box_holds_rail(det.obstacles[i], frame.views.ids, grow_px)) {
+      s.classes[i] = DetectionClass::kStructure;
       ++s.structure;
     } else {
       ++s.false_obstacles;

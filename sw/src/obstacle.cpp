@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -41,7 +42,7 @@ void check_inputs(const Image<float>& disp, const Image<float>& conf) {
 /// Connected components of `mask` into obstacles; fills det.labels and det.obstacles.
 void components(const cv::Mat& mask, const Image<float>& disp, const Image<float>& conf,
                 const Image<float>& height, const Geometry& geo, int min_pixels,
-                double max_lateral_m, Detection& det) {
+                std::optional<double> max_lateral_m, Detection& det) {
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   std::vector<std::vector<float>> d_of(static_cast<std::size_t>(n)),
@@ -78,7 +79,7 @@ void components(const cv::Mat& mask, const Image<float>& disp, const Image<float
     o.lateral_m = ((o.x0 + o.x1) / 2.0 - geo.cx) * o.range_m / geo.focal_px;
     o.width_m = (o.x1 - o.x0 + 1) * o.range_m / geo.focal_px;
     o.confidence = c_sum[static_cast<std::size_t>(k)] / static_cast<double>(o.pixels);
-    if (max_lateral_m > 0 && std::abs(o.lateral_m) > max_lateral_m) continue;
+    if (max_lateral_m && std::abs(o.lateral_m) > *max_lateral_m) continue;
     found.emplace_back(o, k);
   }
   std::sort(found.begin(), found.end(),
@@ -96,13 +97,15 @@ void components(const cv::Mat& mask, const Image<float>& disp, const Image<float
 }
 
 /// Free range per column and the free-space mask (processed, near the ground, below the nearest
-/// obstacle pixel of the column). Row by row, bottom up, for the cache.
-void free_space(const Image<float>& disp, const Geometry& geo, double max_range_m,
-                double ground_band_m, Detection& det) {
+/// obstacle pixel of the column). Row by row, bottom up, for the cache. A column without an
+/// obstacle is free up to its farthest free road pixel (the smallest disparity among them).
+void free_space(const Image<float>& disp, const Geometry& geo, double ground_band_m,
+                Detection& det) {
   const int w = disp.width(), h = disp.height();
-  det.free_range_m.assign(static_cast<std::size_t>(w), static_cast<float>(max_range_m));
+  det.free_range_m.assign(static_cast<std::size_t>(w), std::nullopt);
   det.free_space = Image<std::uint8_t>(w, h, 0);
   std::vector<char> blocked(static_cast<std::size_t>(w), 0);
+  std::vector<float> farthest(static_cast<std::size_t>(w), kNaN);  // smallest free disparity
   const auto band = static_cast<float>(ground_band_m);
   for (int y = h - 1; y >= 0; --y) {
     const std::int32_t* l = det.labels.row(y);
@@ -111,15 +114,52 @@ void free_space(const Image<float>& disp, const Geometry& geo, double max_range_
     const float* dr = disp.row(y);
     std::uint8_t* fr = det.free_space.row(y);
     for (int x = 0; x < w; ++x) {
-      if (blocked[static_cast<std::size_t>(x)]) continue;
+      const auto c = static_cast<std::size_t>(x);
+      if (blocked[c]) continue;
       if (l[x] > 0) {
-        blocked[static_cast<std::size_t>(x)] = 1;
-        det.free_range_m[static_cast<std::size_t>(x)] = static_cast<float>(geo.range_m(dr[x]));
+        blocked[c] = 1;
+        det.free_range_m[c] = static_cast<float>(geo.range_m(dr[x]));
       } else if (pr[x] && std::abs(hm[x]) < band) {
         fr[x] = 1;
+        if (!(farthest[c] <= dr[x])) farthest[c] = dr[x];  // NaN: none yet
       }
     }
   }
+  for (int x = 0; x < w; ++x) {
+    const auto c = static_cast<std::size_t>(x);
+    if (!blocked[c] && !std::isnan(farthest[c])) {
+      det.free_range_m[c] = static_cast<float>(geo.range_m(farthest[c]));
+    }
+  }
+}
+
+/// Measures the processed share of the road region and adds the reason to det.blind_reason when
+/// it is below min_seen; a blind frame's free range is unknown in every column.
+void judge_sight(const Geometry& geo, double min_range_m, double max_range_m, double min_seen,
+                 Detection& det) {
+  const int w = det.processed.width();
+  det.road = road_region(w, det.processed.height(), geo, min_range_m, max_range_m);
+  std::int64_t seen = 0;
+  for (int y = det.road.first_row; y <= det.road.last_row; ++y) {
+    const std::uint8_t* pr = det.processed.row(y);
+    for (int x = 0; x < w; ++x) seen += pr[x];
+  }
+  det.road_seen =
+      det.road.pixels > 0 ? static_cast<double>(seen) / static_cast<double>(det.road.pixels) : 0.0;
+  std::string reason;
+  if (det.road.pixels == 0) {
+    reason = "the road between " + num(min_range_m) + " and " + num(max_range_m) +
+             " m is not in the image (camera height " + num(geo.camera_height_m) + " m)";
+  } else if (det.road_seen < min_seen) {
+    reason = "road seen = " + num(std::round(det.road_seen * 1000) / 10) +
+             " % of rows " + std::to_string(det.road.first_row) + ".." +
+             std::to_string(det.road.last_row) + " processed, below min_road_seen = " +
+             num(100 * min_seen) + " %";
+  }
+  if (!reason.empty()) {
+    det.blind_reason += (det.blind_reason.empty() ? "" : "; ") + reason;
+  }
+  if (det.blind()) det.free_range_m.assign(det.free_range_m.size(), std::nullopt);
 }
 
 }  // namespace
@@ -173,7 +213,8 @@ void Geometry::validate() const {
 
 void HoughOptions::validate() const {
   require(step >= 1 && step <= 32, "hough step", step, "is out of range [1, 32]");
-  require(min_confidence >= 0, "hough min_confidence", min_confidence, "must be >= 0");
+  require(min_confidence >= 0 && min_confidence <= 1, "hough min_confidence", min_confidence,
+          "is out of range [0, 1]");
   require(min_camera_height_m > 0, "hough min_camera_height_m", min_camera_height_m, "must be > 0");
   require(max_camera_height_m > min_camera_height_m, "hough max_camera_height_m",
           max_camera_height_m, "must exceed min_camera_height_m = " + num(min_camera_height_m));
@@ -190,14 +231,20 @@ namespace {
 /// The fields both detectors have (their min_height_m rules differ and are checked by each).
 template <typename Options>
 void validate_common(const Options& o) {
-  require(o.min_confidence >= 0, "min_confidence", o.min_confidence, "must be >= 0");
-  require(o.max_height_m > o.min_height_m, "max_height_m", o.max_height_m,
+  require(o.min_confidence >= 0 && o.min_confidence <= 1, "min_confidence", o.min_confidence,
+          "is out of range [0, 1]");
+  require(o.max_height_m > o.min_height_m && std::isfinite(o.max_height_m), "max_height_m", o.max_height_m,
           "must exceed min_height_m = " + num(o.min_height_m));
-  require(o.min_range_m > 0, "min_range_m", o.min_range_m, "must be > 0");
-  require(o.max_range_m > o.min_range_m, "max_range_m", o.max_range_m,
-          "must exceed min_range_m = " + num(o.min_range_m));
+  require(o.min_range_m > 0 && std::isfinite(o.min_range_m), "min_range_m", o.min_range_m, "must be > 0");
+  require(o.max_range_m > o.min_range_m && std::isfinite(o.max_range_m), "max_range_m",
+          o.max_range_m, "must be finite and exceed min_range_m = " + num(o.min_range_m));
   require(o.min_pixels >= 1, "min_pixels", o.min_pixels, "must be >= 1");
-  require(o.max_lateral_m >= 0, "max_lateral_m", o.max_lateral_m, "must be >= 0 (0 = no limit)");
+  if (o.max_lateral_m) {
+    require(*o.max_lateral_m > 0 && std::isfinite(*o.max_lateral_m), "max_lateral_m",
+            *o.max_lateral_m, "must be finite and > 0 (not set: no limit)");
+  }
+  require(o.min_road_seen >= 0 && o.min_road_seen <= 1, "min_road_seen", o.min_road_seen,
+          "is out of range [0, 1]");
 }
 
 }  // namespace
@@ -213,6 +260,21 @@ void RowOptions::validate() const {
           "is out of range (0, 1]");
   require(min_height_m >= 0, "min_height_m", min_height_m, "must be >= 0");
   validate_common(*this);
+}
+
+RoadRegion road_region(int width, int height, const Geometry& geo, double min_range_m,
+                       double max_range_m) {
+  geo.validate();
+  RoadRegion r;
+  const double fh = geo.focal_px * geo.camera_height_m;
+  // Clamped before the conversion: a far-off principal point must not overflow an int.
+  const double first = std::clamp(std::ceil(geo.cy + fh / max_range_m), 0.0, height + 1.0);
+  const double last = std::clamp(std::floor(geo.cy + fh / min_range_m), -1.0, height - 1.0);
+  r.first_row = static_cast<int>(first);
+  r.last_row = static_cast<int>(last);
+  if (r.last_row < r.first_row) r.last_row = r.first_row - 1;
+  r.pixels = static_cast<std::int64_t>(r.last_row - r.first_row + 1) * width;
+  return r;
 }
 
 // ---------------------------------------------------------------- ground plane
@@ -362,6 +424,24 @@ Detection empty_detection(const Image<float>& disp, const char* method) {
 
 }  // namespace
 
+namespace {
+
+/// Why fit_ground found no plane, in its own figures.
+std::string plane_failure(const GroundPlane& p, const HoughOptions& opt) {
+  const std::string need = ", hough min_support = " + std::to_string(opt.min_support) + " needed";
+  if (p.samples < opt.min_support) {
+    return "ground plane not found: " + std::to_string(p.samples) + " confident samples" + need;
+  }
+  if (p.support < opt.min_support) {
+    return "ground plane not found: " + std::to_string(p.support) + " of " +
+           std::to_string(p.samples) + " confident samples fit the best plane" + need;
+  }
+  return "ground plane not found: the best plane (b = " + num(p.b) +
+         ") does not face the camera from above";
+}
+
+}  // namespace
+
 Detection detect(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                  const DetectOptions& opt) {
   check_inputs(disp, conf);
@@ -395,9 +475,12 @@ Detection detect(const Image<float>& disp, const Image<float>& conf, const Geome
         mr[x] = hm >= h_lo && hm <= h_hi ? 255 : 0;
       }
     }
+  } else {
+    det.blind_reason = plane_failure(det.plane, opt.hough);
   }
   components(mask, disp, conf, det.height_m, geo, opt.min_pixels, opt.max_lateral_m, det);
-  free_space(disp, geo, opt.max_range_m, opt.min_height_m, det);
+  free_space(disp, geo, opt.min_height_m, det);
+  judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
   return det;
 }
 
@@ -417,6 +500,7 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
   };
   const int nbins = static_cast<int>(std::ceil(d_near)) + 2;
   std::vector<int> hist(static_cast<std::size_t>(nbins));
+  int ground_rows = 0;
   for (int y = 0; y < h; ++y) {
     const float* dr = disp.row(y);
     const float* cr = conf.row(y);
@@ -443,6 +527,7 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
         strongest = b;
     }
     if (strongest < 0) continue;  // no dominant disparity: no ground in this row
+    ++ground_rows;
     int top_ground = 0;
     for (int b = 0; b < nbins; ++b) {
       if (ground[static_cast<std::size_t>(b)]) top_ground = b;
@@ -472,43 +557,136 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
       mr[x] = obstacle ? 255 : 0;
     }
   }
+  if (ground_rows == 0) det.blind_reason = "no row has a dominant (ground) disparity";
   components(mask, disp, conf, det.height_m, geo, opt.min_pixels, opt.max_lateral_m, det);
-  free_space(disp, geo, opt.max_range_m, std::max(opt.min_height_m, 0.05), det);
+  free_space(disp, geo, std::max(opt.min_height_m, 0.05), det);
+  judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
   return det;
 }
 
 // ---------------------------------------------------------------- pictures and JSON
 
-cv::Mat overlay(const GreyImage& base, const Detection& det) {
+std::string to_string(DetectionClass c) {
+  switch (c) {
+    case DetectionClass::kObstacle:
+      return "obstacle";
+    case DetectionClass::kDuplicate:
+      return "duplicate";
+    case DetectionClass::kStructure:
+      return "structure";
+    case DetectionClass::kFalse:
+      return "false";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr DetectionClass kClasses[] = {DetectionClass::kObstacle, DetectionClass::kStructure,
+                                       DetectionClass::kDuplicate, DetectionClass::kFalse};
+
+/// Pixel colour of a class in the overlay (BGR); obstacles keep the seed's red.
+cv::Vec3b class_colour(DetectionClass c) {
+  switch (c) {
+    case DetectionClass::kObstacle:
+      return {0, 0, 255};
+    case DetectionClass::kStructure:
+      return {0, 230, 255};
+    case DetectionClass::kDuplicate:
+      return {255, 255, 0};
+    case DetectionClass::kFalse:
+      return {255, 0, 255};
+  }
+  return {255, 255, 255};
+}
+
+/// The legend: one swatch and label per class (with its count when scored) and the tint of the
+/// unprocessed pixels, on a dark panel in the top-left corner.
+void draw_legend(cv::Mat& out, const std::vector<DetectionClass>& classes, std::size_t detections,
+                 const cv::Vec3b& tint) {
+  std::vector<std::pair<std::string, std::optional<cv::Vec3b>>> rows;
+  for (DetectionClass c : kClasses) {
+    if (classes.empty() && c != DetectionClass::kObstacle) continue;  // unscored: one class
+    const auto n = classes.empty() ? detections
+                                   : static_cast<std::size_t>(
+                                         std::count(classes.begin(), classes.end(), c));
+    rows.emplace_back(to_string(c) + (c == DetectionClass::kStructure ? " (roadside)" : "") +
+                          ": " + std::to_string(n),
+                      class_colour(c));
+  }
+  if (!classes.empty()) rows.emplace_back("(classes from the ground truth)", std::nullopt);
+  rows.emplace_back("not processed", tint);
+  const int line = 13, width = 190;
+  const int height = line * static_cast<int>(rows.size()) + 6;
+  cv::Mat panel = out(cv::Rect(0, 0, std::min(width, out.cols), std::min(height, out.rows)));
+  panel *= 0.3;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int y = 4 + line * static_cast<int>(i);
+    const bool swatch = rows[i].second.has_value();
+    if (swatch) {
+      const cv::Vec3b& c = *rows[i].second;
+      cv::rectangle(out, cv::Rect(4, y, 10, 9), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+    }
+    cv::putText(out, rows[i].first, cv::Point(swatch ? 19 : 4, y + 9), cv::FONT_HERSHEY_SIMPLEX,
+                0.35, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+cv::Mat overlay(const GreyImage& base, const Detection& det,
+                const std::vector<DetectionClass>& classes) {
   if (!base.same_size(det.labels)) {
     throw std::invalid_argument("overlay: base image is " + size_of(base.width(), base.height()) +
                                 " but the detection is " +
                                 size_of(det.labels.width(), det.labels.height()));
   }
+  if (!classes.empty() && classes.size() != det.obstacles.size()) {
+    throw std::invalid_argument("overlay: classes = " + std::to_string(classes.size()) +
+                                " but the detection has " +
+                                std::to_string(det.obstacles.size()) + " obstacles");
+  }
+  const auto cls = [&](std::size_t i) {
+    return classes.empty() ? DetectionClass::kObstacle : classes[i];
+  };
+  const cv::Vec3b tint(255, 140, 40);  // blue-ish: not processed
   cv::Mat out(base.height(), base.width(), CV_8UC3);
   for (int y = 0; y < base.height(); ++y) {
     cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
     for (int x = 0; x < base.width(); ++x) {
       const int g = base.at(x, y);
-      if (det.labels.at(x, y) > 0) {
-        o[x] = cv::Vec3b(0, 0, 255);
-      } else if (!det.processed.at(x, y)) {  // blue-ish tint: not processed
-        o[x] = cv::Vec3b(static_cast<std::uint8_t>((g * 6 + 255 * 4) / 10),
-                         static_cast<std::uint8_t>((g * 6 + 140 * 4) / 10),
-                         static_cast<std::uint8_t>((g * 6 + 40 * 4) / 10));
+      const int l = det.labels.at(x, y);
+      if (l > 0) {
+        o[x] = class_colour(cls(static_cast<std::size_t>(l - 1)));
+      } else if (!det.processed.at(x, y)) {
+        o[x] = cv::Vec3b(static_cast<std::uint8_t>((g * 6 + tint[0] * 4) / 10),
+                         static_cast<std::uint8_t>((g * 6 + tint[1] * 4) / 10),
+                         static_cast<std::uint8_t>((g * 6 + tint[2] * 4) / 10));
       } else {
         o[x] = cv::Vec3b(static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(g),
                          static_cast<std::uint8_t>(g));
       }
     }
   }
-  for (const Obstacle& ob : det.obstacles) {
-    cv::rectangle(out, cv::Point(ob.x0 - 3, ob.y0 - 3), cv::Point(ob.x1 + 3, ob.y1 + 3),
-                  cv::Scalar(0, 255, 0), 1);
+  for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
+    const Obstacle& ob = det.obstacles[i];
+    const cv::Vec3b c = cls(i) == DetectionClass::kObstacle ? cv::Vec3b(0, 255, 0)
+                                                            : class_colour(cls(i));
+    const cv::Scalar colour(c[0], c[1], c[2]);
+    cv::rectangle(out, cv::Point(ob.x0 - 3, ob.y0 - 3), cv::Point(ob.x1 + 3, ob.y1 + 3), colour, 1);
+    if (cls(i) != DetectionClass::kObstacle) continue;  // labels only on obstacles: legible
     char text[64];
     std::snprintf(text, sizeof text, "%.0f m %.2f m", ob.range_m, ob.height_m);
     cv::putText(out, text, cv::Point(ob.x0, std::max(10, ob.y0 - 6)), cv::FONT_HERSHEY_SIMPLEX,
-                0.35, cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
+                0.35, colour, 1, cv::LINE_AA);
+  }
+  draw_legend(out, classes, det.obstacles.size(), tint);
+  if (det.blind()) {
+    const cv::Point at(out.cols / 2 - 60, out.rows / 2);
+    cv::putText(out, "BLIND", at, cv::FONT_HERSHEY_SIMPLEX, 1.5, cv::Scalar(0, 0, 255), 3,
+                cv::LINE_AA);
+    cv::putText(out, det.blind_reason.substr(0, 90), cv::Point(4, out.rows - 8),
+                cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
   }
   return out;
 }
@@ -565,7 +743,15 @@ nlohmann::json to_json(const Detection& det) {
                    {"width_m", o.width_m},
                    {"confidence", o.confidence}});
   }
-  json out{{"method", det.method}, {"obstacles", obs}, {"free_range_m", det.free_range_m}};
+  json free = json::array();
+  for (const auto& r : det.free_range_m) free.push_back(r ? json(*r) : json(nullptr));
+  json out{{"method", det.method},
+           {"status", det.status()},
+           {"blind_reason", det.blind() ? json(det.blind_reason) : json(nullptr)},
+           {"road_seen", det.road_seen},
+           {"road_rows", {det.road.first_row, det.road.last_row}},
+           {"obstacles", obs},
+           {"free_range_m", free}};
   if (det.method == "plane") {
     out["ground_plane"] = {{"a", det.plane.a},
                            {"b", det.plane.b},

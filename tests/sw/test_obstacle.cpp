@@ -131,9 +131,15 @@ TEST_CASE("plane detector: box, range, height and lateral offset from the geomet
   CHECK(det.labels.at(390, 365) == 1);
   CHECK(det.labels.at(390, 376) == 0);                           // below 8 cm
   CHECK(det.height_m.at(100, 400) == Approx(0.0).margin(1e-5));  // road
-  // Free space: the box's columns are blocked at 50 m, the others free to the range limit.
-  CHECK(det.free_range_m[390] == Approx(50.0));
-  CHECK(det.free_range_m[100] == Approx(150.0));
+  // Free space: the box's columns are blocked at 50 m, the others free up to their farthest
+  // processed road pixel: row 287, disparity 0.5 (287 - 239.5) = 23.75 px (row 286 is beyond
+  // 150 m), 3500 / 23.75 = 147.4 m.
+  REQUIRE(det.free_range_m[390].has_value());
+  CHECK(*det.free_range_m[390] == Approx(50.0));
+  REQUIRE(det.free_range_m[100].has_value());
+  CHECK(*det.free_range_m[100] == Approx(3500 / 23.75));
+  CHECK(det.status() == "ok");
+  CHECK(det.road_seen == Approx(1.0));
   CHECK(det.free_space.at(390, 420) == 1);  // road in front of the box
   CHECK(det.free_space.at(390, 355) == 0);  // road behind it
   CHECK(det.processed.at(100, 250) == 0);   // beyond 150 m (disparity 5.25 px)
@@ -217,7 +223,7 @@ TEST_CASE("bad detector input is rejected naming the field", "[obstacle][sw]") {
   REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("min_height_m = 0"));
   o = {};
   o.max_range_m = 4;
-  REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("max_range_m = 4 must exceed min_range_m = 5"));
+  REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("max_range_m = 4 must be finite and exceed min_range_m = 5"));
   o = {};
   o.hough.step = 0;
   REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("hough step = 0"));

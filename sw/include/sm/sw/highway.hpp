@@ -184,15 +184,21 @@ class Machine {
   std::vector<std::int32_t> row_base16_;
 };
 
-/// \brief Detections of one frame against its ground truth. A detection hits a true obstacle
-/// when its box meets the obstacle's box grown by `grow_px` (the SSAD window fattens the
-/// foreground); one that hits none counts as structure when its box, grown alike, contains
-/// guard-rail pixels, else as a false obstacle.
+/// \brief Detections of one frame against its ground truth, strictly: a detection meets a true
+/// obstacle when its box meets the obstacle's box grown by `grow_px` (the SSAD window fattens the
+/// foreground), and detections are matched one to one with the obstacles they meet (a maximum
+/// matching, larger detections tried first), so one detection covering two obstacles is one hit.
+/// An unmatched detection that meets an obstacle is a duplicate; one that meets none is roadside
+/// structure when its box, grown alike, contains guard-rail pixels, else a false obstacle.
 struct FrameScore {
-  int visible = 0;   ///< true obstacles with pixels in the base image
-  int detected = 0;  ///< of them hit by at least one detection
+  bool blind = false;  ///< the detection's status was "blind"
+  int visible = 0;     ///< true obstacles with pixels in the base image
+  int detected = 0;    ///< of them matched with a detection
+  int duplicates = 0;  ///< detections of obstacles already matched with another
   int false_obstacles = 0;
-  int structure = 0;                 ///< detections of the guard rails
+  int structure = 0;                              ///< detections of the guard rails
+  std::vector<obstacle::DetectionClass> classes;  ///< per detection
+  std::vector<int> truth_id;  ///< per detection: the obstacle matched or met (1..N), 0 = none
   std::vector<double> range_error;   ///< per detected obstacle: (range - true) / true
   std::vector<double> height_error;  ///< per detected obstacle: height - true height, m
 };

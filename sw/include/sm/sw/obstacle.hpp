@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,10 +82,15 @@ struct DetectOptions {
   float min_confidence = 0.05f;  ///< pixels below are not processed (tinted in the picture)
   double min_height_m = 0.08;    ///< above the road plane, > 0
   double max_height_m = 4.0;     ///< above: not an obstacle (bridges, signs), > min_height_m
-  double min_range_m = 5.0;      ///< processed ranges, 0 < min < max
+  double min_range_m = 5.0;      ///< processed ranges, 0 < min < max (finite)
   double max_range_m = 150.0;
-  int min_pixels = 10;         ///< smaller components are dropped, >= 1
-  double max_lateral_m = 0.0;  ///< |lateral| above is ignored; 0 = no limit
+  int min_pixels = 10;  ///< smaller components are dropped, >= 1
+  /// Obstacles with |lateral| above are ignored, > 0; not set: no limit.
+  std::optional<double> max_lateral_m;
+  /// Share of the road region (road_region) that must be processed, 0..1; below it the frame is
+  /// blind. Half: if less than half of the road is seen, more of it is unseen than seen, and
+  /// "no obstacle" would rest on the smaller part (docs/postprocessing.md).
+  double min_road_seen = 0.5;
   void validate() const;
 };
 
@@ -100,6 +106,17 @@ struct Obstacle {
   double confidence = 0.0;    ///< mean over its pixels
 };
 
+/// \brief The rows where the level road lies between the processed ranges, by the nominal
+/// geometry: cy + f h / max_range .. cy + f h / min_range, clipped to the image (empty: first >
+/// last). What "the road is seen" is measured on.
+struct RoadRegion {
+  int first_row = 0;
+  int last_row = -1;
+  std::int64_t pixels = 0;  ///< rows x image width
+};
+RoadRegion road_region(int width, int height, const Geometry& geo, double min_range_m,
+                       double max_range_m);
+
 /// \brief Everything a detector produces for one frame.
 struct Detection {
   std::string method;               ///< "plane" or "rows"
@@ -108,8 +125,18 @@ struct Detection {
   Image<float> height_m;            ///< above the ground, NaN where not processed
   Image<std::int32_t> labels;       ///< 1..N = obstacle index + 1, 0 = none
   std::vector<Obstacle> obstacles;  ///< ordered by range, nearest first
-  std::vector<float> free_range_m;  ///< per column: range of the nearest obstacle, or max range
-  Image<std::uint8_t> free_space;   ///< 1 = road free up to the nearest obstacle of the column
+  /// Per column: the range of its nearest obstacle; else of its farthest free road pixel (the
+  /// road is seen free up to there); unknown (empty) when neither, and in every column of a
+  /// blind frame.
+  std::vector<std::optional<float>> free_range_m;
+  Image<std::uint8_t> free_space;  ///< 1 = road free up to the nearest obstacle of the column
+  RoadRegion road;                 ///< the region road_seen is measured on
+  double road_seen = 0.0;          ///< processed share of the road region, 0..1
+  /// Why the frame is blind (the ground was not found, too little of the road was seen); empty
+  /// when it is not. A blind frame vouches for no free space.
+  std::string blind_reason;
+  bool blind() const { return !blind_reason.empty(); }
+  std::string status() const { return blind() ? "blind" : "ok"; }  ///< "ok" or "blind"
 };
 
 /// The seed's detector. Checks inputs (empty disparity, confidence of another size, bad options)
@@ -128,7 +155,8 @@ struct RowOptions {
   double min_range_m = 5.0;
   double max_range_m = 150.0;
   int min_pixels = 10;
-  double max_lateral_m = 0.0;
+  std::optional<double> max_lateral_m;  ///< as DetectOptions
+  double min_road_seen = 0.5;           ///< as DetectOptions
   void validate() const;
 };
 /// Per row, disparities whose 1-px bin collects >= min_fraction of the row are ground; the other
@@ -137,10 +165,23 @@ struct RowOptions {
 Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                       const RowOptions& opt);
 
+/// \brief What a detection is, when it has been scored against a ground truth.
+enum class DetectionClass {
+  kObstacle,   ///< an obstacle (a hit, or not scored)
+  kDuplicate,  ///< a second detection of an obstacle another detection already hit
+  kStructure,  ///< roadside structure (guard rails)
+  kFalse,      ///< none of these
+};
+std::string to_string(DetectionClass c);  ///< "obstacle", "duplicate", "structure", "false"
+
 /// The obstacle image of the seed's Figure 6: the base image in grey, unprocessed pixels tinted
-/// blue, obstacle pixels red, each obstacle boxed in green with its range and height.
-cv::Mat overlay(const GreyImage& base, const Detection& det);
-/// Confidence in [0, 1] through the INFERNO colour map (clamped).
+/// blue, each detection's pixels and box in its class's colour (obstacles red with a green box,
+/// structure yellow, duplicates cyan, false magenta) with its range and height, a legend of the
+/// classes drawn, and BLIND across a blind frame. `classes`: one per detection (empty: all
+/// obstacles); throws std::invalid_argument on a count or size that differs.
+cv::Mat overlay(const GreyImage& base, const Detection& det,
+                const std::vector<DetectionClass>& classes = {});
+/// Confidence in [0, 1] through the INFERNO colour map (clamped), with a labelled colour bar.
 cv::Mat confidence_image(const Image<float>& conf);
 /// Free space (green) and obstacles (black) over the base image, as seed 003's free-space map.
 cv::Mat free_space_image(const GreyImage& base, const Detection& det);
