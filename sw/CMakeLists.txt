@@ -6,13 +6,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)  # plots (cairo memory device)
 
 file(GLOB SM_SW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sm_sw ${SM_SW_SOURCES})
 target_include_directories(sm_sw PUBLIC include)
 target_include_directories(sm_sw SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(sm_sw PUBLIC sm_golden ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json
-                      yaml-cpp PRIVATE sm_warnings)
+                      yaml-cpp PRIVATE PkgConfig::PLPLOT sm_warnings)
 
 file(GLOB SM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(stereomachine ${SM_APP_SOURCES})
