@@ -10,7 +10,6 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,7 +17,7 @@
 #include "command.hpp"
 #include "sm/sw/highway.hpp"
 #include "sm/sw/io.hpp"
-#include "sm/sw/lut_io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/obstacle.hpp"
 #include "sm/sw/text.hpp"
 
@@ -29,18 +28,23 @@ namespace fs = std::filesystem;
 using sm::cli::InputError;
 using sm::text::num;
 
-/// \brief A documented range: [lo, hi], either end open when told.
-struct Range {
-  double lo = 0.0;
-  double hi = 0.0;
-  bool open_lo = false;
-  bool open_hi = false;
-  bool contains(double v) const {
-    return (open_lo ? v > lo : v >= lo) && (open_hi ? v < hi : v <= hi);
+/// \brief Which options were given (CLI11's count(): "not given" is never a value).
+class Given {
+ public:
+  explicit Given(const CLI::App& sub) : sub_(sub) {}
+  bool operator()(const std::string& name) const { return sub_.count(name) > 0; }
+  /// Throws when any of `names` was given, saying that it needs `what`.
+  void refuse(const std::vector<std::string>& names, const std::string& what) const {
+    for (const auto& n : names) {
+      if (!(*this)(n)) continue;
+      const CLI::Option* opt = sub_.get_option(n);
+      const bool flag = opt->get_type_size_max() == 0 || opt->results().empty();
+      throw InputError(n + (flag ? "" : " = '" + opt->results().back() + "'") + " needs " + what);
+    }
   }
-  std::string text() const {
-    return std::string(open_lo ? "(" : "[") + num(lo) + ", " + num(hi) + (open_hi ? ")" : "]");
-  }
+
+ private:
+  const CLI::App& sub_;
 };
 
 std::string join(const std::vector<std::string>& v) {
@@ -49,82 +53,14 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-/// \brief detect's options with their ranges and words: each range goes into its option's
-/// --help text, and each value given is checked against the text the user typed (CLI11 reads ""
-/// as 0 and takes nan and inf): empty, NaN, infinite, out of range or not one of the words is an
-/// InputError `<option> = <value> ...`.
-class CheckedOptions {
- public:
-  explicit CheckedOptions(CLI::App& sub) : sub_(sub) {}
-
-  template <typename T>
-  CLI::Option* number(const std::string& names, T& var, const std::string& help, Range r,
-                      const std::string& unit = "") {
-    CLI::Option* opt =
-        sub_.add_option(names, var, help + ", " + r.text() + (unit.empty() ? "" : " " + unit));
-    numbers_.push_back(Number{opt, [&var] { return static_cast<double>(var); }, r});
-    return opt;
+/// A word option's value must be one of its choices (CLI11's IsMember words its own message).
+void check_word(const std::string& name, const std::string& value,
+                const std::vector<std::string>& choices) {
+  for (const auto& c : choices) {
+    if (c == value) return;
   }
-  /// A word: non-empty, and one of `choices` when there are any (listed in the help).
-  CLI::Option* word(const std::string& names, std::string& var, const std::string& help,
-                    std::vector<std::string> choices = {}) {
-    CLI::Option* opt =
-        sub_.add_option(names, var, help + (choices.empty() ? "" : ": " + join(choices)));
-    words_.push_back(Word{opt, &var, std::move(choices)});
-    return opt;
-  }
-  void check() const {
-    for (const Number& n : numbers_) {
-      if (n.opt->count() == 0) continue;
-      const std::string raw = n.opt->results().back();
-      const std::string name = n.opt->get_name();
-      if (raw.find_first_not_of(" \t") == std::string::npos) {
-        throw InputError(name + " = '" + raw + "' is empty: give a value in " + n.range.text());
-      }
-      const double v = n.get();
-      if (std::isnan(v)) {
-        throw InputError(name + " = " + raw + " is not a number in " + n.range.text());
-      }
-      if (!n.range.contains(v)) {
-        throw InputError(name + " = " + raw + " is out of range " + n.range.text());
-      }
-    }
-    for (const Word& w : words_) {
-      if (w.opt->count() == 0) continue;
-      bool ok = !w.var->empty() && w.choices.empty();
-      for (const auto& c : w.choices) ok = ok || c == *w.var;
-      if (!ok) {
-        throw InputError(w.opt->get_name() + " = '" + *w.var + "' " +
-                         (w.choices.empty() ? "is empty" : "is not one of " + join(w.choices)));
-      }
-    }
-  }
-  bool given(const std::string& name) const { return sub_.count(name) > 0; }
-  /// Throws when any of `names` was given, saying they need `what`.
-  void refuse(const std::vector<std::string>& names, const std::string& what) const {
-    for (const auto& n : names) {
-      if (!given(n)) continue;
-      const CLI::Option* opt = sub_.get_option(n);
-      const bool flag = opt->get_type_size_max() == 0 || opt->results().empty();
-      throw InputError(n + (flag ? "" : " = '" + opt->results().back() + "'") + " needs " + what);
-    }
-  }
-
- private:
-  struct Number {
-    CLI::Option* opt;
-    std::function<double()> get;
-    Range range;
-  };
-  struct Word {
-    CLI::Option* opt;
-    const std::string* var;
-    std::vector<std::string> choices;
-  };
-  CLI::App& sub_;
-  std::vector<Number> numbers_;
-  std::vector<Word> words_;
-};
+  throw InputError(name + " = '" + value + "' is not one of " + join(choices));
+}
 
 struct DetectCliOptions {
   // input: images or a scene
@@ -177,8 +113,11 @@ struct DetectCliOptions {
   std::string prefix = "detect";
 };
 
-/// The scene's ranges (sm::highway::SceneSpec::validate checks the same).
-const Range kObstacleRange{5, 1000}, kObstacleHeight{0.01, 5}, kObstacleWidth{0.05, 10},
+/// \brief A closed range [lo, hi] of an option (the scene's are sm::highway::SceneSpec's).
+struct Range {
+  double lo, hi;
+};
+constexpr Range kObstacleRange{5, 1000}, kObstacleHeight{0.01, 5}, kObstacleWidth{0.05, 10},
     kLateral{-50, 50};
 
 /// "kind,range,height,width,lateral", e.g. "cone,50,0.3,0.3,-1.8".
@@ -199,17 +138,10 @@ sm::highway::ObstacleSpec parse_obstacle(const std::string& text, std::size_t in
     throw InputError(name + " kind = '" + kind + "' is not one of box, cone");
   }
   o.kind = sm::highway::parse_obstacle_kind(kind);
-  const std::pair<const char*, std::pair<double, Range>> fields[] = {
-      {"range", {o.range_m, kObstacleRange}},
-      {"height", {o.height_m, kObstacleHeight}},
-      {"width", {o.width_m, kObstacleWidth}},
-      {"lateral", {o.lateral_m, kLateral}}};
-  for (const auto& [field, vr] : fields) {
-    if (!vr.second.contains(vr.first)) {
-      throw InputError(name + " " + field + " = " + num(vr.first) + " is out of range " +
-                       vr.second.text());
-    }
-  }
+  sm::cli::check_range(name + " range", o.range_m, kObstacleRange.lo, kObstacleRange.hi);
+  sm::cli::check_range(name + " height", o.height_m, kObstacleHeight.lo, kObstacleHeight.hi);
+  sm::cli::check_range(name + " width", o.width_m, kObstacleWidth.lo, kObstacleWidth.hi);
+  sm::cli::check_range(name + " lateral", o.lateral_m, kLateral.lo, kLateral.hi);
   return o;
 }
 
@@ -231,33 +163,38 @@ const std::vector<std::string> kSceneOnly{
 const std::vector<std::string> kImagesOnly{"--baseline", "--focal-px", "--cx", "--cy",
                                            "--downscale", "--min-disparity"};
 
-/// The checks between options (each option's own range is CheckedOptions::check's).
-void check_combinations(const DetectCliOptions& o, const CheckedOptions& c) {
-  const bool use_scene = c.given("--scene");
+/// The words and the checks between options (each number's own range is checked by CLI11).
+void check_combinations(const DetectCliOptions& o, const Given& given) {
+  const bool use_scene = given("--scene");
+  if (use_scene) check_word("--scene", o.scene, {"highway"});
+  check_word("--rig", o.rig, {"line", "L"});
+  check_word("--kind", o.kind, {"box", "cone"});
+  check_word("--table", o.table, {"rectified", "road"});
+  check_word("--method", o.method, {"plane", "rows"});
   if (use_scene && !o.images.empty()) throw InputError("give either images or --scene, not both");
   if (!use_scene && o.images.empty()) {
     throw InputError(
         "no input: give camera images (base first) with --baseline, or --scene highway");
   }
-  c.refuse(use_scene ? kImagesOnly : kSceneOnly,
+  given.refuse(use_scene ? kImagesOnly : kSceneOnly,
            use_scene ? "camera images (the scene's rig is --rig)" : "--scene highway");
   if (o.no_obstacle) {
-    c.refuse({"--obstacle", "--kind", "--range", "--height", "--obstacle-width", "--lateral"},
+    given.refuse({"--obstacle", "--kind", "--range", "--height", "--obstacle-width", "--lateral"},
              "an obstacle, but --no-obstacle is given");
   } else if (!o.obstacles.empty()) {
-    c.refuse({"--kind", "--range", "--height", "--obstacle-width", "--lateral"},
+    given.refuse({"--kind", "--range", "--height", "--obstacle-width", "--lateral"},
              "no --obstacle (--obstacle gives every field)");
   }
   if (o.table == "road") {
-    c.refuse({"--min-disparity"}, "--table rectified (the road table starts at the road)");
+    given.refuse({"--min-disparity"}, "--table rectified (the road table starts at the road)");
     if (o.below_px >= o.disparities) {
       throw InputError("--below = " + std::to_string(o.below_px) +
-                       (c.given("--below") ? "" : " (the default)") + " must be less than " +
+                       (given("--below") ? "" : " (the default)") + " must be less than " +
                        "--disparities = " + std::to_string(o.disparities) +
                        " (the road plane must be one of the planes searched)");
     }
   } else {
-    c.refuse({"--below"}, "--table road");
+    given.refuse({"--below"}, "--table road");
   }
   if (o.window % 2 == 0) {
     throw InputError("--window = " + std::to_string(o.window) + " is not odd (the SSAD window "
@@ -267,7 +204,7 @@ void check_combinations(const DetectCliOptions& o, const CheckedOptions& c) {
     throw InputError("--max-range = " + num(o.max_range_m) + " must exceed --min-range = " +
                      num(o.min_range_m));
   }
-  c.refuse({o.method == "plane" ? "--row-fraction" : "--min-height"},
+  given.refuse({o.method == "plane" ? "--row-fraction" : "--min-height"},
            o.method == "plane" ? "--method rows" : "--method plane");
   if (o.prefix.find('/') != std::string::npos) {
     throw InputError("--prefix = '" + o.prefix + "' holds a '/' (give the directory with -o)");
@@ -275,6 +212,8 @@ void check_combinations(const DetectCliOptions& o, const CheckedOptions& c) {
   if (fs::exists(o.out_dir) && !fs::is_directory(o.out_dir)) {
     throw InputError("--out = '" + o.out_dir + "' exists and is not a directory");
   }
+  sm::io::OutputTransaction::check_target((fs::path(o.out_dir) / (o.prefix + "_obstacles.json"))
+                                              .string());
 }
 
 /// \brief Everything checked and built before the first frame is computed.
@@ -289,14 +228,14 @@ struct Setup {
   int frames = 1;
 };
 
-void detector_options(const DetectCliOptions& o, const CheckedOptions& c, Setup& s) {
+void detector_options(const DetectCliOptions& o, const Given& given, Setup& s) {
   s.dopt.min_height_m = o.min_height_m;
   s.dopt.min_confidence = o.min_confidence;
   s.dopt.hough.min_confidence = o.min_confidence;
   s.dopt.min_range_m = o.min_range_m;
   s.dopt.max_range_m = o.max_range_m;
   s.dopt.min_pixels = o.min_pixels;
-  if (c.given("--max-lateral")) s.dopt.max_lateral_m = o.max_lateral_m;
+  if (given("--max-lateral")) s.dopt.max_lateral_m = o.max_lateral_m;
   s.dopt.min_road_seen = o.min_road_seen;
   s.dopt.validate();
   s.ropt.min_confidence = o.min_confidence;
@@ -356,7 +295,7 @@ void scene_setup(const DetectCliOptions& o, Setup& s) {
              {"camera_height_m", spec.rig.camera_height_m}};
 }
 
-sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const CheckedOptions& c, Setup& s,
+sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const Given& given, Setup& s,
                                    std::vector<sm::lut::Baseline>& baselines) {
   sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
   s.cams = std::move(in.cams);
@@ -368,19 +307,14 @@ sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const CheckedOptio
     }
   }
   const int w = s.cams[0].width(), h = s.cams[0].height();
-  const Range cx_range{0, w * o.downscale - 1.0}, cy_range{0, h * o.downscale - 1.0};
-  if (c.given("--cx") && !cx_range.contains(o.cx)) {
-    throw InputError("--cx = " + num(o.cx) + " is outside the image, " + cx_range.text() + " px");
-  }
-  if (c.given("--cy") && !cy_range.contains(o.cy)) {
-    throw InputError("--cy = " + num(o.cy) + " is outside the image, " + cy_range.text() + " px");
-  }
+  if (given("--cx")) sm::cli::check_range("--cx (inside the image)", o.cx, 0, w * o.downscale - 1.0);
+  if (given("--cy")) sm::cli::check_range("--cy (inside the image)", o.cy, 0, h * o.downscale - 1.0);
   sm::obstacle::Geometry geo;
   geo.focal_px = o.focal_px / o.downscale;
   geo.baseline_m = o.baseline_m;
   geo.camera_height_m = o.camera_height_m;
-  geo.cx = c.given("--cx") ? o.cx / o.downscale : (w - 1) / 2.0;
-  geo.cy = c.given("--cy") ? o.cy / o.downscale : (h - 1) / 2.0;
+  geo.cx = given("--cx") ? o.cx / o.downscale : (w - 1) / 2.0;
+  geo.cy = given("--cy") ? o.cy / o.downscale : (h - 1) / 2.0;
   geo.validate();
   json files = json::array();
   for (std::size_t i = 0; i < o.images.size(); ++i) {
@@ -396,12 +330,6 @@ sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const CheckedOptio
              {"baseline_m", geo.baseline_m},
              {"camera_height_m", geo.camera_height_m}};
   return geo;
-}
-
-std::string png_bytes(const cv::Mat& img) {
-  std::vector<unsigned char> buf;
-  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
-  return std::string(buf.begin(), buf.end());
 }
 
 /// \brief Totals over the frames of a run.
@@ -441,7 +369,7 @@ void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s
 
 /// One frame: process, score (scene), print, stage its pictures; returns its JSON.
 json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Machine& machine,
-               int f, sm::lut_io::OutputSet& out, Totals& t) {
+               int f, sm::io::OutputTransaction& out, Totals& t) {
   sm::highway::Frame frame;
   if (s.use_scene) frame = sm::highway::render_frame(s.spec, f);
   const sm::highway::Processed p =
@@ -455,11 +383,11 @@ json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Mac
        (s.frames > 1 ? o.prefix + "_f" + std::to_string(1000 + f).substr(1) : o.prefix))
           .string();
   const int top16 = machine.row_base16().back() + sm::limits::kSubpix * (s.ms.disparities - 1);
-  out.add(stem + "_obstacles.png", png_bytes(sm::obstacle::overlay(p.base, det, sc.classes)));
-  out.add(stem + "_confidence.png", png_bytes(sm::obstacle::confidence_image(p.confidence.combined)));
-  out.add(stem + "_disparity_color.png",
-          png_bytes(sm::io::colorize_disparity(sm::obstacle::to_disparity16(p.disparity), top16)));
-  out.add(stem + "_free_space.png", png_bytes(sm::obstacle::free_space_image(p.base, det)));
+  out.add_png(stem + "_obstacles.png", sm::obstacle::overlay(p.base, det, sc.classes));
+  out.add_png(stem + "_confidence.png", sm::obstacle::confidence_image(p.confidence.combined));
+  out.add_png(stem + "_disparity_color.png",
+              sm::io::colorize_disparity(sm::obstacle::to_disparity16(p.disparity), top16));
+  out.add_png(stem + "_free_space.png", sm::obstacle::free_space_image(p.base, det));
   json fj = sm::obstacle::to_json(det);
   fj["frame"] = f;
   fj["timings_ms"] = {{"pipeline", p.pipeline_ms}, {"post", p.post_ms}};
@@ -533,48 +461,27 @@ json summary(const Setup& s, const Totals& t) {
   return j;
 }
 
-/// Creates the output directory; at destruction, unless released, removes the directories it
-/// created if they are still empty (the OutputSet removes its staged files first).
-class DirGuard {
- public:
-  explicit DirGuard(const fs::path& dir) {
-    for (fs::path p = dir; !p.empty() && !fs::exists(p); p = p.parent_path()) created_.push_back(p);
-    fs::create_directories(dir);
-  }
-  DirGuard(const DirGuard&) = delete;
-  DirGuard& operator=(const DirGuard&) = delete;
-  ~DirGuard() {
-    std::error_code ec;
-    for (const fs::path& p : created_) fs::remove(p, ec);  // innermost first; keeps non-empty
-  }
-  void release() { created_.clear(); }
-
- private:
-  std::vector<fs::path> created_;
-};
-
-int cmd_detect(const DetectCliOptions& o, const CheckedOptions& checks) {
+int cmd_detect(const DetectCliOptions& o, const Given& given) {
   // ---- gather and check every input before anything is written
-  checks.check();
-  check_combinations(o, checks);
+  check_combinations(o, given);
   Setup s;
-  s.use_scene = checks.given("--scene");
-  detector_options(o, checks, s);
+  s.use_scene = given("--scene");
+  detector_options(o, given, s);
   std::vector<sm::lut::Baseline> baselines;
   sm::obstacle::Geometry geo;
   if (s.use_scene) {
     scene_setup(o, s);
   } else {
-    geo = image_setup(o, checks, s, baselines);
+    geo = image_setup(o, given, s, baselines);
   }
   const sm::highway::Machine machine =
       s.use_scene ? sm::highway::Machine(s.spec.rig, s.ms)
                   : sm::highway::Machine(s.cams[0].width(), s.cams[0].height(), baselines, geo,
                                          s.ms, o.min_disparity);
 
-  // ---- compute every frame, staging each file; all are renamed only when all are written
-  DirGuard guard(o.out_dir);  // declared before the OutputSet: destroyed after it
-  sm::lut_io::OutputSet out;
+  // ---- compute every frame, staging each file; all are renamed only when all are written (an
+  // error or exception rolls back: the staged files and the directories made are removed)
+  sm::io::OutputTransaction out;
   std::printf("stereomachine detect: %s, %s table, %d disparities, window %d, method %s\n",
               s.use_scene ? ("highway scene, " + sm::highway::to_string(s.spec.rig.shape) +
                              " rig, " + std::to_string(s.spec.obstacles.size()) + " obstacles")
@@ -611,105 +518,98 @@ int cmd_detect(const DetectCliOptions& o, const CheckedOptions& checks) {
   const std::string f_json = (fs::path(o.out_dir) / (o.prefix + "_obstacles.json")).string();
   out.add(f_json, report.dump(2) + "\n");
   out.commit();
-  guard.release();
   std::printf("  wrote %s and the PNGs beside it\n", f_json.c_str());
   return 0;
 }
 
 constexpr double kBig = 1e6;
 
-void add_options(CLI::App& sub, DetectCliOptions& r, CheckedOptions& c) {
-  sub.add_option("images", r.images, "camera images, base first (2..6)");
+/// A number option checked by CLI11 (empty, NaN, +/-inf and values outside [lo, hi] refused; the
+/// range shows in --help), its unit after the help text; with its default shown.
+template <typename T>
+CLI::Option* number(CLI::App& sub, const std::string& names, T& var, const std::string& help,
+                    Range r, const std::string& unit = "") {
+  return sub.add_option(names, var, help + (unit.empty() ? "" : ", " + unit))
+      ->check(sm::cli::in_range(r.lo, r.hi))
+      ->capture_default_str();
+}
+
+CLI::Option* word(CLI::App& sub, const std::string& names, std::string& var,
+                  const std::string& help) {
+  return sub.add_option(names, var, help)->check(sm::cli::non_empty())->capture_default_str();
+}
+
+void add_options(CLI::App& sub, DetectCliOptions& r) {
+  sub.add_option("images", r.images, "camera images, base first (2..6)")
+      ->check(sm::cli::non_empty());
   sub.add_option("-b,--baseline", r.baselines,
                  "images: baseline bx,by of each non-base image in order, in unit baselines: a "
                  "point at x in the base appears at x - bx*d (repeat the option)");
-  c.number("--focal-px", r.focal_px, "images: focal length of the base camera", {1, kBig}, "px")
-      ->capture_default_str();
-  c.number("--cx", r.cx, "images: principal point x (default: image centre)", {0, kBig}, "px");
-  c.number("--cy", r.cy, "images: principal point y (default: image centre)", {0, kBig}, "px");
-  c.number("--downscale", r.downscale, "images: integer area downscale", {1, 8})
-      ->capture_default_str();
-  c.number("--min-disparity", r.min_disparity,
-           "images, rectified table: disparity of plane 0", {0, 1024}, "px")
-      ->capture_default_str();
-  c.number("--baseline-m", r.baseline_m, "length of the unit baseline", {0.01, 10}, "m")
-      ->capture_default_str();
-  c.number("--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20}, "m")
-      ->capture_default_str();
-  c.word("--scene", r.scene, "built-in scene instead of images", {"highway"});
-  c.word("--rig", r.rig, "scene: three cameras in a line or an L", {"line", "L"})
-      ->capture_default_str();
-  c.word("--kind", r.kind, "scene: obstacle kind", {"box", "cone"})->capture_default_str();
-  c.number("--range", r.range_m, "scene: obstacle range at frame 0", kObstacleRange, "m")
-      ->capture_default_str();
-  c.number("--height", r.height_m, "scene: obstacle height", kObstacleHeight, "m")
-      ->capture_default_str();
-  c.number("--obstacle-width", r.obstacle_width_m, "scene: obstacle width", kObstacleWidth, "m")
-      ->capture_default_str();
-  c.number("--lateral", r.lateral_m, "scene: obstacle centre right of the camera", kLateral, "m")
-      ->capture_default_str();
+  number(sub, "--focal-px", r.focal_px, "images: focal length of the base camera", {1, kBig}, "px");
+  sub.add_option("--cx", r.cx, "images: principal point x, px (default: the image centre)")
+      ->check(sm::cli::in_range(0, kBig));
+  sub.add_option("--cy", r.cy, "images: principal point y, px (default: the image centre)")
+      ->check(sm::cli::in_range(0, kBig));
+  number(sub, "--downscale", r.downscale, "images: integer area downscale", {1, 8});
+  number(sub, "--min-disparity", r.min_disparity, "images, rectified table: disparity of plane 0",
+         {0, 1024}, "px");
+  number(sub, "--baseline-m", r.baseline_m, "length of the unit baseline", {0.01, 10}, "m");
+  number(sub, "--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20},
+         "m");
+  word(sub, "--scene", r.scene, "built-in scene instead of images: highway");
+  word(sub, "--rig", r.rig, "scene: three cameras in a 'line' or an 'L'");
+  word(sub, "--kind", r.kind, "scene: obstacle kind, box or cone");
+  number(sub, "--range", r.range_m, "scene: obstacle range at frame 0", kObstacleRange, "m");
+  number(sub, "--height", r.height_m, "scene: obstacle height", kObstacleHeight, "m");
+  number(sub, "--obstacle-width", r.obstacle_width_m, "scene: obstacle width", kObstacleWidth,
+         "m");
+  number(sub, "--lateral", r.lateral_m, "scene: obstacle centre right of the camera", kLateral,
+         "m");
   sub.add_option("--obstacle", r.obstacles,
-                 "scene: kind,range,height,width,lateral of one obstacle, ranges as --kind, "
-                 "--range, --height, --obstacle-width, --lateral (repeat; replaces them)");
+                 "scene: kind,range,height,width,lateral of one obstacle, in the ranges of "
+                 "--kind, --range, --height, --obstacle-width, --lateral (repeat; replaces them)");
   sub.add_flag("--no-obstacle", r.no_obstacle,
-               "scene: no obstacle at all (false-alarm runs: every detection is structure, a "
-               "duplicate or false)");
-  c.number("--frames", r.frames, "scene: frames of the moving vehicle", {1, 100000})
-      ->capture_default_str();
-  c.number("--speed", r.speed_mps, "scene: vehicle speed (30 frames/s)", {0, 100}, "m/s")
-      ->capture_default_str();
-  c.number("--pitch-jitter", r.pitch_jitter_deg, "scene: s.d. of the random per-frame pitch",
-           {0, 2}, "degrees")
-      ->capture_default_str();
-  c.number("--noise", r.noise, "scene: sensor noise", {0, 50}, "grey levels")
-      ->capture_default_str();
-  c.number("--supersample", r.supersample, "scene: rays per pixel per axis", {1, 8})
-      ->capture_default_str();
+               "scene: no obstacle at all (false-alarm runs: every detection is structure or "
+               "false)");
+  number(sub, "--frames", r.frames, "scene: frames of the moving vehicle", {1, 100000});
+  number(sub, "--speed", r.speed_mps, "scene: vehicle speed (30 frames/s)", {0, 100}, "m/s");
+  number(sub, "--pitch-jitter", r.pitch_jitter_deg, "scene: s.d. of the random per-frame pitch",
+         {0, 2}, "degrees");
+  number(sub, "--noise", r.noise, "scene: sensor noise", {0, 50}, "grey levels");
+  number(sub, "--supersample", r.supersample, "scene: rays per pixel per axis", {1, 8});
   sub.add_flag("--no-rails", r.no_rails, "scene: no guard rails");
   sub.add_flag("--no-markings", r.no_markings, "scene: no lane markings");
-  c.number("--seed", r.seed, "scene: textures, noise and pitch", {0, 4294967295.0})
-      ->capture_default_str();
-  c.word("--table", r.table,
-         "geometry compensation: disparity 0.. from the horizon, or planes around the road "
-         "plane (seed 3.3.2)",
-         {"rectified", "road"})
-      ->capture_default_str();
-  c.number("-d,--disparities", r.disparities, "disparity planes searched", {1, 256})
-      ->capture_default_str();
-  c.number("--below", r.below_px, "road table: planes below the road plane, below --disparities",
-           {0, 255})
-      ->capture_default_str();
-  c.number("-w,--window", r.window, "odd SSAD window side", {1, 13})->capture_default_str();
+  number(sub, "--seed", r.seed, "scene: textures, noise and pitch", {0, 4294967295.0});
+  word(sub, "--table", r.table,
+       "geometry compensation: 'rectified' (disparity 0.. from the horizon) or 'road' (planes "
+       "around the road plane, seed 3.3.2)");
+  number(sub, "-d,--disparities", r.disparities, "disparity planes searched", {1, 256});
+  number(sub, "--below", r.below_px, "road table: planes below the road plane, < --disparities",
+         {0, 255});
+  number(sub, "-w,--window", r.window, "odd SSAD window side", {1, 13});
   sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
-  c.word("--method", r.method,
-         "detector: Hough ground plane (seed 000) or row accumulation (seed 003)",
-         {"plane", "rows"})
-      ->capture_default_str();
-  c.number("--min-height", r.min_height_m, "plane: obstacle pixels above the road",
-           {0, 4, true, true}, "m (4 m: the highest obstacle)")
-      ->capture_default_str();
-  c.number("--min-confidence", r.min_confidence,
-           "combined confidence below which pixels are not processed", {0, 1})
-      ->capture_default_str();
-  c.number("--min-range", r.min_range_m, "nearest processed range, below --max-range",
-           {0.1, 1000}, "m")
-      ->capture_default_str();
-  c.number("--max-range", r.max_range_m, "farthest processed range", {0.1, 1000}, "m")
-      ->capture_default_str();
-  c.number("--min-pixels", r.min_pixels, "smallest obstacle", {1, kBig}, "px")
-      ->capture_default_str();
-  c.number("--max-lateral", r.max_lateral_m,
-           "ignore obstacles farther to the side (default: no limit)", {0, 100, true}, "m");
-  c.number("--row-fraction", r.row_fraction,
-           "rows: share of a row's pixels that makes a disparity ground", {0, 1, true})
-      ->capture_default_str();
-  c.number("--min-road-seen", r.min_road_seen,
-           "share of the road region (rows of the level road between --min-range and "
-           "--max-range) that must be processed, else the frame is blind",
-           {0, 1})
-      ->capture_default_str();
-  c.word("-o,--out", r.out_dir, "output directory")->capture_default_str();
-  c.word("--prefix", r.prefix, "output file prefix")->capture_default_str();
+  word(sub, "--method", r.method,
+       "detector: 'plane' (Hough ground plane, seed 000) or 'rows' (row accumulation, seed 003)");
+  number(sub, "--min-height", r.min_height_m,
+         "plane: obstacle pixels above the road (below 4 m, the highest obstacle)", {0.01, 3.9},
+         "m");
+  number(sub, "--min-confidence", r.min_confidence,
+         "combined confidence below which pixels are not processed", {0, 1});
+  number(sub, "--min-range", r.min_range_m, "nearest processed range, < --max-range", {0.1, 1000},
+         "m");
+  number(sub, "--max-range", r.max_range_m, "farthest processed range", {0.1, 1000}, "m");
+  number(sub, "--min-pixels", r.min_pixels, "smallest obstacle", {1, kBig}, "px");
+  sub.add_option("--max-lateral", r.max_lateral_m,
+                 "ignore obstacles farther to the side, m (default: no limit)")
+      ->check(sm::cli::in_range(0.1, 100));
+  number(sub, "--row-fraction", r.row_fraction,
+         "rows: share of a row's pixels that makes a disparity ground", {0.01, 1});
+  number(sub, "--min-road-seen", r.min_road_seen,
+         "share of the road region (rows of the level road between --min-range and --max-range) "
+         "that must be processed, else the frame is blind",
+         {0, 1});
+  word(sub, "-o,--out", r.out_dir, "output directory");
+  word(sub, "--prefix", r.prefix, "output file prefix (no '/')");
 }
 
 const sm::cli::Registrar kDetect(
@@ -722,7 +622,7 @@ const sm::cli::Registrar kDetect(
     "PREFIX_free_space.png and PREFIX_obstacles.json, all or none",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<DetectCliOptions>();
-      auto checks = std::make_shared<CheckedOptions>(sub);
+      auto given = std::make_shared<Given>(sub);
       sub.footer(
           "Examples:\n"
           "  stereomachine detect --scene highway --range 100 --height 0.2 --rig L --frames 5 "
@@ -737,8 +637,8 @@ const sm::cli::Registrar kDetect(
           "each detection against the ground truth (obstacle, roadside structure, duplicate, "
           "false) and print a summary (detection rate, false obstacles, structure and duplicates "
           "per frame, blind frames, range error) also stored in the JSON.");
-      add_options(sub, *o, *checks);
-      return [o, checks] { return cmd_detect(*o, *checks); };
+      add_options(sub, *o);
+      return [o, given] { return cmd_detect(*o, *given); };
     });
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "sm/golden/limits.hpp"
+#include "sm/sw/plot.hpp"
 #include "sm/sw/post.hpp"
 
 namespace sm::obstacle {
@@ -703,7 +704,11 @@ cv::Mat confidence_image(const Image<float>& conf) {
   }
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
-  return colour;
+  const cv::Mat bar = plot::colour_bar(colour.cols, 0.0, 1.0,
+                                       "combined confidence, 0..1 (no unit)", cv::COLORMAP_INFERNO);
+  cv::Mat out;
+  cv::vconcat(colour, bar, out);
+  return out;
 }
 
 cv::Mat free_space_image(const GreyImage& base, const Detection& det) {

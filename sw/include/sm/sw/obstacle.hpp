@@ -181,7 +181,8 @@ std::string to_string(DetectionClass c);  ///< "obstacle", "duplicate", "structu
 /// obstacles); throws std::invalid_argument on a count or size that differs.
 cv::Mat overlay(const GreyImage& base, const Detection& det,
                 const std::vector<DetectionClass>& classes = {});
-/// Confidence in [0, 1] through the INFERNO colour map (clamped), with a labelled colour bar.
+/// Confidence in [0, 1] through the INFERNO colour map (clamped, NaN as 0), the image's size,
+/// with a labelled colour bar of the same map stacked below it (sm::plot::colour_bar).
 cv::Mat confidence_image(const Image<float>& conf);
 /// Free space (green) and obstacles (black) over the base image, as seed 003's free-space map.
 cv::Mat free_space_image(const GreyImage& base, const Detection& det);
