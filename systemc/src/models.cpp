@@ -23,6 +23,20 @@ bool step_raster(int& x, int& y, int w, int h) { return step_line(x, w) && step_
 
 }  // namespace
 
+int matching_rows(const Board& b, const Slot& s) {
+  const int r = b.params.window / 2;
+  return std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
+}
+
+std::uint64_t match_frame_cycles(int width, int rows, int groups) {
+  return std::uint64_t(width) * std::uint64_t(rows) * std::uint64_t(groups);
+}
+
+std::uint64_t ssad_frame_cycles(int width, int rows, int groups, int r) {
+  const std::uint64_t flush = std::uint64_t(r) * std::uint64_t(width + rows);
+  return (std::uint64_t(width) * std::uint64_t(rows) + flush) * std::uint64_t(groups);
+}
+
 std::string Unit::waiting_for() const {
   if (out_ != nullptr) {
     if (const BeatBuffer* f = out_->first_full()) {
@@ -219,9 +233,9 @@ GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGa
   ye0_ = std::max(0, s.y0 - r);
   ye1_ = std::min(H_, s.y1 + r);
   iy_ = ye0_;
-  if (s.table_ports > 0) {
+  if (s.table_ports) {
     const int reads = 1 + s.lanes * (b.cameras - 1);
-    ii_ = static_cast<unsigned>((reads + s.table_ports - 1) / s.table_ports);
+    ii_ = static_cast<unsigned>((reads + *s.table_ports - 1) / *s.table_ports);
   }
   if (gate_ != nullptr) gate_id_ = gate_->add();
   ins_ = {{"in", &in}};
@@ -326,10 +340,7 @@ std::string GcModel::waiting_for() const {
 
 // ------------------------------------------------------------------------------------------ sad
 SadModel::SadModel(const std::string& name, const Board& b, const Slot& s)
-    : Unit(name, Kind::Sad) {
-  const int r = b.params.window / 2;
-  const int rows = std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
-  beats_ = std::uint64_t(b.width) * std::uint64_t(rows) * std::uint64_t(groups(s));
+    : Unit(name, Kind::Sad), beats_(match_frame_cycles(b.width, matching_rows(b, s), groups(s))) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
@@ -358,10 +369,7 @@ SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int
   out_ = &out;
 }
 
-std::uint64_t SsadModel::frame_cycles() const {
-  return (std::uint64_t(W_) * std::uint64_t(H_) + std::uint64_t(r_) * std::uint64_t(W_ + H_)) *
-         std::uint64_t(G_);
-}
+std::uint64_t SsadModel::frame_cycles() const { return ssad_frame_cycles(W_, H_, G_, r_); }
 
 void SsadModel::tick(std::uint64_t) {
   const bool out_fire = reg_.cnt > 0 && out.Ready();
@@ -415,10 +423,11 @@ void SsadModel::tick(std::uint64_t) {
 // ------------------------------------------------------------------------------------- min-find
 MinFindModel::MinFindModel(const std::string& name, const Board& b, const Slot& s,
                            const FrameData& data)
-    : Unit(name, Kind::MinFind), data_(data), d0_(s.d0), d1_(s.d1) {
-  const int r = b.params.window / 2;
-  const int rows = std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
-  beats_ = std::uint64_t(b.width) * std::uint64_t(rows) * std::uint64_t(groups(s));
+    : Unit(name, Kind::MinFind),
+      data_(data),
+      d0_(s.d0),
+      d1_(s.d1),
+      beats_(match_frame_cycles(b.width, matching_rows(b, s), groups(s))) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
@@ -573,15 +582,15 @@ DspLinkModel::DspLinkModel(const std::string& name, const Board& b, const Slot& 
       H_(b.height),
       stall_after_(s.stall_after) {
   beats_per_cycle_ = 0;
-  if (s.link_mbytes_s > 0) {
+  if (s.link_mbytes_s) {
     const double bytes = (82 + 7) / 8;
-    beats_per_cycle_ = s.link_mbytes_s / (bytes * b.clock_mhz);
+    beats_per_cycle_ = *s.link_mbytes_s / (bytes * b.clock_mhz);
   }
   ins_ = {{"in", &in}};
 }
 
 void DspLinkModel::tick(std::uint64_t now) {
-  bool allowed = stall_after_ < 0 || std::int64_t(beats_) < stall_after_;
+  bool allowed = !stall_after_ || std::int64_t(beats_) < *stall_after_;
   bool serializing = false;
   if (beats_per_cycle_ > 0) {
     tokens_ = std::min(1.0, tokens_ + beats_per_cycle_);
@@ -625,7 +634,7 @@ void DspLinkModel::tick(std::uint64_t now) {
 }
 
 std::string DspLinkModel::waiting_for() const {
-  if (stall_after_ >= 0 && std::int64_t(beats_) >= stall_after_) {
+  if (stall_after_ && std::int64_t(beats_) >= *stall_after_) {
     return "stalled: the host stopped reading after " + std::to_string(beats_) + " beats (stall_after)";
   }
   return Unit::waiting_for();

@@ -2,6 +2,7 @@
 // Board configuration: the shipped boards parse, and every kind of bad board file is rejected
 // with an error naming the field and value.
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -28,6 +29,41 @@ void require_error(const std::string& text, const std::string& needle) {
     return;
   }
   FAIL("accepted a bad board; expected an error containing '" << needle << "'");
+}
+
+/// The error of parsing `text` must begin with "<field> = <value> " (it names both).
+void require_refused(const std::string& text, const std::string& field, const std::string& value) {
+  const std::string head = field + " = " + value + " ";
+  try {
+    parse_board(text);
+  } catch (const std::invalid_argument& e) {
+    INFO("error: " << e.what());
+    CHECK(std::string(e.what()).rfind(head, 0) == 0);
+    return;
+  }
+  FAIL_CHECK("accepted a bad board; expected an error beginning '" << head << "'");
+}
+
+/// One refusal: the override key=value on a board, and the value the error must show.
+struct Refusal {
+  const char* key;
+  const char* value;
+  const char* shown;  ///< how the error shows the value (nullptr: as given)
+};
+
+void require_refusals(const std::string& board, const std::vector<Refusal>& cases) {
+  for (const Refusal& c : cases) {
+    INFO("--set " << c.key << "=" << c.value);
+    std::string text;
+    try {
+      text = sm::board::apply_overrides(board, {{c.key, c.value}});
+    } catch (const std::invalid_argument& e) {  // refused by the override itself
+      INFO("error: " << e.what());
+      CHECK(std::string(e.what()).rfind(std::string(c.key) + " = '" + c.value + "'", 0) == 0);
+      continue;
+    }
+    require_refused(text, c.key, c.shown != nullptr ? c.shown : c.value);
+  }
 }
 
 }  // namespace
@@ -110,7 +146,7 @@ TEST_CASE("bad board files give clear errors", "[sc][config]") {
   }
   SECTION("out-of-range values") {
     require_error(replace(ok, "count: 3", "count: 7"), "cameras.count = 7 is out of range [2, 6]");
-    require_error(replace(ok, "window: 5", "window: 4"), "pipeline:");
+    require_error(replace(ok, "window: 5", "window: 4"), "pipeline.window = 4 is not odd");
     require_error(replace(ok, "lanes: 4}", "lanes: 17}"), "slots.gc0.lanes = 17 is out of range");
     require_error(replace(ok, "fifo_depth: 4", "fifo_depth: 0"), "fifo_depth = 0 is out of range");
   }
@@ -161,4 +197,122 @@ TEST_CASE("overrides edit a board before it is parsed", "[sc][config]") {
   const auto c = parse_board(sm::board::apply_overrides(sm::board::test::chains_board(2, "stripe"),
                                                         {{"matching.chains", "3"}}));
   CHECK(c.slot("mf2").y0 == 16);
+}
+
+TEST_CASE("every field refuses null, empty, NaN, inf, a wrong type and values out of range",
+          "[sc][config]") {
+  // the message begins "<field> = <value> ", ranges are printed as integers
+  require_refusals(small_board(), {
+      {"board.clock_mhz", "0", nullptr},          {"board.clock_mhz", ".nan", nullptr},
+      {"board.clock_mhz", ".inf", nullptr},       {"board.clock_mhz", "-.inf", nullptr},
+      {"board.clock_mhz", "~", "null"},           {"board.clock_mhz", "fast", nullptr},
+      {"board.frames", "0", nullptr},             {"board.frames", "1001", nullptr},
+      {"board.frames", "-1", nullptr},            {"board.frames", "1.5", nullptr},
+      {"board.frames", "~", "null"},              {"board.frames", "''", "''"},
+      {"board.frames", "[3]", nullptr},           {"board.frames", "{a: 3}", nullptr},
+      {"board.frames", ".nan", nullptr},          {"board.frames", "99999999999999999999", nullptr},
+      {"board.watchdog_cycles", "0", nullptr},    {"board.watchdog_cycles", "-5", nullptr},
+      {"board.watchdog_cycles", "null", "null"},  {"cameras.count", "1", nullptr},
+      {"cameras.count", "7", nullptr},            {"cameras.width", "0", nullptr},
+      {"cameras.width", "2049", nullptr},         {"cameras.width", "010", nullptr},
+      {"cameras.width", "0x10", nullptr},         {"cameras.height", "~", "null"},
+      {"cameras.pixel_clock_mhz", ".nan", nullptr}, {"cameras.pixel_clock_mhz", "101", nullptr},
+      {"cameras.h_blank", "-1", nullptr},         {"cameras.v_blank", "100001", nullptr},
+      {"cameras.mode", "''", "''"},               {"cameras.mode", "~", "null"},
+      {"pipeline.disparities", "0", nullptr},     {"pipeline.disparities", "257", nullptr},
+      {"pipeline.window", "4", nullptr},          {"pipeline.window", "15", nullptr},
+      {"pipeline.window", "~", "null"},           {"pipeline.window", "''", "''"},
+      {"pipeline.log_size", "2", nullptr},        {"pipeline.log_size", "17", nullptr},
+      {"pipeline.log_sigma", ".nan", nullptr},    {"pipeline.log_sigma", "0.4", nullptr},
+      {"pipeline.log_sigma", ".inf", nullptr},    {"pipeline.compress_scale", "0", nullptr},
+      {"pipeline.compress_scale", "32768", nullptr}, {"pipeline.min_disparity", "1001", nullptr},
+      {"fifo_depth", "0", nullptr},               {"fifo_depth", "1048577", nullptr},
+      {"fifo_depth", "~", "null"},                {"crossbar.link_width", "0", nullptr},
+      {"crossbar.link_width", "65537", nullptr},  {"crossbar.latency", "-1", nullptr},
+      {"crossbar.latency", "1001", nullptr},      {"name", "''", "''"},
+      {"name", "~", "null"},                      {"slots.gc0.lanes", "0", nullptr},
+      {"slots.gc0.lanes", "17", nullptr},         {"slots.gc0.lanes", "~", "null"},
+      {"slots.gc0.fifo_depth", "0", nullptr},     {"slots.gc0.fifo_depth", "1048577", nullptr},
+      {"slots.gc0.disparities", "[-1, -1]", nullptr}, {"slots.gc0.stripe", "[-1, -1]", nullptr},
+      {"slots.gc0.disparities", "[0]", nullptr},  {"slots.gc0.disparities", "[0, x]", "x"},
+      {"slots.gc0.stripe", "[0, .nan]", ".nan"},  {"slots.gc0.disparities", "~", "null"},
+      {"slots.gc0.table_ports", "0", nullptr},    {"slots.gc0.table_ports", "82", nullptr},
+      {"slots.gc0.impl", "''", "''"},             {"slots.gc0.impl", "fpga", "'fpga'"},
+      {"slots.link.stall_after", "-5", nullptr},  {"slots.link.stall_after", "~", "null"},
+      {"slots.link.link_mbytes_s", "0", nullptr}, {"slots.link.link_mbytes_s", ".nan", nullptr},
+      {"slots.link.link_mbytes_s", ".inf", nullptr},
+      {"pipeline.window", "", nullptr},  // --set pipeline.window='' (the shell's empty value)
+  });
+  // the shorthand
+  require_refusals(sm::board::test::chains_board(2, "disparity"), {
+      {"matching.lanes", "0", nullptr},        {"matching.lanes", "~", "null"},
+      {"matching.chains", "0", nullptr},       {"matching.fifo_depth", "0", nullptr},
+      {"matching.table_ports", "0", nullptr},  {"matching.split", "''", "''"},
+  });
+}
+
+TEST_CASE("ranges are printed as integers", "[sc][config]") {
+  require_error(sm::board::apply_overrides(small_board(), {{"fifo_depth", "1048577"}}),
+                "fifo_depth = 1048577 is out of range [1, 1048576]");
+  require_error(sm::board::apply_overrides(small_board(), {{"board.watchdog_cycles", "0"}}),
+                "board.watchdog_cycles = 0 is out of range [1, 1000000000000]");
+}
+
+TEST_CASE("a key given twice is refused at every level, naming its path", "[sc][config]") {
+  const std::string ok = small_board();
+  require_refused(replace(ok, "fifo_depth: 4\n", "fifo_depth: 4\nfifo_depth: 8\n"), "fifo_depth",
+                  "8");
+  require_refused(replace(ok, "width: 40,", "width: 40, width: 64,"), "cameras.width", "64");
+  require_refused(replace(ok, "lanes: 4}", "lanes: 4, lanes: 2}"), "slots.gc0.lanes", "2");
+  require_refused(replace(ok, "to: sad0.in}", "to: sad0.in, to: x.in}"),
+                  "crossbar.routes[2].to", "x.in");
+  require_refused(replace(ok, "board: {clock_mhz: 100, frames: 2}\n",
+                          "board: {clock_mhz: 100, frames: 2}\nboard: {clock_mhz: 50}\n"),
+                  "board", "{clock_mhz: 50}");
+  // a duplicate that an override does not touch is still found, with the file's lines
+  CHECK_THROWS_WITH(sm::board::apply_overrides(replace(ok, "width: 40,", "width: 40, width: 64,"),
+                                               {{"cameras.height", "16"}}),
+                    Catch::StartsWith("cameras.width = 64 is given twice (line 3)"));
+}
+
+TEST_CASE("not given is not a value: defaults are resolved after parsing", "[sc][config]") {
+  const auto b = parse_board(small_board());
+  CHECK(b.slot("gc0").lanes == 4);
+  CHECK(b.slot("sad0").fifo_depth == 4);       // the board's
+  CHECK_FALSE(b.slot("gc0").table_ports);      // as many as a beat needs
+  CHECK_FALSE(b.slot("link").stall_after);     // never
+  CHECK_FALSE(b.slot("link").link_mbytes_s);   // unlimited
+  CHECK(b.watchdog_cycles == 0);               // automatic
+  // the ends of every documented range are accepted
+  const auto e = parse_board(sm::board::apply_overrides(
+      small_board(), {{"board.frames", "1000"}, {"board.watchdog_cycles", "1"},
+                      {"fifo_depth", "1048576"}, {"slots.sad0.fifo_depth", "1"},
+                      {"slots.link.stall_after", "0"}, {"slots.link.link_mbytes_s", "0.001"},
+                      {"slots.gc0.table_ports", "1"}, {"crossbar.latency", "0"}}));
+  CHECK(e.frames == 1000);
+  CHECK(e.slot("sad0").fifo_depth == 1);
+  CHECK(e.slot("ssad0").fifo_depth == 1048576);
+  CHECK(*e.slot("link").stall_after == 0);
+  CHECK(*e.slot("gc0").table_ports == 1);
+  // the shorthand's table_ports applies to its gcs only
+  const auto c = parse_board(sm::board::apply_overrides(
+      sm::board::test::chains_board(2, "disparity"), {{"matching.table_ports", "3"}}));
+  CHECK(*c.slot("gc1").table_ports == 3);
+  CHECK_FALSE(c.slot("sad1").table_ports);
+}
+
+TEST_CASE("the --frames override goes through the board's check", "[sc][config]") {
+  auto b = parse_board(small_board());
+  for (const std::int64_t f : {0, -1, 1001}) {
+    INFO(f);
+    try {
+      sm::board::override_frames(b, f);
+      FAIL("accepted --frames " << f);
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()) == "--frames = " + std::to_string(f) +
+                                         " is out of range [1, 1000]");
+    }
+  }
+  sm::board::override_frames(b, 7);
+  CHECK(b.frames == 7);
 }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,15 +27,24 @@ struct Slot {
   std::string name;
   Kind kind = Kind::Sad;
   std::string impl = "model";  ///< "model" (SystemC cycle model) or "rtl" (Verilated RTL)
-  int fifo_depth = 0;          ///< depth of each input FIFO of this slot (0: board default)
+  /// What the board file gives (std::nullopt: not given); validate() resolves the fields below.
+  struct Given {
+    std::optional<int> fifo_depth{};  ///< not given: the board's fifo_depth
+    std::optional<int> lanes{};       ///< not given: a gc's 8, a later module its input's
+    /// [first, end) sub-range and stripe; not given: a gc's all, a later module its input's
+    std::optional<std::pair<int, int>> disparities{}, stripe{};
+  } given{};
+  // resolved by validate()
+  int fifo_depth = 0;  ///< depth of each input FIFO of this slot
   // matching modules (gc, sad, ssad, min_find): resolved along the routes from the gc
-  int lanes = 0;               ///< disparities per beat, 1..16
-  int d0 = -1, d1 = -1;        ///< disparity sub-range [d0, d1)
-  int y0 = -1, y1 = -1;        ///< image stripe (output rows) [y0, y1)
-  int table_ports = 0;         ///< gc: table-memory reads per cycle, 0 = as many as needed
+  int lanes = 0;       ///< disparities per beat, 1..16
+  int d0 = 0, d1 = 0;  ///< disparity sub-range [d0, d1)
+  int y0 = 0, y1 = 0;  ///< image stripe (output rows) [y0, y1)
+  /// gc: table-memory reads per cycle (not given: as many as a beat needs)
+  std::optional<int> table_ports{};
   // dsp_link
-  std::int64_t stall_after = -1;  ///< dsp_link: stop reading after this many beats (-1: never)
-  double link_mbytes_s = 0;       ///< dsp_link: host link bandwidth, MB/s, 0 = unlimited
+  std::optional<std::int64_t> stall_after{};  ///< stop reading after this many beats (none: never)
+  std::optional<double> link_mbytes_s{};      ///< host link bandwidth, MB/s (none: unlimited)
 };
 
 /// \brief One crossbar route: an output port to one or more input ports (multicast).
@@ -48,7 +58,10 @@ struct Board {
   std::string source;         ///< file it was read from
   double clock_mhz = 100.0;   ///< board clock
   int frames = 3;             ///< frames to simulate
-  std::uint64_t watchdog_cycles = 0;  ///< 0: automatic (4 camera frame periods, >= 1 M cycles)
+  /// Cycles without a beat moving before the watchdog fires; 0: automatic (4 camera frame
+  /// periods, >= 1 M cycles), what a board file that does not give the field gets (it cannot
+  /// give 0).
+  std::uint64_t watchdog_cycles = 0;
   // cameras
   int cameras = 2;
   int width = 0, height = 0;
@@ -87,11 +100,17 @@ int beat_bits(Stream s, int cameras, int lanes, bool split);
 /// Parses and validates; throws std::invalid_argument naming field and value.
 Board parse_board(const std::string& yaml_text, const std::string& source = "<string>");
 Board load_board(const std::string& path);
-/// Checks everything (called by parse_board; call again after editing a Board in code).
+/// Checks everything and resolves each slot's fields from its `given` ones (called by
+/// parse_board; call again after editing a Board in code).
 void validate(Board& b);
 
+/// Sets b.frames to `frames` (a command line's override, `option` names it in errors: the range
+/// of board.frames) and validates the board.
+void override_frames(Board& b, std::int64_t frames, const std::string& option = "--frames");
+
 /// Applies "key=value" overrides (dotted paths like cameras.width, slots.gc0.lanes,
-/// board.clock_mhz) to the YAML text before parsing: the sweep's way to vary one parameter.
+/// board.clock_mhz) to the YAML text before parsing: the sweep's way to vary one parameter. An
+/// empty value, a value that is not YAML or a path through a field that is not a map is refused.
 std::string apply_overrides(const std::string& yaml_text,
                             const std::vector<std::pair<std::string, std::string>>& kv);
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,19 @@ using BeatIn = chan::In<Beat>;
 using BeatOut = chan::Out<Beat>;
 using BeatBuffer = chan::Buffer<Beat>;
 
-/// Cycles a module spent working, stalled by a full output, and waiting for input.
+/// Rows a matching module of slot s sees: its stripe with the SSAD window overlap r = window / 2
+/// above and below, clipped to the image.
+int matching_rows(const Board& b, const Slot& s);
+/// Own cycles per frame of a SAD or a min-finder: one input beat per cycle, W x rows x G beats
+/// (G = ceil(disparities / lanes) groups per pixel).
+std::uint64_t match_frame_cycles(int width, int rows, int groups);
+/// Own cycles per frame of an SSAD: its sequencer's (W rows + r (W + rows)) G slots, the r (W +
+/// rows) flush slots per group consuming no input (sm_ssad's header).
+std::uint64_t ssad_frame_cycles(int width, int rows, int groups, int r);
+
+/// Cycles a module spent working, stalled by a full output, and waiting for input. What counts
+/// as which, per module, is in docs/board.md ("Cycle models and their RTL"); a unit's RTL wrapper
+/// counts the same from the RTL's handshake and state.
 struct Activity {
   std::uint64_t busy = 0, stall = 0, idle = 0;
 };
@@ -319,7 +332,7 @@ class DspLinkModel : public Unit {
  private:
   const FrameData& data_;
   int W_, H_;
-  std::int64_t stall_after_;
+  std::optional<std::int64_t> stall_after_;
   double beats_per_cycle_;  // 0: unlimited
   double tokens_ = 1.0;
   struct Partial {
