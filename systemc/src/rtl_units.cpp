@@ -17,12 +17,16 @@
 #include "Vsm_sad_p3.h"
 #include "Vsm_sad_p8.h"
 #include "Vsm_ssad_p1.h"
+#include "Vsm_ssad_p1___024root.h"  // the sequencer's fire / en (the SSAD's activity counters)
 #include "Vsm_ssad_p3.h"
+#include "Vsm_ssad_p3___024root.h"
 #include "Vsm_ssad_p8.h"
+#include "Vsm_ssad_p8___024root.h"
 #if __has_include("Vsm_sad_p16.h")
 #include "Vsm_min_find_p16.h"
 #include "Vsm_sad_p16.h"
 #include "Vsm_ssad_p16.h"
+#include "Vsm_ssad_p16___024root.h"
 #define SM_HAVE_P16 1
 #endif
 #endif
@@ -108,11 +112,12 @@ class RtlWrapper : public Unit {
     const bool iready = in_ready();  // always read: the front checks its cameras' lock step
     const bool fire_in = valid && iready;
     const bool fire_out = out_valid() && oready;
+    const bool is_busy = busy(fire_in, fire_out), is_stalled = stalled(valid, fire_in);
     if (fire_out) out.PushNB(take_output());
     if (fire_in) accepted(in.Pop());
     m_->clk_i = 1;
     m_->eval();
-    mark(busy(fire_in, fire_out), valid && !fire_in);
+    mark(is_busy, is_stalled);
   }
 
  protected:
@@ -138,8 +143,10 @@ class RtlWrapper : public Unit {
   virtual Beat take_output() = 0;
   /// The input beat of a transfer.
   virtual void accepted(const Beat&) {}
-  /// What counts as a busy cycle (as in the unit's cycle model): an input transfer.
+  /// What counts as a busy and as a stalled cycle (as in the unit's cycle model; read with the
+  /// model settled, before the clock edge): an input transfer, and an input beat that waits.
   virtual bool busy(bool fire_in, bool /*fire_out*/) const { return fire_in; }
+  virtual bool stalled(bool valid, bool fire_in) const { return valid && !fire_in; }
 
  public:
   BeatIn in;
@@ -224,6 +231,12 @@ class RtlMatch : public RtlWrapper<M> {
   }
 
   int d_of(int g, int l) const { return d0_ + g * P + l; }
+
+ public:
+  /// As SadModel and MinFindModel: one input beat per cycle.
+  std::uint64_t frame_cycles() const override { return match_frame_cycles(W_, H_, G_); }
+
+ protected:
 
   /// The packed payload of input beat b (markers clear), computed by fill(port, b) once per
   /// position.
@@ -350,7 +363,7 @@ class RtlSsad
  public:
   RtlSsad(const std::string& name, const Board& b, const Slot& s, const FrameData& data, int rows,
           int y_offset)
-      : Base(name, Kind::Ssad, b, s, data, rows, y_offset) {
+      : Base(name, Kind::Ssad, b, s, data, rows, y_offset), r_(b.params.window / 2) {
     m_->cfg_width_i = static_cast<std::uint8_t>(W_);
     m_->cfg_height_i = static_cast<std::uint8_t>(H_);
     m_->cfg_disp_i = static_cast<std::uint8_t>(s.d1 - s.d0);
@@ -360,6 +373,8 @@ class RtlSsad
     clear(m_->sad_data_i);
     this->reset();
   }
+  /// As SsadModel: the sequencer's slots, flush slots included.
+  std::uint64_t frame_cycles() const override { return ssad_frame_cycles(W_, H_, this->G_, r_); }
 
  private:
   void drive(bool valid, bool oready) override {
@@ -378,6 +393,10 @@ class RtlSsad
   }
   bool in_ready() override { return m_->sad_ready_o; }
   bool out_valid() override { return m_->ssad_valid_o; }
+  /// As SsadModel, from sm_ssad's sequencer: busy when a slot fires (an input transfer or a flush
+  /// slot, which takes no input), stalled when the pipeline is held by the full output register.
+  bool busy(bool, bool) const override { return m_->rootp->sm_ssad__DOT__fire; }
+  bool stalled(bool, bool) const override { return !m_->rootp->sm_ssad__DOT__en; }
   Beat take_output() override {
     const Beat b = this->next_position(true);
     const auto& p = m_->ssad_data_o;
@@ -392,6 +411,8 @@ class RtlSsad
     }
     return b;
   }
+
+  int r_;  // window radius
 };
 
 /// sm_min_find: input SSAD beats, output min-finder beats.

@@ -196,10 +196,13 @@ void require_same_beats(const Chain& model, const Chain& rtl, std::size_t want, 
   }
 }
 
-/// The activity counters of model and RTL agree.
+/// The activity counters and the own cycles per frame of model and RTL agree.
 void check_same_activity(const Chain& model, const Chain& rtl) {
   CHECK(model.unit->activity().busy == rtl.unit->activity().busy);
   CHECK(model.unit->activity().stall == rtl.unit->activity().stall);
+  CHECK(model.unit->activity().idle == rtl.unit->activity().idle);
+  CHECK(rtl.unit->frame_cycles() > 0);
+  CHECK(model.unit->frame_cycles() == rtl.unit->frame_cycles());
 }
 
 }  // namespace
@@ -274,14 +277,22 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   require_same_beats(model, rtl, want, [](const Got& m, const Got& r) {
     return same_position(m, r) && m.b.mf.mf == r.b.mf.mf;
   });
-  // the activity counters agree too (the SSAD model also counts its flush slots as work, which
-  // the wrapper cannot see from the pins: there only the output timing is compared)
-  if (kind != Kind::Ssad) check_same_activity(model, rtl);
-  if (p_go == 1.0 && kind == Kind::Ssad) {
-    // header: without stalls one frame every S = (W H + r (W + H)) G cycles
-    const int r = window / 2;
-    const std::uint64_t S = std::uint64_t(W * H + r * (W + H)) * std::uint64_t(G);
-    CHECK(model.sink->got[want - 1].cycle - model.sink->got[want / 2 - 1].cycle == S);
+  // the activity counters agree too, and mean what docs/board.md says: a matching unit is busy
+  // once per beat of input (the SSAD: per sequencer slot, flush slots included), so over whole
+  // frames it is busy its own cycles per frame, frame after frame
+  check_same_activity(model, rtl);
+  CHECK(rtl.unit->activity().busy == std::uint64_t(frames) * rtl.unit->frame_cycles());
+  const int r = window / 2;
+  const std::uint64_t own = kind == Kind::Ssad ? std::uint64_t(W * H + r * (W + H)) * G
+                                               : std::uint64_t(W * H) * G;
+  CHECK(rtl.unit->frame_cycles() == own);
+  if (p_go == 1.0) {
+    // without stalls one frame every own-cycles-per-frame cycles (sm_ssad header: S = (W H +
+    // r (W + H)) G; the SAD and the min-finder one input beat per cycle)
+    CHECK(model.sink->got[want - 1].cycle - model.sink->got[want / 2 - 1].cycle == own);
+  }
+  if (kind == Kind::Ssad && p_go < 1.0) {
+    CHECK(rtl.unit->activity().stall > 0);  // the back-pressure reaches the sequencer
   }
 }
 
@@ -545,33 +556,90 @@ TEST_CASE("front model agrees with the Verilated sm_front", "[sc][rtl]") {
   }
 }
 
-TEST_CASE("a board with the Verilated front runs like the one with its model", "[sc][rtl]") {
-  // the small board of the other tests (3 cameras 40 x 24, LoG 11), once with front impl: rtl
-  const std::string text = sm::board::test::small_board(40, 24, 16, 4);
-  std::string rtl_text = text;
-  const std::string slot = "{name: front, module: front}";
-  REQUIRE(rtl_text.find(slot) != std::string::npos);
-  rtl_text.replace(rtl_text.find(slot), slot.size(), "{name: front, module: front, impl: rtl}");
+#endif  // SM_BOARD_HAVE_FRONT_RTL
+
+// ---------------------------------------------------------------- whole boards, model vs RTL
+namespace {
+
+/// `text` with impl: rtl on the slots named in `rtl` (written as `{name: <slot>, module: ...}`).
+std::string with_rtl(std::string text, const std::vector<std::string>& rtl) {
+  for (const std::string& slot : rtl) {
+    const std::string key = "{name: " + slot + ", ";
+    const auto at = text.find(key);
+    REQUIRE(at != std::string::npos);
+    text.insert(text.find('}', at), ", impl: rtl");
+  }
+  return text;
+}
+
+/// The board `text` runs alike with the slots `rtl` as Verilated RTL and as cycle models: the
+/// same cycles, latency, bottleneck, and per module the same busy / stall / idle counts and own
+/// cycles per frame. Returns the model's report.
+Report require_same_board(const std::string& text, const std::vector<std::string>& rtl) {
   REQUIRE(install_rtl_units());
   auto m = sm::board::test::make_sim(text);
-  auto r = sm::board::test::make_sim(rtl_text);
+  auto r = sm::board::test::make_sim(with_rtl(text, rtl));
   const Report rm = m.sim->run_direct();
   const Report rr = r.sim->run_direct();
   INFO(rr.to_table());
   CHECK(rr.bit_exact);
   CHECK(rr.cycles == rm.cycles);
   CHECK(rr.latency_first_cycles == rm.latency_first_cycles);
-  const auto front = [](const Report& rep) {
-    for (const auto& mod : rep.modules) {
-      if (mod.name == "front") return mod;
-    }
-    FAIL("no module 'front' in the report");
-    return ModuleReport{};
-  };
-  CHECK(front(rr).impl == "rtl");
-  CHECK(front(rr).act.busy == front(rm).act.busy);
-  CHECK(front(rr).act.stall == front(rm).act.stall);
-  CHECK(front(rr).act.idle == front(rm).act.idle);
+  CHECK(rr.bottleneck == rm.bottleneck);
+  REQUIRE(rr.modules.size() == rm.modules.size());
+  for (std::size_t i = 0; i < rm.modules.size(); ++i) {
+    const ModuleReport& a = rm.modules[i];
+    const ModuleReport& b = rr.modules[i];
+    INFO("module " << a.name);
+    REQUIRE(a.name == b.name);
+    const bool is_rtl = std::find(rtl.begin(), rtl.end(), a.name) != rtl.end();
+    CHECK(b.impl == (is_rtl ? "rtl" : "model"));
+    CHECK(b.act.busy == a.act.busy);
+    CHECK(b.act.stall == a.act.stall);
+    CHECK(b.act.idle == a.act.idle);
+    CHECK(b.frame_cycles == a.frame_cycles);
+    if (is_rtl) CHECK(b.frame_cycles > 0);
+  }
+  return rm;
 }
-#endif  // SM_BOARD_HAVE_FRONT_RTL
+
+}  // namespace
+
+#ifdef SM_BOARD_HAVE_FRONT_RTL
+TEST_CASE("a board with the Verilated front runs like the one with its model", "[sc][rtl]") {
+  // the small board of the other tests (3 cameras 40 x 24, LoG 11), once with front impl: rtl
+  require_same_board(sm::board::test::small_board(40, 24, 16, 4), {"front"});
+}
+#endif
+
+#ifdef SM_BOARD_HAVE_MATCH_RTL
+TEST_CASE("a board with Verilated matching units runs like the one with its models",
+          "[sc][rtl]") {
+  // (cameras, lanes) of the Verilated models, 40 x 24 px, 16 disparities (16, 6 and 2 groups)
+  const auto set = GENERATE(std::pair{2, 1}, std::pair{4, 3}, std::pair{6, 8});
+  // which slots run as RTL: each unit alone, and all of them (with the front when it is built)
+  std::vector<std::vector<std::string>> choices{{"sad0"}, {"ssad0"}, {"mf0"}};
+#ifdef SM_BOARD_HAVE_FRONT_RTL
+  choices.push_back({"front", "sad0", "ssad0", "mf0"});
+#else
+  choices.push_back({"sad0", "ssad0", "mf0"});
+#endif
+  const auto rtl = GENERATE_COPY(from_range(choices));
+  // an unlimited host link (the SSAD's flush slots make it the bottleneck) and a slow one that
+  // stalls the whole chain
+  const bool slow_link = GENERATE(false, true);
+  INFO(set.first << " cameras, " << set.second << " lanes, " << rtl.size() << " RTL slots, "
+                 << (slow_link ? "slow" : "unlimited") << " host link");
+  std::string text = sm::board::test::small_board(40, 24, 16, set.second, set.first);
+  if (slow_link) {
+    const std::string link = "{name: link, module: dsp_link}";
+    text.replace(text.find(link), link.size(), "{name: link, module: dsp_link, link_mbytes_s: 20}");
+  }
+  const Report rm = require_same_board(text, rtl);
+  CHECK(rm.bottleneck == (slow_link ? "link" : "ssad0"));
+  for (const ModuleReport& mod : rm.modules) {
+    if (mod.name == "mf0") CHECK((mod.act.stall > 0) == slow_link);
+  }
+}
+#endif
 #endif  // any RTL
