@@ -24,7 +24,6 @@ struct SimOptions {
   std::string board;
   std::vector<std::string> images, baselines, sets;
   int frames = 0;
-  bool frames_given = false;  ///< --frames on the command line
   std::string engine = "systemc-fused";
   unsigned quantum = sm::board::app::kDefaultQuantum;
   bool quantum_given = false;  ///< --quantum on the command line
@@ -36,7 +35,10 @@ struct SimOptions {
 
 int cmd_simulate(const SimOptions& o) {
   sm::board::Board b = sm::board::app::load(o.board, sm::board::app::parse_sets(o.sets));
-  if (o.frames_given) sm::board::override_frames(b, o.frames);
+  if (o.frames != 0) {
+    b.frames = o.frames;
+    sm::board::validate(b);
+  }
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   if (!o.trace.empty() && fs::path(o.trace).extension() != ".fst") {
     throw InputError("--trace = '" + o.trace + "' must end in .fst (the waveforms are FST)");
@@ -99,17 +101,15 @@ const sm::cli::Registrar kSimulate(
       sub.add_option("--board", o->board, "board configuration file (configs/*.yaml)")->required();
       sub.add_option("images", o->images, "camera images, base first (default: built-in scene)");
       sub.add_option("-b,--baseline", o->baselines, "baseline bx,by of each non-base image");
-      CLI::Option* f =
-          sub.add_option("--frames", o->frames, "frames to simulate (overrides board.frames)");
+      sub.add_option("--frames", o->frames, "frames to simulate (overrides board.frames)");
       sub.add_option("--set", o->sets, "override a field, e.g. --set cameras.width=128 (repeat)");
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("--trace", o->trace, "write every cycle's waveforms to FILE.fst (any engine)");
       sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
       sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
       sub.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
-      return [o, q, f] {
+      return [o, q] {
         o->quantum_given = q->count() > 0;
-        o->frames_given = f->count() > 0;
         return cmd_simulate(*o);
       };
     });

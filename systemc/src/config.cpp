@@ -156,6 +156,7 @@ constexpr Range kChains{1, 16};
 constexpr Range kTablePorts{1, 1 + 16 * (limits::kMaxCameras - 1)};  // a beat's reads at most
 constexpr Range kStallAfter{0, std::int64_t{1} << 50};
 constexpr Range kMinDisparity{-1000, 1000};
+constexpr double kMinLink = 0.001, kMaxLink = 1e6;  // link_mbytes_s
 
 std::int64_t in_range(const std::string& field, std::int64_t v, Range r) {
   if (v < r.lo || v > r.hi) {
@@ -249,7 +250,7 @@ void expand_matching(const YAML::Node& m, Board& b) {
     fail("matching.split = '" + split + "' is not 'disparity' or 'stripe'");
   }
   const int lanes = opt_int(m, "lanes", "matching", kLanes).value_or(8);
-  const std::optional<int> table_ports = opt_int(m, "table_ports", "matching", kTablePorts);
+  const int table_ports = opt_int(m, "table_ports", "matching", kTablePorts).value_or(0);
   const std::optional<int> depth = opt_int(m, "fifo_depth", "matching", kDepth);
   const int D = b.params.disparities, H = b.height;
   const int parts = chains;
@@ -280,7 +281,7 @@ void expand_matching(const YAML::Node& m, Board& b) {
     }
     b.slots.push_back(gc);
     Slot sad = gc, ssad = gc, mf = gc;
-    sad.table_ports = ssad.table_ports = mf.table_ports = std::nullopt;
+    sad.table_ports = ssad.table_ports = mf.table_ports = 0;
     sad.name = "sad" + s, sad.kind = Kind::Sad;
     ssad.name = "ssad" + s, ssad.kind = Kind::Ssad;
     mf.name = "mf" + s, mf.kind = Kind::MinFind;
@@ -462,12 +463,15 @@ void parse_slots(const YAML::Node& root, Board& b) {
     slot.given.lanes = opt_int(s, "lanes", w, kLanes);
     slot.given.disparities = opt_pair(s, "disparities", w);
     slot.given.stripe = opt_pair(s, "stripe", w);
-    slot.table_ports = opt_int(s, "table_ports", w, kTablePorts);
+    slot.table_ports = opt_int(s, "table_ports", w, kTablePorts).value_or(0);
     if (const auto n = given(s, "stall_after", w)) {
       const std::string f = w + ".stall_after";
       slot.stall_after = in_range(f, to_integer(*n, f), kStallAfter);
     }
-    slot.link_mbytes_s = opt_number(s, "link_mbytes_s", w);
+    if (const auto v = opt_number(s, "link_mbytes_s", w)) {
+      in_range(w + ".link_mbytes_s", *v, kMinLink, kMaxLink);
+      slot.link_mbytes_s = *v;
+    }
     b.slots.push_back(slot);
   }
 }
@@ -623,15 +627,18 @@ void check_slots(Board& b) {
     if (!is_matching(s.kind) && (g.lanes || g.disparities || g.stripe)) {
       fail(w + ": lanes / disparities / stripe apply only to gc, sad, ssad, min_find");
     }
-    if (s.table_ports) {
+    // 0: not given (a board file cannot give 0)
+    if (s.table_ports != 0) {
       if (s.kind != Kind::Gc) fail(w + ".table_ports applies only to gc");
-      in_range(w + ".table_ports", *s.table_ports, kTablePorts);
+      in_range(w + ".table_ports", s.table_ports, kTablePorts);
     }
-    if ((s.stall_after || s.link_mbytes_s) && s.kind != Kind::DspLink) {
+    if ((s.stall_after || s.link_mbytes_s != 0) && s.kind != Kind::DspLink) {
       fail(w + ".stall_after / link_mbytes_s apply only to dsp_link");
     }
     if (s.stall_after) in_range(w + ".stall_after", *s.stall_after, kStallAfter);
-    if (s.link_mbytes_s) in_range(w + ".link_mbytes_s", *s.link_mbytes_s, 0.001, 1e6);
+    if (s.link_mbytes_s != 0) {
+      in_range(w + ".link_mbytes_s", s.link_mbytes_s, kMinLink, kMaxLink);
+    }
   }
   const auto exactly_one = [&](Kind k) {
     if (n[k] != 1) {
@@ -871,12 +878,6 @@ void validate(Board& b) {
   for (const Slot& s : b.slots) n_merge += s.kind == Kind::Merge;
   check_coverage(b, n_merge);
   check_link_width(b);
-}
-
-void override_frames(Board& b, std::int64_t frames, const std::string& option) {
-  in_range(option, frames, kFrames);
-  b.frames = static_cast<int>(frames);
-  validate(b);
 }
 
 namespace {

@@ -233,9 +233,9 @@ GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGa
   ye0_ = std::max(0, s.y0 - r);
   ye1_ = std::min(H_, s.y1 + r);
   iy_ = ye0_;
-  if (s.table_ports) {
+  if (s.table_ports > 0) {
     const int reads = 1 + s.lanes * (b.cameras - 1);
-    ii_ = static_cast<unsigned>((reads + *s.table_ports - 1) / *s.table_ports);
+    ii_ = static_cast<unsigned>((reads + s.table_ports - 1) / s.table_ports);
   }
   if (gate_ != nullptr) gate_id_ = gate_->add();
   ins_ = {{"in", &in}};
@@ -582,9 +582,9 @@ DspLinkModel::DspLinkModel(const std::string& name, const Board& b, const Slot& 
       H_(b.height),
       stall_after_(s.stall_after) {
   beats_per_cycle_ = 0;
-  if (s.link_mbytes_s) {
+  if (s.link_mbytes_s > 0) {
     const double bytes = (82 + 7) / 8;
-    beats_per_cycle_ = *s.link_mbytes_s / (bytes * b.clock_mhz);
+    beats_per_cycle_ = s.link_mbytes_s / (bytes * b.clock_mhz);
   }
   ins_ = {{"in", &in}};
 }

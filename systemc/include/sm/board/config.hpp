@@ -40,11 +40,13 @@ struct Slot {
   int lanes = 0;       ///< disparities per beat, 1..16
   int d0 = 0, d1 = 0;  ///< disparity sub-range [d0, d1)
   int y0 = 0, y1 = 0;  ///< image stripe (output rows) [y0, y1)
-  /// gc: table-memory reads per cycle (not given: as many as a beat needs)
-  std::optional<int> table_ports{};
+  /// gc: table-memory reads per cycle; 0: not given, as many as a beat needs (a board file gives
+  /// 1..81)
+  int table_ports = 0;
   // dsp_link
   std::optional<std::int64_t> stall_after{};  ///< stop reading after this many beats (none: never)
-  std::optional<double> link_mbytes_s{};      ///< host link bandwidth, MB/s (none: unlimited)
+  /// host link bandwidth, MB/s; 0: not given, unlimited (a board file gives 0.001..10^6)
+  double link_mbytes_s = 0;
 };
 
 /// \brief One crossbar route: an output port to one or more input ports (multicast).
@@ -103,10 +105,6 @@ Board load_board(const std::string& path);
 /// Checks everything and resolves each slot's fields from its `given` ones (called by
 /// parse_board; call again after editing a Board in code).
 void validate(Board& b);
-
-/// Sets b.frames to `frames` (a command line's override, `option` names it in errors: the range
-/// of board.frames) and validates the board.
-void override_frames(Board& b, std::int64_t frames, const std::string& option = "--frames");
 
 /// Applies "key=value" overrides (dotted paths like cameras.width, slots.gc0.lanes,
 /// board.clock_mhz) to the YAML text before parsing: the sweep's way to vary one parameter. An
