@@ -9,10 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 
-<<<<<<< HEAD
 #include <opencv2/imgcodecs.hpp>
-=======
->>>>>>> wt-detect
 #include <opencv2/imgproc.hpp>
 #include <plplot.h>
 
@@ -84,11 +81,7 @@ const char* glyph(Marker m) {
   switch (m) {
     case Marker::circle: return "#(840)";
     case Marker::square: return "#(841)";
-<<<<<<< HEAD
     case Marker::cross: return "\u00d7";  // multiplication sign
-=======
-    case Marker::cross: return "#(229)";
->>>>>>> wt-detect
     case Marker::triangle: return "#(842)";
     default: return "";
   }
@@ -123,7 +116,6 @@ std::pair<double, double> limits(const Axis& a, Range r, bool from_zero) {
   return {a.min.value_or(lo), a.max.value_or(hi)};
 }
 
-<<<<<<< HEAD
 /// Tick labels of a log2 x axis: the value itself (2^k).
 void log2_label(PLINT axis, PLFLT value, char* out, PLINT len, PLPointer) {
   std::snprintf(out, static_cast<std::size_t>(len), "%.6g", axis == PL_X_AXIS ? std::exp2(value) : value);
@@ -140,15 +132,6 @@ void category_label(PLINT axis, PLFLT value, char* out, PLINT len, PLPointer dat
     text = escaped(names[static_cast<std::size_t>(i)]);
   }
   std::snprintf(out, static_cast<std::size_t>(len), "%s", text.c_str());
-=======
-/// Tick labels of a log2 axis: the value itself (2^k).
-void log2_label(PLINT axis, PLFLT value, char* out, PLINT len, PLPointer) {
-  if (axis == PL_X_AXIS) {
-    std::snprintf(out, static_cast<std::size_t>(len), "%.6g", std::exp2(value));
-  } else {
-    std::snprintf(out, static_cast<std::size_t>(len), "%.6g", value);
-  }
->>>>>>> wt-detect
 }
 
 void draw_series(const Series& s, const Axis& xa) {
@@ -204,7 +187,6 @@ void draw_legend(const std::vector<Series>& all) {
   }
   plscol0(15, 0, 0, 0);
   PLFLT lw = 0, lh = 0;
-<<<<<<< HEAD
   // Above the plot, under the title, two entries per row: it never hides a curve or a note.
   const PLINT columns = std::min<PLINT>(n, 2), rows = (n + columns - 1) / columns;
   plschr(0, 0.8);
@@ -212,13 +194,6 @@ void draw_legend(const std::vector<Series>& all) {
            columns, n, opt.data(), 1.0, 1.0, 2.0, 0.0, tcol.data(), ptext.data(), zero.data(),
            zero.data(), zerof.data(), zerof.data(), lcol.data(), lsty.data(), lwid.data(),
            scol.data(), sscale.data(), snum.data(), psym.data());
-=======
-  // One row above the plot, under the title: it never hides a curve or a note.
-  pllegend(&lw, &lh, 0, PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0.0, 0.01, 0.1, 0, 15, 1, 1, n, n,
-           opt.data(), 1.0, 0.8, 2.0, 1.0,
-           tcol.data(), ptext.data(), zero.data(), zero.data(), zerof.data(), zerof.data(), lcol.data(),
-           lsty.data(), lwid.data(), scol.data(), sscale.data(), snum.data(), psym.data());
->>>>>>> wt-detect
 }
 
 }  // namespace
@@ -239,7 +214,6 @@ cv::Mat render(const Figure& f) {
   const std::lock_guard<std::mutex> lock(g_plplot);
   Canvas canvas(f.width, f.height);
   plschr(0, 0.9);
-<<<<<<< HEAD
   plvpor(0.10, f.y2 ? 0.88 : 0.95, 0.13, 0.80);
   colour({0, 0, 0});
   plwind(x0, x1, y0, y1);
@@ -253,16 +227,6 @@ cv::Mat render(const Figure& f) {
   plslabelfunc(nullptr, nullptr);
   pllab(escaped(f.x.label).c_str(), escaped(f.y.label).c_str(), "");
   plmtex("t", 6.0, 0.5, 0.5, escaped(f.title).c_str());
-=======
-  plvpor(0.10, f.y2 ? 0.88 : 0.95, 0.13, 0.84);
-  colour({0, 0, 0});
-  plwind(x0, x1, y0, y1);
-  if (f.x.log2) plslabelfunc(log2_label, nullptr);
-  plbox(f.x.log2 ? "bcnstog" : "bcnstg", f.x.log2 ? 1.0 : 0.0, 0, f.y2 ? "bnstvg" : "bcnstvg", 0, 0);
-  plslabelfunc(nullptr, nullptr);
-  pllab(escaped(f.x.label).c_str(), escaped(f.y.label).c_str(), "");
-  plmtex("t", 4.5, 0.5, 0.5, escaped(f.title).c_str());
->>>>>>> wt-detect
   for (const auto& s : f.series) {
     if (!s.right_axis) draw_series(s, f.x);
   }
@@ -323,13 +287,10 @@ cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, in
   return canvas.finish();
 }
 
-<<<<<<< HEAD
 std::string png_bytes(const cv::Mat& img) {
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
   return std::string(buf.begin(), buf.end());
 }
 
-=======
->>>>>>> wt-detect
 }  // namespace sm::plot

@@ -1,10 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Line plots and colour bars drawn with PLplot (cairo memory device) into OpenCV images, so that
-<<<<<<< HEAD
 // callers write them with their other outputs (png_bytes, lut_io::OutputSet).
-=======
-// callers keep writing them with io::write_png (atomic, all-or-nothing).
->>>>>>> wt-detect
 #pragma once
 
 #include <optional>
@@ -44,11 +40,8 @@ struct Note {
 struct Axis {
   std::string label;            ///< include the unit, e.g. "frame rate (frames/s)"
   bool log2 = false;            ///< x only: positions are log2(value), ticks at powers of two
-<<<<<<< HEAD
   /// x only: names at positions 0, 1, 2 ... (a categorical axis, e.g. board names)
   std::vector<std::string> categories;
-=======
->>>>>>> wt-detect
   std::optional<double> min, max;  ///< not given: from the data (y axes start at 0)
 };
 
@@ -70,10 +63,7 @@ cv::Mat render(const Figure& f);
 /// under a picture with cv::vconcat.
 cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, int colormap);
 
-<<<<<<< HEAD
 /// The image encoded as PNG bytes (for all-or-nothing output sets, lut_io::OutputSet).
 std::string png_bytes(const cv::Mat& img);
 
-=======
->>>>>>> wt-detect
 }  // namespace sm::plot
