@@ -15,7 +15,7 @@
 
 #include "sim_common.hpp"
 #include "sm/golden/pipeline.hpp"
-#include "sm/sw/lut_io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/plot.hpp"
 #include "sm/sw/post.hpp"
 
@@ -108,7 +108,7 @@ int cmd_simulate(const SimOptions& o) {
   sm::post::DisparityOptions dopt;
   dopt.min_disparity = b.min_disparity;
   const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim->sink().last_frame(), dopt);
-  sm::lut_io::OutputSet out;
+  sm::io::OutputTransaction out;
   out.add(f_disp.string(), sm::plot::png_bytes(sm::io::to_mat(disp)));
   out.add(f_col.string(), sm::plot::png_bytes(sm::io::colorize_disparity(
                               disp, sm::limits::kSubpix * (b.min_disparity + b.params.disparities - 1))));

@@ -17,7 +17,7 @@
 #include "sim_common.hpp"
 #include "sm/board/plot.hpp"
 #include "sm/golden/pipeline.hpp"
-#include "sm/sw/lut_io.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/plot.hpp"
 
 namespace {
@@ -238,7 +238,7 @@ int cmd_sweep(const SweepOptions& o) {
   fs::create_directories(dir);
   const json summary{{"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel},
                      {"failed", failed}, {"points", all}};
-  sm::lut_io::OutputSet out;  // all files or none
+  sm::io::OutputTransaction out;  // all files or none
   out.add((dir / "sweep.txt").string(), table.str());
   out.add((dir / "sweep.csv").string(), csv.str());
   out.add((dir / "sweep.json").string(), summary.dump(2) + "\n");

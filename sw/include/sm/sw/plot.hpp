@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Line plots and colour bars drawn with PLplot (cairo memory device) into OpenCV images, so that
-// callers write them with their other outputs (png_bytes, lut_io::OutputSet).
+// callers write them with their other outputs (png_bytes, io::OutputTransaction).
 #pragma once
 
 #include <optional>
@@ -63,7 +63,7 @@ cv::Mat render(const Figure& f);
 /// under a picture with cv::vconcat.
 cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, int colormap);
 
-/// The image encoded as PNG bytes (for all-or-nothing output sets, lut_io::OutputSet).
+/// The image encoded as PNG bytes (for all-or-nothing output sets, io::OutputTransaction).
 std::string png_bytes(const cv::Mat& img);
 
 }  // namespace sm::plot
