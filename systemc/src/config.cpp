@@ -82,7 +82,7 @@ void refuse_duplicates(const YAML::Node& n, const std::string& where) {
 void allow_keys(const YAML::Node& map, const std::string& where, std::set<std::string> keys) {
   if (!map.IsMap()) fail(where + " = " + shown(map) + " is not a map");
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : shown(kv.first);
     if (!keys.count(k)) {
       std::string list;
       for (const auto& a : keys) list += (list.empty() ? "" : ", ") + a;
@@ -146,7 +146,7 @@ struct Range {
 };
 constexpr Range kFrames{1, 1000};
 constexpr Range kWatchdog{1, 1'000'000'000'000};
-constexpr Range kImage{1, 2048};  // = limits::kMaxWidth, kMaxHeight
+constexpr Range kWidth{1, limits::kMaxWidth}, kHeight{1, limits::kMaxHeight};
 constexpr Range kBlank{0, 100000};
 constexpr Range kDepth{1, 1 << 20};
 constexpr Range kLinkWidth{1, 1 << 16};
@@ -415,8 +415,8 @@ void parse_cameras(const YAML::Node& root, Board& b) {
              {"count", "width", "height", "pixel_clock_mhz", "h_blank", "v_blank", "mode"});
   const Range cams{limits::kMinCameras, limits::kMaxCameras};
   b.cameras = required(opt_int(cam, "count", "cameras", cams), "cameras.count");
-  b.width = required(opt_int(cam, "width", "cameras", kImage), "cameras.width");
-  b.height = required(opt_int(cam, "height", "cameras", kImage), "cameras.height");
+  b.width = required(opt_int(cam, "width", "cameras", kWidth), "cameras.width");
+  b.height = required(opt_int(cam, "height", "cameras", kHeight), "cameras.height");
   b.pixel_clock_mhz =
       required(opt_number(cam, "pixel_clock_mhz", "cameras"), "cameras.pixel_clock_mhz");
   b.h_blank = opt_int(cam, "h_blank", "cameras", kBlank).value_or(0);
@@ -570,8 +570,8 @@ void check_scalars(Board& b) {
     in_range("board.watchdog_cycles", static_cast<std::int64_t>(b.watchdog_cycles), kWatchdog);
   }
   in_range("cameras.count", b.cameras, Range{limits::kMinCameras, limits::kMaxCameras});
-  in_range("cameras.width", b.width, Range{1, limits::kMaxWidth});
-  in_range("cameras.height", b.height, Range{1, limits::kMaxHeight});
+  in_range("cameras.width", b.width, kWidth);
+  in_range("cameras.height", b.height, kHeight);
   in_range("cameras.pixel_clock_mhz", b.pixel_clock_mhz, 0.001, 10000);
   if (b.pixel_clock_mhz > b.clock_mhz) {
     fail("cameras.pixel_clock_mhz = " + num(b.pixel_clock_mhz) + " is above board.clock_mhz = " +

@@ -242,7 +242,13 @@ TEST_CASE("every field refuses null, empty, NaN, inf, a wrong type and values ou
       {"slots.link.link_mbytes_s", "0", nullptr}, {"slots.link.link_mbytes_s", ".nan", nullptr},
       {"slots.link.link_mbytes_s", ".inf", nullptr},
       {"pipeline.window", "", nullptr},  // --set pipeline.window='' (the shell's empty value)
+      {"pipeline", "~", "null"},                  {"cameras", "[1]", nullptr},
+      {"crossbar", "5", nullptr},                 {"crossbar.routes", "~", "null"},
   });
+  const std::string no_slots = small_board().substr(0, small_board().find("slots:\n"));
+  require_refused(no_slots + "slots: ~\n", "slots", "null");
+  require_refused(no_slots + "slots: {a: 1}\n", "slots", "{a: 1}");
+  require_refused(no_slots + "slots:\n  - {name: dig, module: ''}\n", "slots.dig.module", "''");
   // the shorthand
   require_refusals(sm::board::test::chains_board(2, "disparity"), {
       {"matching.lanes", "0", nullptr},        {"matching.lanes", "~", "null"},

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: MIT
 // The cycle models against their Verilated RTL: the same input beats under the same seeded random
 // input gaps and output back-pressure give the same output beats in the same cycles (and the
-// RTL's data equals the golden model, which the wrapper checks beat by beat).
+// RTL's data equals the golden model, which the wrapper checks beat by beat), and the board's RTL
+// wrappers count the same busy / stall / idle cycles and own cycles per frame as the models.
 // - SAD, SSAD and min-finder (their own sm_sad / sm_ssad / sm_min_find models of rtl/match, the
 //   board's impl: rtl wrappers): 1, 3, 8 (and 16) lanes, two
 //   windows, two back-to-back frames, with and without stalls;
 // - geometry compensation (sm_gc models of rtl/gc): 4 camera/lane sets, three frames;
 // - the front (sm_front models of rtl/front: LoG + compressor of every camera, joined): kernel
 //   sides 3 and 11, frames from 1 x 1 px to 64 x 64 px (also narrower or lower than the kernel
-//   radius), 2 .. 6 cameras, two back-to-back frames, four stall patterns.
+//   radius), 2 .. 6 cameras, two back-to-back frames, four stall patterns;
+// - whole boards with the front, the SAD, the SSAD, the min-finder or all of them as RTL: the same
+//   cycles, latency, bottleneck and per-module counters as with the models.
 #include <catch2/catch.hpp>
 
 #if !defined(SM_BOARD_HAVE_MATCH_RTL) && !defined(SM_BOARD_HAVE_FRONT_RTL)

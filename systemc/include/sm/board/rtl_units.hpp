@@ -10,7 +10,9 @@
 // position and values on a mismatch); downstream it sends the same index beats as the cycle
 // models, so a board can mix both. Matching models exist for 40 x 24 px, 16 disparities at most
 // and (cameras, lanes) = (2, 1), (4, 3), (6, 8) (and (3, 16), 40 disparities, when built); the
-// front model for 64 x 64 px at most, 2..6 cameras, log_size 3 or 11.
+// front model for 64 x 64 px at most, 2..6 cameras, log_size 3 or 11. Each wrapper counts busy /
+// stall / idle cycles as its unit's cycle model does (the SSAD from its sequencer's fire and en;
+// docs/board.md) and reports the model's own cycles per frame.
 #pragma once
 
 #include <memory>
