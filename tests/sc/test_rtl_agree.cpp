@@ -137,6 +137,29 @@ std::vector<Beat> pixel_beats(int frames, int W, int H, int cams, Value value) {
   return beats;
 }
 
+/// A matching unit's input stream: per pixel in raster order G group beats, `frames` frames.
+std::vector<Beat> group_beats(int frames, int W, int H, int G) {
+  std::vector<Beat> beats;
+  for (int f = 0; f < frames; ++f) {
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        for (int g = 0; g < G; ++g) {
+          Beat bt;
+          bt.frame = static_cast<std::uint32_t>(f);
+          bt.x = static_cast<std::uint16_t>(x);
+          bt.y = static_cast<std::uint16_t>(y);
+          bt.g = static_cast<std::uint16_t>(g);
+          bt.sof = x == 0 && y == 0 && g == 0;
+          bt.eop = g == G - 1;
+          bt.eol = bt.eop && x == W - 1;
+          beats.push_back(bt);
+        }
+      }
+    }
+  }
+  return beats;
+}
+
 /// source -> FIFO a -> unit -> FIFO b -> sink on k, under the seeded stall pattern: the source
 /// offers a beat with probability p_in, the sink (seed + 1) takes one with probability p_out.
 Chain chain(sm::chan::Kernel& k, std::unique_ptr<Unit> unit, const std::vector<Beat>& beats,
@@ -241,26 +264,8 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
       [](int c) { return sm::lut::Baseline{c % 2 ? 1.0 * c : -1.0 * c, 0.0}; });
   data.want_subrange(0, D);
   data.prepare();
-  // the unit's input stream: per pixel in raster order, G groups
   const int G = (D + lanes - 1) / lanes;
-  std::vector<Beat> beats;
-  for (int f = 0; f < frames; ++f) {
-    for (int y = 0; y < H; ++y) {
-      for (int x = 0; x < W; ++x) {
-        for (int g = 0; g < G; ++g) {
-          Beat bt;
-          bt.frame = static_cast<std::uint32_t>(f);
-          bt.x = static_cast<std::uint16_t>(x);
-          bt.y = static_cast<std::uint16_t>(y);
-          bt.g = static_cast<std::uint16_t>(g);
-          bt.sof = x == 0 && y == 0 && g == 0;
-          bt.eop = g == G - 1;
-          bt.eol = bt.eop && x == W - 1;
-          beats.push_back(bt);
-        }
-      }
-    }
-  }
+  const std::vector<Beat> beats = group_beats(frames, W, H, G);
   const std::uint32_t seed = Catch::rngSeed() * 7 + static_cast<std::uint32_t>(lanes);
   sm::chan::Kernel k;
   std::unique_ptr<Unit> unit;
