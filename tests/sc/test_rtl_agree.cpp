@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: MIT
 // The cycle models against their Verilated RTL: the same input beats under the same seeded random
 // input gaps and output back-pressure give the same output beats in the same cycles (and the
-// RTL's data equals the golden model, which the wrapper checks beat by beat).
+// RTL's data equals the golden model, which the wrapper checks beat by beat), and the board's RTL
+// wrappers count the same busy / stall / idle cycles and own cycles per frame as the models.
 // - SAD, SSAD and min-finder (their own sm_sad / sm_ssad / sm_min_find models of rtl/match, the
 //   board's impl: rtl wrappers): 1, 3, 8 (and 16) lanes, two
 //   windows, two back-to-back frames, with and without stalls;
 // - geometry compensation (sm_gc models of rtl/gc): 4 camera/lane sets, three frames;
 // - the front (sm_front models of rtl/front: LoG + compressor of every camera, joined): kernel
 //   sides 3 and 11, frames from 1 x 1 px to 64 x 64 px (also narrower or lower than the kernel
-//   radius), 2 .. 6 cameras, two back-to-back frames, four stall patterns.
+//   radius), 2 .. 6 cameras, two back-to-back frames, four stall patterns;
+// - whole boards with the front, the SAD, the SSAD, the min-finder or all of them as RTL: the same
+//   cycles, latency, bottleneck and per-module counters as with the models.
 #include <catch2/catch.hpp>
 
 #if !defined(SM_BOARD_HAVE_MATCH_RTL) && !defined(SM_BOARD_HAVE_FRONT_RTL)
@@ -134,6 +137,29 @@ std::vector<Beat> pixel_beats(int frames, int W, int H, int cams, Value value) {
   return beats;
 }
 
+/// A matching unit's input stream: per pixel in raster order G group beats, `frames` frames.
+std::vector<Beat> group_beats(int frames, int W, int H, int G) {
+  std::vector<Beat> beats;
+  for (int f = 0; f < frames; ++f) {
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        for (int g = 0; g < G; ++g) {
+          Beat bt;
+          bt.frame = static_cast<std::uint32_t>(f);
+          bt.x = static_cast<std::uint16_t>(x);
+          bt.y = static_cast<std::uint16_t>(y);
+          bt.g = static_cast<std::uint16_t>(g);
+          bt.sof = x == 0 && y == 0 && g == 0;
+          bt.eop = g == G - 1;
+          bt.eol = bt.eop && x == W - 1;
+          beats.push_back(bt);
+        }
+      }
+    }
+  }
+  return beats;
+}
+
 /// source -> FIFO a -> unit -> FIFO b -> sink on k, under the seeded stall pattern: the source
 /// offers a beat with probability p_in, the sink (seed + 1) takes one with probability p_out.
 Chain chain(sm::chan::Kernel& k, std::unique_ptr<Unit> unit, const std::vector<Beat>& beats,
@@ -238,26 +264,8 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
       [](int c) { return sm::lut::Baseline{c % 2 ? 1.0 * c : -1.0 * c, 0.0}; });
   data.want_subrange(0, D);
   data.prepare();
-  // the unit's input stream: per pixel in raster order, G groups
   const int G = (D + lanes - 1) / lanes;
-  std::vector<Beat> beats;
-  for (int f = 0; f < frames; ++f) {
-    for (int y = 0; y < H; ++y) {
-      for (int x = 0; x < W; ++x) {
-        for (int g = 0; g < G; ++g) {
-          Beat bt;
-          bt.frame = static_cast<std::uint32_t>(f);
-          bt.x = static_cast<std::uint16_t>(x);
-          bt.y = static_cast<std::uint16_t>(y);
-          bt.g = static_cast<std::uint16_t>(g);
-          bt.sof = x == 0 && y == 0 && g == 0;
-          bt.eop = g == G - 1;
-          bt.eol = bt.eop && x == W - 1;
-          beats.push_back(bt);
-        }
-      }
-    }
-  }
+  const std::vector<Beat> beats = group_beats(frames, W, H, G);
   const std::uint32_t seed = Catch::rngSeed() * 7 + static_cast<std::uint32_t>(lanes);
   sm::chan::Kernel k;
   std::unique_ptr<Unit> unit;
