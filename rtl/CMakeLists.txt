@@ -58,6 +58,7 @@ function(sm_rtl_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/rtl)
   target_link_libraries(${name} PRIVATE sm_test_main sm_vmodels sm_sw)
   target_compile_definitions(${name} PRIVATE
+    SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
     SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data"
     SM_TEST_TMP="${PROJECT_BINARY_DIR}/rtl_tmp")

@@ -26,7 +26,7 @@ catch_discover_tests(test_sw PROPERTIES LABELS sw SKIP_REGULAR_EXPRESSION "SKIPP
 
 add_executable(test_system ${SM_TEST_SYSTEM})
 target_link_libraries(test_system PRIVATE sm_test_main sm_sw sm_warnings)
-target_compile_definitions(test_system PRIVATE
+target_compile_definitions(test_system PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
   SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 catch_discover_tests(test_system PROPERTIES LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")

@@ -113,7 +113,7 @@ sm::compact::CompactTable random_compact(Geometry geo, int cams, Mode mode, std:
 /// small rotations) scaled to a kMaxW x kMaxH image, its first `cams` cameras.
 sm::compact::CompactTable fitted_compact(int cams, int d_count, int g, int t) {
   const std::filesystem::path file =
-      std::filesystem::path(__FILE__).parent_path() / "../../configs/rigs/line3.yaml";
+      std::filesystem::path(SM_CONFIGS) / "rigs/line3.yaml";
   sm::rig::Rig rig = sm::rig::load(file.string());
   std::vector<std::string> names;
   for (int c = 0; c < cams; ++c) names.push_back(rig.cameras[sz(c)].name);

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kRigs = fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "rigs";
+const fs::path kRigs = fs::path(SM_CONFIGS) / "rigs";
 
 bool have(const fs::path& f) {
   if (fs::exists(f)) return true;
