@@ -87,8 +87,13 @@ int cmd_chessboard(const ChessOptions& o) {
                      std::to_string(o.cameras) + " cameras");
   }
   sm::calib::BoardOptions board{cols, rows, o.square};
-  sm::calib::Calibration cal = sm::calib::calibrate_chessboard(views, names, board);
+  sm::calib::Calibration cal =
+      sm::calib::calibrate_chessboard(views, names, board, [](const std::string& line) {
+        std::fprintf(stderr, "calibrate: %s\n", line.c_str());
+      });
   cal.rig.name = o.name.empty() ? "chessboard calibration" : o.name;
+  const std::string warning = sm::rig::x_axis_warning(cal.rig, sm::rig::rectify(cal.rig));
+  if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   const auto& r = cal.report;
   std::ostringstream comment;
   comment << "Written by stereomachine calibrate chessboard: board " << cols << "x" << rows

@@ -259,6 +259,7 @@ int cmd_lut(const LutOptions& o) {
     const sm::rig::Rig rig = sm::rig::load(o.rig).select(o.cameras);
     auto m = std::make_unique<sm::rig::RigMapping>(rig, o.disparities, o.min_disparity);
     const auto& r = m->rectification();
+    if (r.ambiguous_x) std::fprintf(stderr, "warning: %s\n", sm::rig::x_axis_warning(rig, r).c_str());
     json base = json::array();
     for (const auto& b : r.baseline) base.push_back({b.x(), b.y(), b.z()});
     source = {{"rig", o.rig},

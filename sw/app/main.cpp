@@ -55,9 +55,9 @@ int main(int argc, char** argv) {
                  e.err.c_str());
     return sm::cli::kExitBadInput;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory: the images, disparities and cameras asked for need "
-                         "more memory than this machine gives (use --downscale or fewer "
-                         "disparities)\n");
+    std::fprintf(stderr, "error: out of memory: the images, cameras and disparities asked for need "
+                         "more memory than this machine gives (try fewer disparities or cameras, "
+                         "or smaller images)\n");
     return sm::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());

@@ -68,12 +68,13 @@ bool find_corners(const cv::Mat& grey, const BoardOptions& b, const std::string&
   return true;
 }
 
-/// Reads every image (all of one size) and finds the board in each, printing one progress line
-/// per image on stderr; corners[v][c] stays empty where the board is not found.
+/// Reads every image (all of one size) and finds the board in each, reporting each image to
+/// progress; corners[v][c] stays empty where the board is not found.
 std::vector<std::vector<Corners>> find_all_corners(const std::vector<std::vector<std::string>>& views,
                                                    const std::vector<std::string>& names,
                                                    const BoardOptions& board, cv::Size& size,
-                                                   CalibrationReport& report) {
+                                                   CalibrationReport& report,
+                                                   const Progress& progress) {
   const std::size_t n = names.size();
   std::vector<std::vector<Corners>> corners(views.size(), std::vector<Corners>(n));
   for (std::size_t v = 0; v < views.size(); ++v) {
@@ -102,11 +103,14 @@ std::vector<std::vector<Corners>> find_all_corners(const std::vector<std::vector
         report.skipped.push_back(file + ": board " + std::to_string(board.cols) + "x" +
                                  std::to_string(board.rows) + " not found");
       }
+      if (!progress) continue;
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "calibrate: view %zu/%zu camera '%s' %s (%dx%d%s): board %s, %.1f s\n",
-                   v + 1, views.size(), names[c].c_str(), file.c_str(), grey.cols, grey.rows,
-                   factor > 1 ? (", searched at 1/" + std::to_string(factor)).c_str() : "",
-                   found ? "found" : "NOT found", s);
+      char line[64];
+      std::snprintf(line, sizeof line, "): board %s, %.1f s", found ? "found" : "NOT found", s);
+      progress("view " + std::to_string(v + 1) + "/" + std::to_string(views.size()) + " camera '" +
+               names[c] + "' " + file + " (" + std::to_string(grey.cols) + "x" +
+               std::to_string(grey.rows) +
+               (factor > 1 ? ", searched at 1/" + std::to_string(factor) : "") + line);
     }
   }
   return corners;
@@ -150,7 +154,7 @@ std::vector<std::vector<std::string>> read_image_list(const std::string& path, i
 
 Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& views,
                                  const std::vector<std::string>& names,
-                                 const BoardOptions& board) {
+                                 const BoardOptions& board, const Progress& progress) {
   const int n = static_cast<int>(names.size());
   if (n < 2 || n > 6) {
     throw std::invalid_argument("cameras = " + std::to_string(n) + " is out of range [2, 6]");
@@ -183,7 +187,7 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
   cv::Size size;
   Calibration out;
   const std::vector<std::vector<Corners>> corners =
-      find_all_corners(views, names, board, size, out.report);
+      find_all_corners(views, names, board, size, out.report, progress);
   std::vector<cv::Mat> k(static_cast<std::size_t>(n)), dist(static_cast<std::size_t>(n));
   for (int c = 0; c < n; ++c) {
     std::vector<std::vector<cv::Point3f>> obj;

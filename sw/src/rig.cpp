@@ -322,6 +322,16 @@ Eigen::Matrix3d Rectification::camera_rotation(const Rig& rig, int c) const {
   return R * rig.cameras[static_cast<std::size_t>(c)].R.transpose();
 }
 
+std::string x_axis_warning(const Rig& rig, const Rectification& r) {
+  if (!r.ambiguous_x) return "";
+  char angle[32];
+  std::snprintf(angle, sizeof angle, "%.1f", r.x_angle_deg);
+  return "camera 1 '" + rig.cameras[1].name + "' baseline runs at " + angle +
+         " degrees to the base camera's rows, within 5 degrees of the diagonal: the rectified x "
+         "axis follows the base's " + (r.x_angle_deg <= 45.0 ? "+x" : "+y") +
+         " axis, and a rotation of a few degrees would switch it";
+}
+
 Rectification rectify(const Rig& rig) {
   rig.validate();
   const Camera& base = rig.cameras[0];
@@ -335,15 +345,8 @@ Rectification rectify(const Rig& rig) {
   const double ax = x.dot(base.R.row(0).transpose()), ay = x.dot(base.R.row(1).transpose());
   const double axis = std::abs(ax) >= std::abs(ay) ? ax : ay;
   if (axis < 0) x = -x;
-  const double angle = std::atan2(std::abs(ay), std::abs(ax)) * 180.0 / M_PI;  // 0: along rows
-  r.ambiguous_x = std::abs(angle - 45.0) < 5.0;
-  if (r.ambiguous_x) {
-    std::fprintf(stderr,
-                 "warning: camera 1 '%s' baseline runs at %.1f degrees to the base camera's rows, "
-                 "within 5 degrees of the diagonal: the rectified x axis follows the base's %s "
-                 "axis, and a rotation of a few degrees would switch it\n",
-                 rig.cameras[1].name.c_str(), angle, angle <= 45.0 ? "+x" : "+y");
-  }
+  r.x_angle_deg = std::atan2(std::abs(ay), std::abs(ax)) * 180.0 / M_PI;  // 0: along rows
+  r.ambiguous_x = std::abs(r.x_angle_deg - 45.0) < 5.0;
   Vector3d z0 = Vector3d::Zero();
   for (const Camera& cam : rig.cameras) z0 += cam.R.row(2).transpose();
   z0.normalize();

@@ -18,11 +18,13 @@ struct CliResult {
   std::string output;
 };
 
-inline CliResult run_cli(const std::string& args) {
+/// Runs `SM_CLI args`; a non-empty shell_prefix runs first in the same subshell ("ulimit -v N").
+inline CliResult run_cli(const std::string& args, const std::string& shell_prefix = "") {
   namespace fs = std::filesystem;
   const fs::path log =
       fs::temp_directory_path() / ("sm_cli_test_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(SM_CLI) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd = "(" + shell_prefix + (shell_prefix.empty() ? "" : "; ") +
+                          std::string(SM_CLI) + " " + args + ") > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream is(log);
   std::stringstream ss;

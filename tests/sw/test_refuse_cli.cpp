@@ -204,3 +204,27 @@ TEST_CASE("a command that fails writes none of its outputs and no temporaries",
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("running out of memory is a clear error, exit 2, nothing written", "[cli][refuse][sw]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SKIP("AddressSanitizer reserves more address space than the limit allows");
+#endif
+  const fs::path dir = sm::test::fresh_dir("sm_refuse_oom_");
+  const fs::path out = dir / "out";
+  // 2048 x 2048 x (1 + 64) entries of 4 bytes: 1.1 GB, above a 600 MB address-space limit.
+  std::string rig = sm::test::two_camera_rig("[-0.1, 0, 0]");
+  for (const char* from : {"width: 48", "height: 32"}) {
+    for (auto at = rig.find(from); at != std::string::npos; at = rig.find(from)) {
+      rig.replace(at, std::string(from).size(), std::string(from).substr(0, 7) == "width: " ?
+                                                    "width: 2048" : "height: 2048");
+    }
+  }
+  std::ofstream((dir / "rig.yaml").string()) << rig;
+  const sm::test::CliResult r = run_cli(
+      "lut --rig " + (dir / "rig.yaml").string() + " -d 64 -o " + out.string(), "ulimit -v 600000");
+  INFO(r.output);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Catch::StartsWith("error: out of memory: "));
+  CHECK_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}

@@ -111,7 +111,11 @@ TEST_CASE("the rectified x axis does not flip with a small roll; a diagonal base
     CHECK(rect.R.row(0).dot(rig.cameras[0].R.row(1)) > 0.99);  // along the base's +y
     CHECK_FALSE(rect.ambiguous_x);
   }
-  CHECK(sm::rig::rectify(load_text(two_camera_rig("[-0.1, -0.1, 0]"))).ambiguous_x);
+  const sm::rig::Rig diagonal = load_text(two_camera_rig("[-0.1, -0.1, 0]"));
+  const sm::rig::Rectification rd = sm::rig::rectify(diagonal);
+  CHECK(rd.ambiguous_x);
+  CHECK_THAT(sm::rig::x_axis_warning(diagonal, rd),
+             Catch::Contains("camera 1 'other' baseline runs at 45.0 degrees"));
   CHECK_FALSE(sm::rig::rectify(load_text(two_camera_rig("[-0.1, -0.05, 0]"))).ambiguous_x);
 }
 

@@ -29,7 +29,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kRigs = fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "rigs";
+/// The repository's configs/rigs. With ccache's base_dir __FILE__ is relative to the build
+/// directory (where ninja compiles), and this binary lives in build/tests.
+fs::path rigs_dir() {
+  fs::path src(__FILE__);
+  if (src.is_relative()) src = fs::canonical("/proc/self/exe").parent_path().parent_path() / src;
+  return src.parent_path().parent_path().parent_path() / "configs" / "rigs";
+}
+const fs::path kRigs = rigs_dir();
 
 bool have(const fs::path& f) {
   if (fs::exists(f)) return true;

@@ -4,6 +4,7 @@
 // camera relative to the base (stereoCalibrate with the intrinsics fixed), written as a rig.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,11 +33,17 @@ struct Calibration {
   CalibrationReport report;
 };
 
+/// One line per image searched ("view 2/13 camera 'left' FILE (640x480): board found, 0.1 s").
+using Progress = std::function<void(const std::string& line)>;
+
 /// views[v][c] is the image of view v in camera c (every view lists every camera, base first);
 /// names has one name per camera. Throws std::invalid_argument for bad arguments, unreadable
-/// images, sizes that differ, or fewer than 3 views with the board found (per camera and pair).
+/// images, images beyond 2048 px, sizes that differ, an image the detector refuses, fewer than 3
+/// views with the board found (per camera and pair), or cameras that coincide. progress, if
+/// given, is called after each image's corner search.
 Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& views,
-                                 const std::vector<std::string>& names, const BoardOptions& board);
+                                 const std::vector<std::string>& names, const BoardOptions& board,
+                                 const Progress& progress = {});
 
 /// Reads OpenCV's image-list XML/YAML (a sequence of file names, as stereo_calib.xml) relative to
 /// the list's folder, grouped into views of `cameras` images each.

@@ -68,8 +68,8 @@ std::string to_yaml(const Rig& rig, const std::string& comment = "");
 /// \brief A common rectification of all cameras: one rotation and one pinhole K for every
 /// rectified view. x runs along camera 1's baseline, pointing along whichever of the base camera's
 /// +x and +y axes the baseline is closer to (+x when a baseline within 45 degrees of the base's
-/// rows, +y for a vertical pair), so a small roll never flips it; rectify() warns on stderr when
-/// the baseline is within 5 degrees of the diagonal where that choice changes. When the centres
+/// rows, +y for a vertical pair), so a small roll never flips it; ambiguous_x marks a baseline
+/// within 5 degrees of the diagonal where that choice changes (lut and calibrate warn). When the centres
 /// clearly span a plane (off-line spread > 10 % of the extent) z is its normal, otherwise the mean
 /// optical axis made orthogonal to x; y = z x x.
 struct Rectification {
@@ -79,13 +79,16 @@ struct Rectification {
   int height = 0;
   double unit_baseline = 1.0;                       ///< |C1 - C0|, world units
   std::vector<Eigen::Vector3d> baseline;            ///< per camera: rectified (C_c - C_0) / unit
-  bool ambiguous_x = false;                         ///< baseline within 5 degrees of the diagonal
+  double x_angle_deg = 0.0;  ///< camera 1's baseline to the base's rows, 0..90 degrees
+  bool ambiguous_x = false;  ///< x_angle_deg within 5 degrees of 45: x_axis_warning() says so
   /// Rotation from camera c's frame into the rectified frame: what cv::initUndistortRectifyMap
   /// takes as R (with K as the new camera matrix).
   Eigen::Matrix3d camera_rotation(const Rig& rig, int c) const;
 };
 
 Rectification rectify(const Rig& rig);
+/// The warning the tools print when the rectified x axis is ambiguous, else "".
+std::string x_axis_warning(const Rig& rig, const Rectification& r);
 
 /// \brief A rig as a geometry-compensation mapping. Base pixel (x, y) of the rectified base view at
 /// plane k lies on the plane of constant disparity d = min_disparity + k (depth f B / d in the
