@@ -215,7 +215,7 @@ const sm::cli::Registrar kCalibrate(
       ch->add_option("--names", c->names, "camera names, base first (comma separated)")
           ->delimiter(',')
           ->check(non_empty());
-      ch->add_option("--board", c->board, "inner corners COLSxROWS, 2..64 each, not square")
+      ch->add_option("--board", c->board, "inner corners COLSxROWS, 3..64 each, not square")
           ->check(non_empty())
           ->capture_default_str();
       ch->add_option("--square", c->square, "square side, world units, 1e-6..1e6")

@@ -159,11 +159,11 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
   if (n < 2 || n > 6) {
     throw std::invalid_argument("cameras = " + std::to_string(n) + " is out of range [2, 6]");
   }
-  if (board.cols < 2 || board.rows < 2 || board.cols > 64 || board.rows > 64 ||
+  if (board.cols < 3 || board.rows < 3 || board.cols > 64 || board.rows > 64 ||
       board.cols == board.rows) {
     throw std::invalid_argument("board = " + std::to_string(board.cols) + "x" +
                                 std::to_string(board.rows) +
-                                ": inner corners must be 2..64 each way and not square (the "
+                                ": inner corners must be 3..64 each way and not square (the "
                                 "board's orientation must be unambiguous)");
   }
   if (!(board.square > 0) || !std::isfinite(board.square)) {

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -69,21 +71,86 @@ void check_jpeg_complete(const std::string& bytes, const std::string& what) {
   }
 }
 
-/// Decodes a file unchanged (depth, channels, alpha kept); OpenCV's exceptions (a header beyond
-/// the decoder's limits) become std::runtime_error naming the file.
+/// \brief Captures what the image decoders print on stderr (libpng errors, libjpeg warnings,
+/// OpenCV's own "imdecode_(...)" lines) while it lives, so that none precedes the project's
+/// message. The tools are single-threaded while they decode.
+class StderrCapture {
+ public:
+  StderrCapture() : file_(std::tmpfile()) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    if (file_ && saved_ >= 0) ::dup2(::fileno(file_), 2);
+  }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+  ~StderrCapture() { restore(); }
+  /// Restores stderr and returns what was printed, lines joined by "; ".
+  std::string restore() {
+    if (saved_ < 0) return text_;
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    saved_ = -1;
+    if (!file_) return text_;
+    std::rewind(file_);
+    for (int ch = std::fgetc(file_); ch != EOF; ch = std::fgetc(file_)) {
+      text_ += ch == '\n' ? "; " : std::string(1, static_cast<char>(ch));
+    }
+    std::fclose(file_);
+    file_ = nullptr;
+    while (text_.size() >= 2 && text_.compare(text_.size() - 2, 2, "; ") == 0) text_.resize(text_.size() - 2);
+    return text_;
+  }
+
+ private:
+  std::FILE* file_;
+  int saved_ = -1;
+  std::string text_;
+};
+
+/// A decoder's stderr text for a message: OpenCV's "imdecode_(''): ... OpenCV(4.6.0) FILE:LINE:
+/// error: (-2:Unspecified error) WHAT in function 'F'" shortened to WHAT.
+std::string decoder_text(std::string s) {
+  const auto e = s.find("error: (");
+  const auto close = e == std::string::npos ? e : s.find(") ", e);
+  if (s.find("OpenCV(") != std::string::npos && close != std::string::npos) {
+    s = s.substr(close + 2);
+    const auto fn = s.find(" in function");
+    if (fn != std::string::npos) s.resize(fn);
+  }
+  return s.substr(0, 200);
+}
+
+/// Decodes a file unchanged (depth, channels, alpha kept). A decoder that fails, throws (a header
+/// beyond its limits) or complains on stderr while it decodes (a damaged file it would fill with
+/// grey) is a std::runtime_error naming the file and quoting the decoder.
 cv::Mat decode(const std::string& path, const std::string& what, int flags) {
   const std::string bytes = read_bytes(path);
   if (bytes.empty()) throw std::runtime_error("cannot read " + what + " (missing or empty file)");
   check_jpeg_complete(bytes, what);
+  cv::Mat m;
+  std::string refused;
+  StderrCapture capture;
   try {
     const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
                       const_cast<char*>(bytes.data()));
-    cv::Mat m = cv::imdecode(raw, flags);
-    if (m.empty()) throw std::runtime_error("cannot read " + what + " (not an image OpenCV decodes)");
-    return m;
+    m = cv::imdecode(raw, flags);
   } catch (const cv::Exception& e) {
-    throw std::runtime_error("cannot read " + what + ": OpenCV refused it (" + e.err + ")");
+    refused = e.err;
   }
+  const std::string printed = capture.restore();
+  if (!refused.empty()) {
+    throw std::runtime_error("cannot read " + what + ": OpenCV refused it (" + refused + ")");
+  }
+  if (m.empty()) {
+    throw std::runtime_error("cannot read " + what + " (not an image OpenCV decodes" +
+                             (printed.empty() ? "" : ": " + decoder_text(printed)) + ")");
+  }
+  if (!printed.empty()) {
+    throw std::runtime_error(what + " is damaged (the decoder says: " + decoder_text(printed) +
+                             ")");
+  }
+  return m;
 }
 
 }  // namespace

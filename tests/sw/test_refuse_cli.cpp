@@ -49,6 +49,17 @@ fs::path images() {
   cv::imwrite((dir / "whole2.jpg").string(), big);
   const std::string jpg = bytes_of(dir / "whole.jpg");
   std::ofstream((dir / "cut.jpg").string(), std::ios::binary) << jpg.substr(0, jpg.size() / 2);
+  // Damaged but complete: 40 bytes in the middle of the scan overwritten, the end marker kept.
+  std::string damaged = jpg;
+  const std::size_t sos = damaged.rfind("\xFF\xDA");
+  damaged.replace(sos + (damaged.size() - sos) / 2, 40, std::string(40, '\x13'));
+  std::ofstream((dir / "damaged.jpg").string(), std::ios::binary) << damaged;
+  cv::Mat png(96, 128, CV_8UC3);
+  cv::randu(png, 0, 255);
+  cv::imwrite((dir / "whole.png").string(), png);
+  const std::string pb = bytes_of(dir / "whole.png");
+  std::ofstream((dir / "cut.png").string(), std::ios::binary) << pb.substr(0, pb.size() / 2);
+  std::ofstream((dir / "cut.pgm").string(), std::ios::binary) << "P5\n4 4\n255\n";
   // A PPM header beyond OpenCV's decoder limits (2^30 pixels).
   std::ofstream((dir / "huge.ppm").string(), std::ios::binary) << "P6\n60000 60000\n255\n"
                                                                << std::string(64, 'x');
@@ -61,7 +72,8 @@ struct Case {
   std::string message;
 };
 
-/// Every case exits 2 with its message, no internal error, no OpenCV log line, and nothing in out.
+/// Every case exits 2 with its message first (no decoder or OpenCV line before it), no internal
+/// error, no raw OpenCV assertion text, and nothing in out.
 void check_refused(const std::vector<Case>& cases, const fs::path& out) {
   for (const Case& c : cases) {
     const sm::test::CliResult r = run_cli(c.args + " -o " + out.string());
@@ -69,8 +81,7 @@ void check_refused(const std::vector<Case>& cases, const fs::path& out) {
     CHECK(r.code == 2);
     CHECK_THAT(r.output, Catch::StartsWith("error: ") && Catch::Contains(c.message));
     CHECK_THAT(r.output, !Catch::Contains("internal error") && !Catch::Contains("[ WARN") &&
-                             !Catch::Contains("[ERROR]") && !Catch::Contains("OpenCV(") &&
-                             !Catch::Contains("Corrupt JPEG") && !Catch::Contains("Premature"));
+                             !Catch::Contains("[ERROR]") && !Catch::Contains("OpenCV("));
     CHECK_FALSE(fs::exists(out));
   }
 }
@@ -146,7 +157,16 @@ TEST_CASE("images that are not 8-bit, transparent, truncated or too large are re
           {"truncated JPEG", "run " + (dir / "whole.jpg").string() + " " +
                                  (dir / "cut.jpg").string() + " -b 1,0",
            "is a truncated JPEG"},
+          {"damaged JPEG", "run " + (dir / "whole.jpg").string() + " " +
+                               (dir / "damaged.jpg").string() + " -b 1,0",
+           "' (camera 1) is damaged (the decoder says: Corrupt JPEG data"},
           {"header beyond the decoder's limits", pair("huge.ppm"), "OpenCV refused it"},
+          {"truncated PNG", pair("cut.png"), "cannot read image '" + (dir / "cut.png").string() +
+                                                 "' (camera 1) (not an image OpenCV decodes: "
+                                                 "libpng error: PNG input buffer is incomplete"},
+          {"truncated PGM", pair("cut.pgm"), "cannot read image '" + (dir / "cut.pgm").string() +
+                                                 "' (camera 1) (not an image OpenCV decodes: "
+                                                 "Unexpected end of input stream)"},
           {"truncated JPEG for a homography", "calibrate homography " +
                                                   (dir / "whole.jpg").string() + " " +
                                                   (dir / "cut.jpg").string() +
