@@ -174,3 +174,34 @@ TEST_CASE("table files with another header version or reserved word are refused"
   CHECK_THROWS_WITH(sm::lut_io::parse_table(b, "r.smgc"),
                     Catch::Contains("r.smgc: reserved header word = 1 must be 0"));
 }
+
+TEST_CASE("homography files refuse unknown and repeated keys and non-finite numbers",
+          "[cli][lut][refuse][sw]") {
+  const fs::path dir = sm::test::fresh_dir("sm_refuse_hom_");
+  const std::string good = "scheme: planes\nwidth: 48\nheight: 32\nz1: 10\nz2: inf\ncameras:\n"
+                           "  - H1: [[1, 0, -3], [0, 1, 0], [0, 0, 1]]\n"
+                           "    H2: [[1, 0, -0.3], [0, 1, 0], [0, 0, 1]]\n";
+  const std::string file = (dir / "hom.yaml").string(), out = (dir / "out").string();
+  struct Case {
+    std::string text;
+    std::string message;
+  };
+  const Case cases[] = {
+      {replaced(good, "z1: 10", "z_1: 10"), "z_1 is not a known key"},
+      {good + "width: 64\n", "width is given twice"},
+      {replaced(good, "    H2:", "    H3:"), "camera #1 H3 is not a known key"},
+      {replaced(good, "-0.3", ".nan"), "camera #1 H2 has nan: not finite"},
+      {replaced(good, "z1: 10", "z1: -1"), "z1 = '-1' is not a distance > 0"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(file) << c.text;
+    const sm::test::CliResult r = sm::test::run_cli("lut --homographies " + file + " -d 4 -o " + out);
+    INFO(c.text << r.output);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.output, Catch::StartsWith("error: ") && Catch::Contains(c.message));
+    CHECK_FALSE(fs::exists(out));
+  }
+  std::ofstream(file) << good;
+  CHECK(sm::test::run_cli("lut --homographies " + file + " -d 4 -o " + out).code == 0);
+  fs::remove_all(dir);
+}
