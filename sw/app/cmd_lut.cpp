@@ -210,6 +210,82 @@ std::string png_bytes(const cv::Mat& img) {
   return std::string(buf.begin(), buf.end());
 }
 
+/// \brief Where the tables come from: the mapping, its JSON description, camera names, a title.
+struct Source {
+  std::unique_ptr<sm::lut::Mapping> mapping;
+  json source;
+  std::vector<std::string> names;  ///< one per camera
+  std::string title;
+};
+
+/// The mapping of --rig, --homographies or --table (exactly one is given).
+Source load_source(const LutOptions& o) {
+  Source src;
+  if (!o.rig.empty()) {
+    const sm::rig::Rig rig = sm::rig::load(o.rig).select(o.cameras);
+    auto m = std::make_unique<sm::rig::RigMapping>(rig, o.disparities, o.min_disparity);
+    const auto& r = m->rectification();
+    if (r.ambiguous_x) std::fprintf(stderr, "warning: %s\n", sm::rig::x_axis_warning(rig, r).c_str());
+    json base = json::array();
+    for (const auto& b : r.baseline) base.push_back({b.x(), b.y(), b.z()});
+    src.source = {{"rig", o.rig},
+                  {"name", rig.name},
+                  {"rectified_focal_px", r.K(0, 0)},
+                  {"rectified_principal_point", {r.K(0, 2), r.K(1, 2)}},
+                  {"unit_baseline", r.unit_baseline},
+                  {"baselines", base}};
+    for (const auto& c : rig.cameras) src.names.push_back(c.name);
+    src.title = "rig '" + rig.name + "'";
+    src.mapping = std::move(m);
+  } else if (!o.homographies.empty()) {
+    std::string scheme;
+    json info;
+    src.mapping = load_homographies(o.homographies, o, scheme, info);
+    src.source = {{"homographies", o.homographies}, {"scheme", scheme}};
+    src.source.update(info);
+    src.title = scheme + " scheme '" + o.homographies + "'";
+  } else {
+    sm::GcTable t = sm::lut_io::read_table(o.table);
+    src.source = {{"table", o.table}};
+    src.title = "table '" + o.table + "'";
+    src.mapping = std::make_unique<sm::lut::TableMapping>(std::move(t));
+  }
+  for (int c = static_cast<int>(src.names.size()); c < src.mapping->num_cameras(); ++c) {
+    src.names.push_back("camera" + std::to_string(c));
+  }
+  return src;
+}
+
+/// Per camera: the compact form's error against the exact mapping and what it cannot represent.
+json cameras_json(const sm::compact_report::Choice& choice, const std::vector<std::string>& names) {
+  json cams = json::array();
+  for (std::size_t c = 0; c < choice.evaluation.cameras.size(); ++c) {
+    const auto& e = choice.evaluation.cameras[c];
+    cams.push_back({{"camera", c},
+                    {"name", names[c]},
+                    {"max_error16", e.measured() > 0 ? json(e.max16) : json(nullptr)},
+                    {"mean_error16", e.measured() > 0 ? json(e.mean16) : json(nullptr)},
+                    {"worst", {{"x", e.worst_x}, {"y", e.worst_y}, {"plane", e.worst_plane}}},
+                    {"entries", e.entries},
+                    {"entries_differing_from_full", e.entries_differing},
+                    {"max_entry_difference16", e.max_entry_diff16},
+                    {"not_representable",
+                     {{"behind_camera", e.non_finite}, {"beyond_margin", e.beyond_margin}}}});
+  }
+  return cams;
+}
+
+/// Every compact form tried.
+json candidates_json(const sm::compact_report::Choice& choice) {
+  json cand = json::array();
+  for (const auto& c : choice.candidates) {
+    cand.push_back({{"grid_px", 1 << c.grid_shift}, {"segment_disparities", 1 << c.segment_shift},
+                    {"bytes", c.bytes}, {"max_error16", c.max16},
+                    {"measured_on", c.measured ? "all rows" : "every 8th row"}});
+  }
+  return cand;
+}
+
 /// One camera's row of the compact-error table; entries no table can represent are counted, never
 /// shown as an error of 0.
 void print_camera_error(int c, const std::vector<std::string>& names,
@@ -251,42 +327,11 @@ int cmd_lut(const LutOptions& o) {
   }
 
   // ---- the mapping and the full table; everything is checked before anything is written
-  std::unique_ptr<sm::lut::Mapping> mapping;
-  json source;
-  std::vector<std::string> names;
-  std::string title;
-  if (!o.rig.empty()) {
-    const sm::rig::Rig rig = sm::rig::load(o.rig).select(o.cameras);
-    auto m = std::make_unique<sm::rig::RigMapping>(rig, o.disparities, o.min_disparity);
-    const auto& r = m->rectification();
-    if (r.ambiguous_x) std::fprintf(stderr, "warning: %s\n", sm::rig::x_axis_warning(rig, r).c_str());
-    json base = json::array();
-    for (const auto& b : r.baseline) base.push_back({b.x(), b.y(), b.z()});
-    source = {{"rig", o.rig},
-              {"name", rig.name},
-              {"rectified_focal_px", r.K(0, 0)},
-              {"rectified_principal_point", {r.K(0, 2), r.K(1, 2)}},
-              {"unit_baseline", r.unit_baseline},
-              {"baselines", base}};
-    for (const auto& c : rig.cameras) names.push_back(c.name);
-    title = "rig '" + rig.name + "'";
-    mapping = std::move(m);
-  } else if (!o.homographies.empty()) {
-    std::string scheme;
-    json info;
-    mapping = load_homographies(o.homographies, o, scheme, info);
-    source = {{"homographies", o.homographies}, {"scheme", scheme}};
-    source.update(info);
-    title = scheme + " scheme '" + o.homographies + "'";
-  } else {
-    sm::GcTable t = sm::lut_io::read_table(o.table);
-    source = {{"table", o.table}};
-    title = "table '" + o.table + "'";
-    mapping = std::make_unique<sm::lut::TableMapping>(std::move(t));
-  }
-  for (int c = static_cast<int>(names.size()); c < mapping->num_cameras(); ++c) {
-    names.push_back("camera" + std::to_string(c));
-  }
+  Source src = load_source(o);
+  const std::unique_ptr<sm::lut::Mapping>& mapping = src.mapping;
+  const std::vector<std::string>& names = src.names;
+  const json& source = src.source;
+  const std::string& title = src.title;
   if (o.report && (o.plot_camera < 1 || o.plot_camera >= mapping->num_cameras())) {
     throw InputError("--plot-camera = " + std::to_string(o.plot_camera) + " is out of range [1, " +
                      std::to_string(mapping->num_cameras() - 1) + "]");
@@ -316,26 +361,8 @@ int cmd_lut(const LutOptions& o) {
   }
   const std::uint64_t compact_bytes = choice.table.bytes();
   const double ratio = static_cast<double>(full_bytes) / static_cast<double>(compact_bytes);
-  json cams = json::array();
-  for (int c = 0; c < table.num_cameras(); ++c) {
-    const auto& e = choice.evaluation.cameras[static_cast<std::size_t>(c)];
-    cams.push_back({{"camera", c},
-                    {"name", names[static_cast<std::size_t>(c)]},
-                    {"max_error16", e.measured() > 0 ? json(e.max16) : json(nullptr)},
-                    {"mean_error16", e.measured() > 0 ? json(e.mean16) : json(nullptr)},
-                    {"worst", {{"x", e.worst_x}, {"y", e.worst_y}, {"plane", e.worst_plane}}},
-                    {"entries", e.entries},
-                    {"entries_differing_from_full", e.entries_differing},
-                    {"max_entry_difference16", e.max_entry_diff16},
-                    {"not_representable",
-                     {{"behind_camera", e.non_finite}, {"beyond_margin", e.beyond_margin}}}});
-  }
-  json cand = json::array();
-  for (const auto& c : choice.candidates) {
-    cand.push_back({{"grid_px", 1 << c.grid_shift}, {"segment_disparities", 1 << c.segment_shift},
-                    {"bytes", c.bytes}, {"max_error16", c.max16},
-                    {"measured_on", c.measured ? "all rows" : "every 8th row"}});
-  }
+  const json cams = cameras_json(choice, names);
+  const json cand = candidates_json(choice);
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   json report{{"tool", "stereomachine lut"},
               {"source", source},

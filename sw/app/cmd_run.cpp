@@ -65,45 +65,65 @@ struct RunOptions {
   std::string prefix = "run";
 };
 
-int cmd_run(const RunOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const auto t_start = Clock::now();
-  // ---- gather and check every input before anything is written
+/// \brief The checked inputs of a run: images (base first), baselines, ground truth.
+struct RunInputs {
   std::vector<sm::RgbImage> cams;
   std::vector<sm::lut::Baseline> baselines;
-  sm::Image<std::uint16_t> gt;
-  double gt_scale = o.gt_scale;
+  sm::Image<std::uint16_t> gt;  ///< empty: none
+  double gt_scale = 1.0;
   json inputs = json::array();
+};
+
+/// The built-in scene (no images), or the images, baselines and ground truth given, each read
+/// and checked (sizes included).
+RunInputs gather_inputs(const RunOptions& o) {
+  RunInputs in;
   if (o.images.empty()) {
     if (!o.baselines.empty()) throw InputError("--baseline given without images");
     const sm::render::Rig rig = sm::render::default_rig();
     sm::render::Rendered r = sm::render::render(sm::render::default_scene(), rig);
-    cams = std::move(r.images);
-    baselines = rig.cameras;
-    gt = std::move(r.gt16);
-    gt_scale = sm::limits::kSubpix;
-    inputs.push_back({{"file", "built-in scene"}, {"baseline", {0, 0}}});
-    for (const auto& b : baselines) inputs.push_back({{"file", "built-in scene"}, {"baseline", {b.bx, b.by}}});
+    in.cams = std::move(r.images);
+    in.baselines = rig.cameras;
+    in.gt = std::move(r.gt16);
+    in.gt_scale = sm::limits::kSubpix;
+    in.inputs.push_back({{"file", "built-in scene"}, {"baseline", {0, 0}}});
+    for (const auto& b : in.baselines) {
+      in.inputs.push_back({{"file", "built-in scene"}, {"baseline", {b.bx, b.by}}});
+    }
   } else {
-    sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
-    cams = std::move(in.cams);
-    baselines = std::move(in.baselines);
+    sm::cli::CameraInputs ci = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
+    in.cams = std::move(ci.cams);
+    in.baselines = std::move(ci.baselines);
     for (std::size_t i = 0; i < o.images.size(); ++i) {
       json f{{"file", o.images[i]}};
-      f["baseline"] = i == 0 ? json{0, 0} : json{baselines[i - 1].bx, baselines[i - 1].by};
-      inputs.push_back(f);
+      f["baseline"] =
+          i == 0 ? json{0, 0} : json{in.baselines[i - 1].bx, in.baselines[i - 1].by};
+      in.inputs.push_back(f);
     }
     if (!o.ground_truth.empty()) {
-      gt = downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
-      gt_scale = o.gt_scale * o.downscale;
+      in.gt = downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
+      in.gt_scale = o.gt_scale * o.downscale;
     }
   }
-
-  if (!gt.empty() && !gt.same_size(cams[0])) {
-    throw InputError("ground truth is " + std::to_string(gt.width()) + "x" +
-                     std::to_string(gt.height()) + " but the base camera is " +
-                     std::to_string(cams[0].width()) + "x" + std::to_string(cams[0].height()));
+  if (!in.gt.empty() && !in.gt.same_size(in.cams[0])) {
+    throw InputError("ground truth is " + std::to_string(in.gt.width()) + "x" +
+                     std::to_string(in.gt.height()) + " but the base camera is " +
+                     std::to_string(in.cams[0].width()) + "x" +
+                     std::to_string(in.cams[0].height()));
   }
+  return in;
+}
+
+int cmd_run(const RunOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  // ---- gather and check every input before anything is written
+  RunInputs in = gather_inputs(o);
+  std::vector<sm::RgbImage>& cams = in.cams;
+  const std::vector<sm::lut::Baseline>& baselines = in.baselines;
+  const sm::Image<std::uint16_t>& gt = in.gt;
+  const double gt_scale = in.gt_scale;
+  const json& inputs = in.inputs;
   sm::PipelineParams p = o.params;
   p.num_cameras = static_cast<int>(cams.size());
   p.width = cams[0].width();
