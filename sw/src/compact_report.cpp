@@ -230,7 +230,8 @@ cv::Mat error_picture(const Image<float>& worst16) {
   char text[128];
   std::snprintf(text, sizeof text, "max compact error per pixel (1/16 px), 0 .. %.3f", top);
   cv::Mat out;
-  cv::vconcat(map, plot::colour_bar(width, 0.0, top > 0 ? top : 1.0, text, cv::COLORMAP_TURBO), out);
+  cv::vconcat(map, plot::colour_bar(width, 0.0, top > 0 ? top : 1.0, text, cv::COLORMAP_TURBO),
+              out);
   return out;
 }
 
@@ -277,7 +278,8 @@ cv::Mat column_plot(const GcTable& t, int camera, int column) {
   cv::applyColorMap(ramp, turbo, cv::COLORMAP_TURBO);
   for (int k = 0; k < d; ++k) {
     const cv::Vec3b c = turbo.at<cv::Vec3b>(0, k);
-    plot::Series s{{}, {}, "", {c[2], c[1], c[0]}, plot::Line::solid, plot::Marker::none, 1.0, false};
+    plot::Series s;
+    s.colour = {c[2], c[1], c[0]};
     if (k == 0 || k == d - 1) s.label = "disparity " + std::to_string(k);
     for (int y = 0; y < h; ++y) {
       const GcEntry e = t.at(camera, k, column, y);

@@ -33,7 +33,8 @@ std::string escaped(const std::string& s) {
 /// A PLplot stream drawing into an RGB buffer through the cairo memory device (anti-aliased text).
 class Canvas {
  public:
-  Canvas(int width, int height) : w_(width), h_(height), rgb_(static_cast<std::size_t>(w_) * h_ * 3, 255) {
+  Canvas(int width, int height)
+      : w_(width), h_(height), rgb_(static_cast<std::size_t>(w_) * h_ * 3, 255) {
     plmkstrm(&stream_);
     plsdev("memcairo");
     plsmem(w_, h_, rgb_.data());
@@ -70,20 +71,28 @@ void colour(const Rgb& c) {
 
 PLINT line_style(Line l) {
   switch (l) {
-    case Line::dashed: return 3;
-    case Line::dotted: return 2;
-    default: return 1;
+    case Line::dashed:
+      return 3;
+    case Line::dotted:
+      return 2;
+    default:
+      return 1;
   }
 }
 
 /// PLplot glyph (Hershey symbol code) for a marker.
 const char* glyph(Marker m) {
   switch (m) {
-    case Marker::circle: return "#(840)";
-    case Marker::square: return "#(841)";
-    case Marker::cross: return "\u00d7";  // multiplication sign
-    case Marker::triangle: return "#(842)";
-    default: return "";
+    case Marker::circle:
+      return "#(840)";
+    case Marker::square:
+      return "#(841)";
+    case Marker::cross:
+      return "\u00d7";  // multiplication sign
+    case Marker::triangle:
+      return "#(842)";
+    default:
+      return "";
   }
 }
 
@@ -100,7 +109,8 @@ struct Range {
 double x_position(const Axis& a, double v) {
   if (!a.log2) return v;
   if (!(v > 0)) {
-    throw std::invalid_argument("plot x = " + std::to_string(v) + " cannot be drawn on a log2 axis");
+    throw std::invalid_argument("plot x = " + std::to_string(v) +
+                                " cannot be drawn on a log2 axis");
   }
   return std::log2(v);
 }
@@ -118,7 +128,8 @@ std::pair<double, double> limits(const Axis& a, Range r, bool from_zero) {
 
 /// Tick labels of a log2 x axis: the value itself (2^k).
 void log2_label(PLINT axis, PLFLT value, char* out, PLINT len, PLPointer) {
-  std::snprintf(out, static_cast<std::size_t>(len), "%.6g", axis == PL_X_AXIS ? std::exp2(value) : value);
+  std::snprintf(out, static_cast<std::size_t>(len), "%.6g",
+                axis == PL_X_AXIS ? std::exp2(value) : value);
 }
 
 /// Tick labels of a categorical x axis: the name at each integer position.
@@ -140,7 +151,8 @@ void draw_series(const Series& s, const Axis& xa) {
   pllsty(line_style(s.line));
   std::vector<PLFLT> x, y;
   auto flush = [&] {
-    if (s.line != Line::none && x.size() > 1) plline(static_cast<PLINT>(x.size()), x.data(), y.data());
+    if (s.line != Line::none && x.size() > 1)
+      plline(static_cast<PLINT>(x.size()), x.data(), y.data());
     if (s.marker != Marker::none && !x.empty()) {
       plstring(static_cast<PLINT>(x.size()), x.data(), y.data(), glyph(s.marker));
     }
@@ -167,8 +179,8 @@ void draw_legend(const std::vector<Series>& all) {
   }
   if (shown.empty()) return;
   const auto n = static_cast<PLINT>(shown.size());
-  std::vector<PLINT> opt(shown.size()), lcol(shown.size()), lsty(shown.size()),
-      scol(shown.size()), snum(shown.size(), 1), zero(shown.size(), 0), tcol(shown.size(), 15);
+  std::vector<PLINT> opt(shown.size()), lcol(shown.size()), lsty(shown.size()), scol(shown.size()),
+      snum(shown.size(), 1), zero(shown.size(), 0), tcol(shown.size(), 15);
   std::vector<PLFLT> lwid(shown.size()), sscale(shown.size(), 1.0), zerof(shown.size(), 0.0);
   std::vector<std::string> text(shown.size()), sym(shown.size());
   std::vector<const char*> ptext(shown.size()), psym(shown.size());
@@ -176,7 +188,8 @@ void draw_legend(const std::vector<Series>& all) {
     const Series& s = *shown[i];
     const PLINT idx = static_cast<PLINT>(2 + i);  // colour 0 is the background, 1 the pen
     plscol0(idx, s.colour.r, s.colour.g, s.colour.b);
-    opt[i] = (s.line != Line::none ? PL_LEGEND_LINE : 0) | (s.marker != Marker::none ? PL_LEGEND_SYMBOL : 0);
+    opt[i] = (s.line != Line::none ? PL_LEGEND_LINE : 0) |
+             (s.marker != Marker::none ? PL_LEGEND_SYMBOL : 0);
     lcol[i] = scol[i] = idx;
     lsty[i] = line_style(s.line);
     lwid[i] = s.width;
@@ -252,7 +265,8 @@ cv::Mat render(const Figure& f) {
 }
 
 cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, int colormap) {
-  if (width < 100) throw std::invalid_argument("colour bar width = " + std::to_string(width) + " is below 100 px");
+  if (width < 100)
+    throw std::invalid_argument("colour bar width = " + std::to_string(width) + " is below 100 px");
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) hi = lo + 1;
   // 256 colours of the OpenCV map become PLplot's continuous map 1.
   cv::Mat ramp(1, 256, CV_8UC1), bgr;

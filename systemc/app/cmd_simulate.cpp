@@ -110,8 +110,9 @@ int cmd_simulate(const SimOptions& o) {
   const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim->sink().last_frame(), dopt);
   sm::lut_io::OutputSet out;
   out.add(f_disp.string(), sm::plot::png_bytes(sm::io::to_mat(disp)));
-  out.add(f_col.string(), sm::plot::png_bytes(sm::io::colorize_disparity(
-                              disp, sm::limits::kSubpix * (b.min_disparity + b.params.disparities - 1))));
+  out.add(f_col.string(),
+          sm::plot::png_bytes(sm::io::colorize_disparity(
+              disp, sm::limits::kSubpix * (b.min_disparity + b.params.disparities - 1))));
   nlohmann::json j = r.to_json();
   j["tool"] = "stereomachine simulate";
   j["input"] = in.description;

@@ -72,7 +72,8 @@ json run_point(const Point& p, std::optional<int> frames, const std::string& eng
 }
 
 /// Runs one point in a child process; returns its report (or {"error": ...}).
-json run_forked(const Point& p, std::optional<int> frames, const std::string& engine, unsigned quantum) {
+json run_forked(const Point& p, std::optional<int> frames, const std::string& engine,
+                unsigned quantum) {
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("sweep: pipe() failed");
   std::fflush(stdout);
@@ -84,9 +85,8 @@ json run_forked(const Point& p, std::optional<int> frames, const std::string& en
     try {
       out = run_point(p, frames, engine, quantum).dump();
     } catch (const std::bad_alloc&) {
-      out = json{{"error", "out of memory (the estimate is " +
-                               sm::board::app::gib(sm::board::memory_estimate(point_board(p, frames))) +
-                               ")"}}.dump();
+      const std::uint64_t need = sm::board::memory_estimate(point_board(p, frames));
+      out = json{{"error", "out of memory (estimated " + sm::board::app::gib(need) + ")"}}.dump();
     } catch (const std::exception& e) {
       out = json{{"error", e.what()}}.dump();
     }
@@ -115,6 +115,117 @@ json run_forked(const Point& p, std::optional<int> frames, const std::string& en
   return json::parse(text);
 }
 
+/// The points: the listed boards, or the cartesian grid of every --set key=v1,v2,... over one
+/// base board; `xlabel` becomes the first key (or "board").
+std::vector<Point> sweep_points(const SweepOptions& o, std::string& xlabel) {
+  std::vector<Point> points;
+  xlabel = "board";
+  if (o.sets.empty()) {
+    for (const auto& f : o.boards) points.push_back(Point{fs::path(f).stem().string(), f, {}});
+    return points;
+  }
+  if (o.boards.size() != 1) throw InputError("--set (a grid) takes exactly one --board (the base)");
+  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+  for (const auto& s : o.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("--set '" + s + "' is not key=v1,v2,...");
+    }
+    std::vector<std::string> vals;
+    std::stringstream ss(s.substr(eq + 1));
+    std::string v;
+    while (std::getline(ss, v, ',')) vals.push_back(v);
+    if (vals.empty()) throw InputError("--set '" + s + "' has no values");
+    axes.push_back({s.substr(0, eq), vals});
+  }
+  xlabel = axes[0].first;
+  std::size_t total = 1;
+  for (const auto& ax : axes) total *= ax.second.size();
+  for (std::size_t i = 0; i < total; ++i) {
+    Point p{"", o.boards[0], {}};
+    std::size_t rest = i;
+    std::vector<std::size_t> idx(axes.size());
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      idx[a] = rest % axes[a].second.size();
+      rest /= axes[a].second.size();
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      p.kv.push_back({axes[a].first, axes[a].second[idx[a]]});
+      p.label += (a ? "/" : "") + axes[a].second[idx[a]];
+    }
+    points.push_back(p);
+  }
+  return points;
+}
+
+/// Runs one point: forked for the SystemC engines, in-process for direct; errors become
+/// {"error": ...}.
+json run_any(const Point& p, const SweepOptions& o) {
+  if (o.engine != "direct") return run_forked(p, o.frames, o.engine, o.quantum);
+  try {
+    return run_point(p, o.frames, o.engine, o.quantum);
+  } catch (const std::exception& e) {
+    return json{{"error", e.what()}};
+  }
+}
+
+/// The table and CSV of a sweep, one row per point with its status.
+struct SweepFiles {
+  std::ostringstream table, csv;
+  int failed = 0;
+
+  explicit SweepFiles(const std::string& xlabel) {
+    row(xlabel, "status", "cycles/frame", "frames/s", "Mpds/s", "bound f/s", "limit", "ratio",
+        "bit-exact", "bottleneck / error");
+    csv << "label,status,cycles_per_frame,fps,mpds_per_s,bound_fps,limit,ratio,bit_exact,"
+           "bottleneck,error\n";
+  }
+  void row(const std::string& a, const std::string& st, const std::string& cpf,
+           const std::string& fps, const std::string& mpds, const std::string& bound,
+           const std::string& limit, const std::string& ratio, const std::string& exact,
+           const std::string& bottleneck, const std::string& error = "") {
+    const std::string why = error.empty() ? bottleneck : "error: " + error;
+    char line[1024];
+    std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s %s\n",
+                  a.c_str(), st.c_str(), cpf.c_str(), fps.c_str(), mpds.c_str(), bound.c_str(),
+                  limit.c_str(), ratio.c_str(), exact.c_str(), why.c_str());
+    table << line;
+    if (st == "status") return;  // the header
+    csv << csv_field(a) << "," << st << "," << cpf << "," << fps << "," << mpds << "," << bound
+        << "," << limit << "," << ratio << "," << exact << "," << csv_field(bottleneck) << ","
+        << csv_field(error) << "\n";
+  }
+  /// Records point `r` (its status and, for a failed one, its error) and fills `sp` for the plot.
+  void add(json& r, const sm::board::Bound& lowest, sm::board::SweepPoint& sp) {
+    const bool ok = !r.contains("error") && r["bit_exact"].get<bool>();
+    r["status"] = ok ? "ok" : "failed";
+    r["bound_fps"] = lowest.fps;
+    r["limit"] = lowest.name;
+    const std::string bound = num("%.2f", lowest.fps), label = r["label"].get<std::string>();
+    if (!ok) ++failed;
+    if (r.contains("error")) {
+      const std::string err = r["error"].get<std::string>();
+      row(label, "failed", "", "", "", bound, lowest.name, "", "", "", err);
+      return;
+    }
+    if (!ok) {
+      r["error"] = "not bit-exact: " + std::to_string(r["mismatches"].get<std::uint64_t>()) +
+                   " mismatches";
+    }
+    sp.fps = r["fps"].get<double>();
+    sp.mpds = r["mpds_per_s"].get<double>();
+    row(label, r["status"], num("%.0f", r["cycles_per_frame"].get<double>()), num("%.2f", *sp.fps),
+        num("%.1f", *sp.mpds), bound, lowest.name, num("%.4f", r["ratio"].get<double>()),
+        r["bit_exact"].get<bool>() ? "yes" : "no", r["bottleneck"].get<std::string>(),
+        ok ? "" : r["error"].get<std::string>());
+  }
+  static std::string num(const char* f, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+  }
+};
+
 int cmd_sweep(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
   if (o.frames && *o.frames < 2) {
@@ -122,44 +233,8 @@ int cmd_sweep(const SweepOptions& o) {
                      " is below 2: a sweep measures frame rates, which need at least 2 frames");
   }
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
-  std::vector<Point> points;
-  std::string xlabel = "board";
-  if (o.sets.empty()) {
-    for (const auto& f : o.boards) {
-      points.push_back(Point{fs::path(f).stem().string(), f, {}});
-    }
-  } else {
-    if (o.boards.size() != 1) throw InputError("--set (a grid) takes exactly one --board (the base)");
-    // cartesian grid over every --set key=v1,v2,...
-    std::vector<std::pair<std::string, std::vector<std::string>>> axes;
-    for (const auto& s : o.sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--set '" + s + "' is not key=v1,v2,...");
-      std::vector<std::string> vals;
-      std::stringstream ss(s.substr(eq + 1));
-      std::string v;
-      while (std::getline(ss, v, ',')) vals.push_back(v);
-      if (vals.empty()) throw InputError("--set '" + s + "' has no values");
-      axes.push_back({s.substr(0, eq), vals});
-    }
-    xlabel = axes[0].first;
-    std::size_t total = 1;
-    for (const auto& ax : axes) total *= ax.second.size();
-    for (std::size_t i = 0; i < total; ++i) {
-      Point p{"", o.boards[0], {}};
-      std::size_t rest = i;
-      std::vector<std::size_t> idx(axes.size());
-      for (std::size_t a = axes.size(); a-- > 0;) {
-        idx[a] = rest % axes[a].second.size();
-        rest /= axes[a].second.size();
-      }
-      for (std::size_t a = 0; a < axes.size(); ++a) {
-        p.kv.push_back({axes[a].first, axes[a].second[idx[a]]});
-        p.label += (a ? "/" : "") + axes[a].second[idx[a]];
-      }
-      points.push_back(p);
-    }
-  }
+  std::string xlabel;
+  const std::vector<Point> points = sweep_points(o, xlabel);
   // check every point before running any (bad input: exit 2, nothing written)
   std::string board_name;
   std::vector<sm::board::Bound> lowest;  // per point, known without running it
@@ -169,86 +244,37 @@ int cmd_sweep(const SweepOptions& o) {
     lowest.push_back(sm::board::board_bounds(b).lowest());
   }
   if (o.boards.size() > 1) board_name = "list of " + std::to_string(o.boards.size()) + " boards";
-  const fs::path dir(o.out_dir);
   json all = json::array();
   std::vector<sm::board::SweepPoint> plot;
-  std::ostringstream table, csv;
-  char line[1024];
-  std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s %s\n",
-                xlabel.c_str(), "status", "cycles/frame", "frames/s", "Mpds/s", "bound f/s",
-                "limit", "ratio", "bit-exact", "bottleneck / error");
-  table << line;
-  csv << "label,status,cycles_per_frame,fps,mpds_per_s,bound_fps,limit,ratio,bit_exact,"
-         "bottleneck,error\n";
-  int failed = 0;
+  SweepFiles files(xlabel);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Point& p = points[i];
-    std::fprintf(stderr, "  sweep point %s ...\n", p.label.c_str());
-    json r;
-    if (o.engine != "direct") {
-      r = run_forked(p, o.frames, o.engine, o.quantum);
-    } else {
-      try {
-        r = run_point(p, o.frames, o.engine, o.quantum);
-      } catch (const std::exception& e) {
-        r = json{{"error", e.what()}};
-      }
-    }
-    r["label"] = p.label;
-    sm::board::SweepPoint sp{p.label, {}, {}, lowest[i].fps, lowest[i].name};
-    const bool ok = !r.contains("error") && r["bit_exact"].get<bool>();
-    r["status"] = ok ? "ok" : "failed";
-    if (r.contains("error")) {
-      ++failed;
-      r["bound_fps"] = lowest[i].fps;
-      r["limit"] = lowest[i].name;
-      const std::string err = r["error"].get<std::string>();
-      std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10.2f %-9s %7s  %-9s error: %s\n",
-                    p.label.c_str(), "failed", "-", "-", "-", lowest[i].fps,
-                    lowest[i].name.c_str(), "-", "-", err.c_str());
-      csv << csv_field(p.label) << ",failed,,,," << lowest[i].fps << "," << lowest[i].name
-          << ",,,," << csv_field(err) << "\n";
-    } else {
-      if (!ok) {
-        ++failed;
-        r["error"] = "not bit-exact: " + std::to_string(r["mismatches"].get<std::uint64_t>()) +
-                     " mismatches";
-      }
-      sp.fps = r["fps"].get<double>();
-      sp.mpds = r["mpds_per_s"].get<double>();
-      const double cpf = r["cycles_per_frame"].get<double>(), ratio = r["ratio"].get<double>();
-      const std::string bn = r["bottleneck"].get<std::string>();
-      const std::string err = ok ? "" : r["error"].get<std::string>();
-      std::snprintf(line, sizeof line, "%-20s %-7s %12.0f %10.2f %10.1f %10.2f %-9s %7.3f  %-9s %s\n",
-                    p.label.c_str(), ok ? "ok" : "failed", cpf, *sp.fps, *sp.mpds, *sp.bound_fps,
-                    sp.limit.c_str(), ratio, r["bit_exact"].get<bool>() ? "yes" : "no",
-                    ok ? bn.c_str() : err.c_str());
-      csv << csv_field(p.label) << "," << (ok ? "ok" : "failed") << "," << cpf << "," << *sp.fps
-          << "," << *sp.mpds << "," << *sp.bound_fps << "," << sp.limit << "," << ratio << ","
-          << (r["bit_exact"].get<bool>() ? "yes" : "no") << "," << csv_field(bn) << ","
-          << csv_field(err) << "\n";
-    }
-    table << line;
+    std::fprintf(stderr, "  sweep point %s ...\n", points[i].label.c_str());
+    json r = run_any(points[i], o);
+    r["label"] = points[i].label;
+    sm::board::SweepPoint sp{points[i].label, {}, {}, lowest[i].fps, lowest[i].name};
+    files.add(r, lowest[i], sp);
     plot.push_back(sp);
     all.push_back(r);
   }
-  if (failed > 0) {
-    table << failed << " of " << points.size() << " point(s) failed: see the status column\n";
+  if (files.failed > 0) {
+    files.table << files.failed << " of " << points.size()
+                << " point(s) failed: see the status column\n";
   }
+  const fs::path dir(o.out_dir);
   fs::create_directories(dir);
   const json summary{{"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel},
-                     {"failed", failed}, {"points", all}};
+                     {"failed", files.failed},        {"points", all}};
   sm::lut_io::OutputSet out;  // all files or none
-  out.add((dir / "sweep.txt").string(), table.str());
-  out.add((dir / "sweep.csv").string(), csv.str());
+  out.add((dir / "sweep.txt").string(), files.table.str());
+  out.add((dir / "sweep.csv").string(), files.csv.str());
   out.add((dir / "sweep.json").string(), summary.dump(2) + "\n");
   out.add((dir / "sweep.png").string(),
           sm::plot::png_bytes(sm::board::sweep_plot(board_name, xlabel, plot)));
   out.commit();
-  std::printf("%s  wrote %s, %s, %s, %s\n", table.str().c_str(), (dir / "sweep.txt").c_str(),
-              (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str(),
-              (dir / "sweep.png").c_str());
-  return failed > 0 ? 1 : 0;
+  std::printf("%s  wrote %s, %s, %s, %s\n", files.table.str().c_str(),
+              (dir / "sweep.txt").c_str(), (dir / "sweep.csv").c_str(),
+              (dir / "sweep.json").c_str(), (dir / "sweep.png").c_str());
+  return files.failed > 0 ? 1 : 0;
 }
 
 const sm::cli::Registrar kSweep(

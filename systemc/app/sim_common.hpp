@@ -130,11 +130,10 @@ inline void check_memory(const Board& b) {
                           "x" + std::to_string(b.height) + ", " + std::to_string(b.cameras) +
                           " cameras, " + std::to_string(b.params.disparities) +
                           " disparities: the rectified table alone is (1 + (cameras - 1) x "
-                          "disparities) x W x H x 4 bytes) but only " + gib(have) +
-                          " is available");
+                          "disparities) x W x H x 4 bytes) but only " +
+                          gib(have) + " is available");
   }
 }
-
 
 inline BoardInput inputs(const Board& b, const std::vector<std::string>& images,
                          const std::vector<std::string>& baselines) {

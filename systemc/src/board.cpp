@@ -86,7 +86,7 @@ std::uint64_t memory_estimate(const Board& b) {
   bytes += subs.size() * P * (sizeof(MinFindStream) + sizeof(MfExt));
   if (P * D <= (std::uint64_t{1} << 22)) bytes += P * D * 6;  // SAD and SSAD volumes (small)
   bytes += 3 * P * (sizeof(MinFindOut) + 1);  // host link: two frames being assembled, the last
-  bytes += P * (2 + 3);                       // disparity and colour pictures
+  bytes += P * (2 + 3);  // disparity and colour pictures
   return bytes;
 }
 
@@ -301,7 +301,8 @@ Bounds board_bounds(const Board& b) {
   out.limits.push_back({"camera", b.pixel_clock_mhz * 1e6 / double(b.camera_frame_clocks()),
                         fmt("%g MHz pixel clock / ((%g + %g) x (%g + %g))", b.pixel_clock_mhz, W,
                             b.h_blank, H, b.v_blank)});
-  out.limits.push_back({"front", clk / (W * H), fmt("%g MHz / (%g x %g) beats", b.clock_mhz, W, H)});
+  out.limits.push_back(
+      {"front", clk / (W * H), fmt("%g MHz / (%g x %g) beats", b.clock_mhz, W, H)});
   Bound table{"table", 1e300, ""};
   double merge_rows = 0;
   std::vector<std::pair<int, int>> stripes;
@@ -320,9 +321,10 @@ Bounds board_bounds(const Board& b) {
       const int ii = (reads + gc->table_ports - 1) / gc->table_ports;
       const double fps = clk / (W * rows * G * ii);
       if (ii > 1 && fps < table.fps) {
-        table = {"table", fps, fmt("%g MHz / (%g x %g rows x %g groups", b.clock_mhz, W, rows, G) +
-                                   fmt(" x ceil(%g reads / %g ports) = %g cycles per beat)", reads,
-                                       gc->table_ports, ii)};
+        table = {"table", fps,
+                 fmt("%g MHz / (%g x %g rows x %g groups", b.clock_mhz, W, rows, G) +
+                     fmt(" x ceil(%g reads / %g ports) = %g cycles per beat)", reads,
+                         gc->table_ports, ii)};
       }
     }
     if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
@@ -330,8 +332,9 @@ Bounds board_bounds(const Board& b) {
       merge_rows += rows;
     }
   }
-  const Bound& match = *std::min_element(out.chains.begin(), out.chains.end(),
-                                         [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
+  const Bound& match =
+      *std::min_element(out.chains.begin(), out.chains.end(),
+                        [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
   out.limits.push_back({"matching", match.fps, match.name + ": " + match.formula});
   if (table.fps < 1e300) out.limits.push_back(table);
   bool merge = false;
@@ -339,15 +342,16 @@ Bounds board_bounds(const Board& b) {
   if (merge) {
     out.limits.push_back({"merge", clk / (W * merge_rows),
                           fmt("%g MHz / (%g x %g beats: the rows of %g stripe(s), overlaps "
-                              "included)", b.clock_mhz, W, merge_rows, double(stripes.size()))});
+                              "included)",
+                              b.clock_mhz, W, merge_rows, double(stripes.size()))});
   }
   for (const Slot& s : b.slots) {
     if (s.kind != Kind::DspLink || s.link_mbytes_s <= 0) continue;
     const double bytes = (beat_bits(Stream::MinFind, b.cameras, 1, false) + 7) / 8;
     const double beats_s = std::min(s.link_mbytes_s * 1e6 / bytes, clk);
-    out.limits.push_back({"link", beats_s / (W * H),
-                          fmt("%g MB/s / (%g bytes per result x %g x %g)", s.link_mbytes_s, bytes, W,
-                              H)});
+    out.limits.push_back(
+        {"link", beats_s / (W * H),
+         fmt("%g MB/s / (%g bytes per result x %g x %g)", s.link_mbytes_s, bytes, W, H)});
   }
   return out;
 }
@@ -461,7 +465,9 @@ std::string BoardSim::explain(const Unit& top, std::uint64_t cycles) const {
 
 namespace {
 
-nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json();
+}
 
 }  // namespace
 
@@ -548,13 +554,14 @@ std::string Report::to_table() const {
                 "%.3g MHz, %d matching chain(s)\n",
                 cameras, width, height, disparities, window, clock_mhz, pixel_clock_mhz, chains);
   os << line;
-  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", frames, frames_dropped,
-                static_cast<unsigned long long>(cycles));
+  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", frames,
+                frames_dropped, static_cast<unsigned long long>(cycles));
   os << line;
   if (fps) {
     std::snprintf(line, sizeof line,
                   "  cycles/frame %.0f   frame rate %.2f frames/s   %.1f Mpds/s (steady state, "
-                  "first to last frame)\n", *cycles_per_frame, *fps, *mpds);
+                  "first to last frame)\n",
+                  *cycles_per_frame, *fps, *mpds);
   } else {
     std::snprintf(line, sizeof line,
                   "  frame rate: not measured -- a rate needs at least 2 frames (the time of one "
@@ -576,14 +583,17 @@ std::string Report::to_table() const {
   }
   std::snprintf(line, sizeof line,
                 "    peak (lanes x clock) %.2f frames/s: no group rounding, flush slots or overlap "
-                "rows\n", bounds.peak_fps);
+                "rows\n",
+                bounds.peak_fps);
   os << line;
   if (ratio) {
     std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit = %.4f\n",
                   limit.c_str(), bound_fps, *ratio);
   } else {
-    std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit: not measured "
-                  "(1 frame)\n", limit.c_str(), bound_fps);
+    std::snprintf(line, sizeof line,
+                  "  limit: %s %.2f frames/s; simulated / limit: not measured "
+                  "(1 frame)\n",
+                  limit.c_str(), bound_fps);
   }
   os << line;
   std::snprintf(line, sizeof line, "  latency %.0f cycles (%.1f us) camera start to last result, "

@@ -47,13 +47,21 @@ cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
   }
   f.y.label = "frame rate (frames/s)";
   f.y2 = plot::Axis{"throughput (Mpds/s)", false, {}, {}, {}};
-  plot::Series mpds{ax.x, {}, "Mpds/s (right axis)", {0, 150, 0}, plot::Line::dotted,
-                    plot::Marker::square, 1.0, true};
-  plot::Series fps{ax.x, {}, "simulated frames/s", {20, 70, 200}, plot::Line::solid,
-                   plot::Marker::circle, 3.0, false};
-  plot::Series bound{ax.x, {}, "bound frames/s (lowest limit)", {210, 0, 0}, plot::Line::dashed,
-                     plot::Marker::none, 1.5, false};
-  plot::Series failed{{}, {}, "failed point", {210, 0, 0}, plot::Line::none, plot::Marker::cross,
+  plot::Series mpds{
+      ax.x, {},  "Mpds/s (right axis)", {0, 150, 0}, plot::Line::dotted, plot::Marker::square,
+      1.0,  true};
+  plot::Series fps{
+      ax.x, {},   "simulated frames/s", {20, 70, 200}, plot::Line::solid, plot::Marker::circle,
+      3.0,  false};
+  plot::Series bound{ax.x,
+                     {},
+                     "bound frames/s (lowest limit)",
+                     {210, 0, 0},
+                     plot::Line::dashed,
+                     plot::Marker::none,
+                     1.5,
+                     false};
+  plot::Series failed{{},  {},   "failed point", {210, 0, 0}, plot::Line::none, plot::Marker::cross,
                       1.0, false};
   std::string last_limit;
   for (std::size_t i = 0; i < pts.size(); ++i) {

@@ -50,7 +50,7 @@ TEST_CASE("bounds: each limit by its formula on a small board", "[sc][report]") 
   CHECK(bound(r, "front").fps == Approx(100e6 / (40.0 * 24)));
   // matching: 4 groups x (40 x 24 + 2 x (40 + 24)) SSAD slots
   CHECK(bound(r, "matching").fps == Approx(100e6 / (4.0 * (40 * 24 + 2 * (40 + 24)))));
-  CHECK_FALSE(has_bound(r, "link"));   // unlimited host link
+  CHECK_FALSE(has_bound(r, "link"));  // unlimited host link
   CHECK_FALSE(has_bound(r, "merge"));  // one chain
   CHECK(r.limit == "matching");
   // the simple peak stays, labelled: lanes x clock / (W H D)
@@ -88,6 +88,21 @@ TEST_CASE("bounds: uneven lanes and stripes count groups and overlap rows", "[sc
   CHECK(r.bounds.chains[0].fps == Approx(100e6 / (6 * (40 * rows + 2 * (40 + rows)))));
   CHECK(has_bound(r, "merge"));
   CHECK(bound(r, "merge").fps == Approx(100e6 / (40 * 2 * rows)));  // the merge takes overlaps too
+  REQUIRE(r.ratio);
+  CHECK(*r.ratio <= 1.0 + 1e-9);
+  CHECK(*r.ratio >= 0.95);
+}
+
+TEST_CASE("bounds: gc table ports that limit the chain are their own bound", "[sc][report]") {
+  // 1 + 4 lanes x 2 cameras = 9 table reads per beat through 3 ports: a beat every 3 cycles
+  std::string t = small_board(40, 24, 16, 4);
+  t.replace(t.find("{name: gc0, module: gc, lanes: 4}"), 33,
+            "{name: gc0, module: gc, lanes: 4, table_ports: 3}");
+  auto s = make_sim(t);
+  const Report r = s.sim->run_direct();
+  INFO(r.to_table());
+  CHECK(bound(r, "table").fps == Approx(100e6 / (40.0 * 24 * 4 * 3)));
+  CHECK(r.limit == "table");
   REQUIRE(r.ratio);
   CHECK(*r.ratio <= 1.0 + 1e-9);
   CHECK(*r.ratio >= 0.95);
@@ -151,8 +166,8 @@ TEST_CASE("watchdog: fires on the exact cycle and reports the idle cycles", "[sc
   }
   INFO(error);
   CHECK(sim.kernel().now() == last_move + 5000);
-  CHECK(error.find("no beat moved for 5000 cycles (at cycle " +
-                   std::to_string(last_move + 5000) + ")") != std::string::npos);
+  CHECK(error.find("no beat moved for 5000 cycles (at cycle " + std::to_string(last_move + 5000) +
+                   ")") != std::string::npos);
   // one depth: the message prints what the FIFO table prints
   const Report r = sim.report("direct", 0);
   for (const auto& f : r.fifos) {

@@ -38,7 +38,7 @@ TEST_CASE("plot: the bound drawn after the measured line stays visible", "[sc][p
   REQUIRE(img.cols == 900);
   REQUIRE(count_colour(img, {255, 0, 0}) > 200);  // the dashed red bound over the blue line
   REQUIRE(count_colour(img, {0, 0, 255}) > 200);  // and the blue line between the dashes
-  f.series = {bound, measured};                     // drawn first, the thick line hides the bound
+  f.series = {bound, measured};  // drawn first, the thick line hides the bound
   REQUIRE(count_colour(render(f), {255, 0, 0}) < count_colour(img, {255, 0, 0}) / 2);
 }
 
@@ -55,7 +55,7 @@ TEST_CASE("plot: the colour bar runs from the map's low to its high colour", "[s
   REQUIRE(bar.cols == 400);
   const int y = bar.rows * 30 / 100;  // inside the strip
   const cv::Vec3b left = bar.at<cv::Vec3b>(y, 30), right = bar.at<cv::Vec3b>(y, 370);
-  REQUIRE(left[0] > 100);   // JET starts blue
+  REQUIRE(left[0] > 100);  // JET starts blue
   REQUIRE(left[2] < 60);
   REQUIRE(right[2] > 100);  // and ends red
   REQUIRE(right[0] < 60);

@@ -97,7 +97,8 @@ TEST_CASE("SystemC engine: the watchdog fires on the plain loop's cycle", "[sc][
   check_watchdog(ScOptions{});
 }
 
-TEST_CASE("SystemC fused engine, quantum 256: the watchdog fires on the exact cycle", "[sc][engine]") {
+TEST_CASE("SystemC fused engine, quantum 256: the watchdog fires on the exact cycle",
+          "[sc][engine]") {
   ScOptions so;
   so.fused = true;
   so.quantum = 256;
@@ -374,8 +375,8 @@ TEST_CASE("simulate --trace: refused before the run when it cannot be created", 
   CHECK(run_cli("simulate --board " + good + " -o " + out + "/res --trace " + out + "/w.fst") == 2);
   CHECK(cli_log().find("error: --trace = '" + out + "/w.fst' is a directory") != std::string::npos);
   std::ofstream(out + "/file") << "x";  // a file where the trace's directory would be
-  CHECK(run_cli("simulate --board " + good + " -o " + out + "/res --trace " + out + "/file/w.fst") ==
-        2);
+  CHECK(run_cli("simulate --board " + good + " -o " + out + "/res --trace " + out +
+                "/file/w.fst") == 2);
   CHECK(cli_log().find("cannot be created") != std::string::npos);
   CHECK_FALSE(fs::exists(out + "/res"));
 }
@@ -440,8 +441,10 @@ TEST_CASE("sweep: failed points are marked in every file and the exit code", "[s
   t.replace(t.find("frames: 2}"), 10, "frames: 2, watchdog_cycles: 5000}");
   const std::string board = write_board("cli_sweep_fail.yaml", t);
   const std::string out = fresh_dir("cli_sweep_fail");
-  CHECK(run_cli("sweep --board " + board + " --set slots.link.stall_after=100000,50 --engine "
-                "direct -o " + out) == 1);
+  CHECK(run_cli("sweep --board " + board +
+                " --set slots.link.stall_after=100000,50 --engine "
+                "direct -o " +
+                out) == 1);
   INFO(cli_log());
   std::ifstream f(out + "/sweep.json");
   const auto j = nlohmann::json::parse(f);

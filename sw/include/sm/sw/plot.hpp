@@ -22,12 +22,12 @@ enum class Marker { none, circle, square, cross, triangle };
 /// One curve. Points with a non-finite y are skipped (the line breaks there).
 struct Series {
   std::vector<double> x, y;
-  std::string label;          ///< legend text; empty = not in the legend
+  std::string label;  ///< legend text; empty = not in the legend
   Rgb colour{0, 0, 0};
   Line line = Line::solid;
   Marker marker = Marker::none;
-  double width = 1.0;         ///< line width (PLplot units, about 1 px at 900 px wide)
-  bool right_axis = false;    ///< plotted against the right-hand y axis
+  double width = 1.0;  ///< line width (PLplot units, about 1 px at 900 px wide)
+  bool right_axis = false;  ///< plotted against the right-hand y axis
 };
 
 /// A text label at data coordinates (left y axis), drawn centred above the point.
@@ -38,8 +38,8 @@ struct Note {
 };
 
 struct Axis {
-  std::string label;            ///< include the unit, e.g. "frame rate (frames/s)"
-  bool log2 = false;            ///< x only: positions are log2(value), ticks at powers of two
+  std::string label;  ///< include the unit, e.g. "frame rate (frames/s)"
+  bool log2 = false;  ///< x only: positions are log2(value), ticks at powers of two
   /// x only: names at positions 0, 1, 2 ... (a categorical axis, e.g. board names)
   std::vector<std::string> categories;
   std::optional<double> min, max;  ///< not given: from the data (y axes start at 0)
@@ -48,8 +48,8 @@ struct Axis {
 struct Figure {
   std::string title;
   Axis x, y;
-  std::optional<Axis> y2;       ///< right-hand axis for series with right_axis
-  std::vector<Series> series;   ///< drawn in order: later series are drawn over earlier ones
+  std::optional<Axis> y2;  ///< right-hand axis for series with right_axis
+  std::vector<Series> series;  ///< drawn in order: later series are drawn over earlier ones
   std::vector<Note> notes;
   int width = 900, height = 560;
 };
