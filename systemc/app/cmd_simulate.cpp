@@ -61,7 +61,13 @@ void check_trace(const std::string& trace) {
   }
 }
 
-/// Builds the board and its golden data; running out of memory is a clear error naming the size.
+/// Running out of memory anyway (after the estimate passed): a clear error naming the size.
+[[noreturn]] void out_of_memory(const sm::board::Board& b) {
+  throw InputError("board memory = " + sm::board::app::gib(sm::board::memory_estimate(b)) +
+                   " (estimated) could not be allocated: out of memory");
+}
+
+/// Builds the board and its golden data.
 std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
                                            const sm::board::BoardInput& in) {
   try {
@@ -69,8 +75,7 @@ std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
     sm::board::install_rtl_units();
     return std::make_unique<sm::board::BoardSim>(b, config, sm::digitize(in.cams));
   } catch (const std::bad_alloc&) {
-    throw InputError("board memory = " + sm::board::app::gib(sm::board::memory_estimate(b)) +
-                     " (estimated) could not be allocated: out of memory");
+    out_of_memory(b);
   }
 }
 
@@ -90,6 +95,9 @@ int cmd_simulate(const SimOptions& o) {
   sm::board::Report r;
   try {
     r = sm::board::app::run_engine(*sim, o.engine, o.quantum, trace_tmp, progress);
+  } catch (const std::bad_alloc&) {
+    sim->stop_trace();
+    out_of_memory(b);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulation failed: %s\n", e.what());
     sim->stop_trace();
