@@ -9,7 +9,6 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <plplot.h>
 
@@ -299,12 +298,6 @@ cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, in
   plbox("bcnst", 0, 0, "bc", 0, 0);
   plmtex("b", 3.2, 0.5, 0.5, escaped(label).c_str());
   return canvas.finish();
-}
-
-std::string png_bytes(const cv::Mat& img) {
-  std::vector<unsigned char> buf;
-  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG");
-  return std::string(buf.begin(), buf.end());
 }
 
 }  // namespace sm::plot

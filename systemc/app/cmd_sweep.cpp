@@ -17,8 +17,7 @@
 #include "sim_common.hpp"
 #include "sm/board/plot.hpp"
 #include "sm/golden/pipeline.hpp"
-#include "sm/sw/lut_io.hpp"
-#include "sm/sw/plot.hpp"
+#include "sm/sw/output.hpp"
 
 namespace {
 
@@ -261,15 +260,13 @@ int cmd_sweep(const SweepOptions& o) {
                 << " point(s) failed: see the status column\n";
   }
   const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
   const json summary{{"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel},
                      {"failed", files.failed},        {"points", all}};
-  sm::lut_io::OutputSet out;  // all files or none
+  sm::io::OutputTransaction out;  // all files or none
   out.add((dir / "sweep.txt").string(), files.table.str());
   out.add((dir / "sweep.csv").string(), files.csv.str());
   out.add((dir / "sweep.json").string(), summary.dump(2) + "\n");
-  out.add((dir / "sweep.png").string(),
-          sm::plot::png_bytes(sm::board::sweep_plot(board_name, xlabel, plot)));
+  out.add_png((dir / "sweep.png").string(), sm::board::sweep_plot(board_name, xlabel, plot));
   out.commit();
   std::printf("%s  wrote %s, %s, %s, %s\n", files.table.str().c_str(),
               (dir / "sweep.txt").c_str(), (dir / "sweep.csv").c_str(),

@@ -315,6 +315,7 @@ TEST_CASE("simulate: table, JSON, PNGs, bit-exact, trace", "[sc][cli]") {
   CHECK(j["modules"].size() == 7);
   CHECK(j["outputs"]["trace"].get<std::string>() == out + "/w.fst");
   CHECK_FALSE(fs::exists(out + "/w.fst.part"));
+  CHECK_FALSE(fs::exists(out + "/.w.fst.part"));  // the temporary, renamed
   CHECK(j["engine"].get<std::string>() == "systemc-fused (quantum 256)");
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Line plots and colour bars drawn with PLplot (cairo memory device) into OpenCV images, so that
-// callers write them with their other outputs (png_bytes, lut_io::OutputSet).
+// callers write them with their other outputs (io::OutputTransaction::add_png).
 #pragma once
 
 #include <optional>
@@ -62,8 +62,5 @@ cv::Mat render(const Figure& f);
 /// to hi (right), with ticks and the label (give the unit) below. Returns CV_8UC3 BGR; stack it
 /// under a picture with cv::vconcat.
 cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, int colormap);
-
-/// The image encoded as PNG bytes (for all-or-nothing output sets, lut_io::OutputSet).
-std::string png_bytes(const cv::Mat& img);
 
 }  // namespace sm::plot
