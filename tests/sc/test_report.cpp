@@ -202,3 +202,15 @@ TEST_CASE("memory estimate: at least the rectified table and the images", "[sc][
   CHECK(memory_estimate(b) <= 2 * table + 200 * P);
   CHECK(memory_available() > 0);
 }
+
+TEST_CASE("overflow: the message prints the depth the FIFO table prints", "[sc][report]") {
+  sm::chan::Buffer<int> b("fifo_x", 3);
+  for (int i = 0; i < 3; ++i) {
+    b.PushNB(i);
+    b.commit(std::uint64_t(i));
+  }
+  REQUIRE(b.Full());
+  REQUIRE_THROWS_WITH(b.Push(9, "camera"),
+                      Catch::Contains("FIFO 'fifo_x' is full (depth 3 beats)") &&
+                          Catch::Contains("'camera' cannot wait"));
+}
