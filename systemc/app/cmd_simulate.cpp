@@ -16,7 +16,6 @@
 #include "sim_common.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/output.hpp"
-#include "sm/sw/plot.hpp"
 #include "sm/sw/post.hpp"
 
 namespace {
@@ -36,10 +35,6 @@ struct SimOptions {
   std::string prefix = "sim";
   bool no_progress = false;
 };
-
-/// The waveforms are written to this name and renamed to --trace when the run has succeeded
-/// (a killed or failed run leaves nothing under the final name).
-std::string trace_temp(const std::string& trace) { return trace + ".part"; }
 
 /// Refuses a --trace path that cannot be created, before the run: it must end in .fst and its
 /// directory must exist or be creatable (its nearest existing ancestor a writable directory).
@@ -61,7 +56,13 @@ void check_trace(const std::string& trace) {
   }
 }
 
-/// Builds the board and its golden data; running out of memory is a clear error naming the size.
+/// Running out of memory anyway (after the estimate passed): a clear error naming the size.
+[[noreturn]] void out_of_memory(const sm::board::Board& b) {
+  throw InputError("board memory = " + sm::board::app::gib(sm::board::memory_estimate(b)) +
+                   " (estimated) could not be allocated: out of memory");
+}
+
+/// Builds the board and its golden data.
 std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
                                            const sm::board::BoardInput& in) {
   try {
@@ -69,8 +70,7 @@ std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
     sm::board::install_rtl_units();
     return std::make_unique<sm::board::BoardSim>(b, config, sm::digitize(in.cams));
   } catch (const std::bad_alloc&) {
-    throw InputError("board memory = " + sm::board::app::gib(sm::board::memory_estimate(b)) +
-                     " (estimated) could not be allocated: out of memory");
+    out_of_memory(b);
   }
 }
 
@@ -79,39 +79,42 @@ int cmd_simulate(const SimOptions& o) {
       sm::board::app::load(o.board, sm::board::app::parse_sets(o.sets), o.frames);
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   check_trace(o.trace);
+  const fs::path dir(o.out_dir);
+  const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
+  const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
+  const fs::path f_rep = dir / (o.prefix + "_report.json");
+  for (const fs::path& f : {f_disp, f_col, f_rep}) sm::io::OutputTransaction::check_target(f);
   sm::board::app::check_memory(b);
   const sm::board::BoardInput in = sm::board::app::inputs(b, o.images, o.baselines);
   const std::unique_ptr<sm::board::BoardSim> sim = build(b, in);
   const bool progress = !o.no_progress && isatty(2);
-  const std::string trace_tmp = o.trace.empty() ? "" : trace_temp(o.trace);
-  if (!o.trace.empty() && fs::path(o.trace).has_parent_path()) {
-    fs::create_directories(fs::path(o.trace).parent_path());
-  }
+  // every output (the waveforms first) under a temporary name, renamed together at the end
+  sm::io::OutputTransaction out;
+  const std::string trace_tmp = o.trace.empty() ? "" : out.reserve(o.trace);
   sm::board::Report r;
   try {
     r = sm::board::app::run_engine(*sim, o.engine, o.quantum, trace_tmp, progress);
+  } catch (const std::bad_alloc&) {
+    sim->stop_trace();
+    out_of_memory(b);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulation failed: %s\n", e.what());
     sim->stop_trace();
     if (!trace_tmp.empty() && fs::exists(trace_tmp)) {
+      const std::string kept = o.trace + ".part";  // not the final name, not ending in .fst
+      fs::rename(trace_tmp, kept);
       std::fprintf(stderr, "waveforms up to the failure (FST, not renamed to --trace): %s\n",
-                   trace_tmp.c_str());
+                   kept.c_str());
     }
     return 1;
   }
-  // outputs: all written to temporary names, renamed together
-  const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
-  const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
-  const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
-  const fs::path f_rep = dir / (o.prefix + "_report.json");
   sm::post::DisparityOptions dopt;
   dopt.min_disparity = b.min_disparity;
   const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim->sink().last_frame(), dopt);
-  sm::io::OutputTransaction out;
-  out.add(f_disp.string(), sm::plot::png_bytes(sm::io::to_mat(disp)));
-  out.add(f_col.string(), sm::plot::png_bytes(sm::io::colorize_disparity(
-                              disp, sm::limits::kSubpix * (b.min_disparity + b.params.disparities - 1))));
+  out.add_png(f_disp.string(), sm::io::to_mat(disp));
+  out.add_png(f_col.string(), sm::io::colorize_disparity(
+                                  disp, sm::limits::kSubpix *
+                                            (b.min_disparity + b.params.disparities - 1)));
   nlohmann::json j = r.to_json();
   j["tool"] = "stereomachine simulate";
   j["input"] = in.description;
@@ -120,7 +123,6 @@ int cmd_simulate(const SimOptions& o) {
   if (!o.trace.empty()) j["outputs"]["trace"] = o.trace;
   out.add(f_rep.string(), j.dump(2) + "\n");
   out.commit();
-  if (!o.trace.empty()) fs::rename(trace_tmp, o.trace);
   std::printf("stereomachine simulate: %s\n%s", in.description.c_str(), r.to_table().c_str());
   if (!o.trace.empty()) {
     std::printf("  waveforms: %s (every cycle: FIFO levels, push/pop strobes, module states 0 "
