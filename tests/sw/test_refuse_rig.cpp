@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -25,7 +27,8 @@ namespace {
 const char* kT1 = "[-0.1, 0, 0]";  // camera 1 0.1 units to the right of the base
 
 sm::rig::Rig load_text(const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / "sm_refuse_rig.yaml";
+  const fs::path p = fs::temp_directory_path() /
+                      ("sm_refuse_rig_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << text;
   return sm::rig::load(p.string());
 }
@@ -68,7 +71,8 @@ TEST_CASE("the rectified view is optional, not spelled as a value, and range-che
                     Catch::Contains("rectified.focal_px = 0 is out of range"));
   const sm::rig::Rig given = load_text("rectified: {cx: 0}\n" + two_camera_rig(kT1));
   CHECK(sm::rig::rectify(given).K(0, 2) == 0.0);
-  const fs::path p = fs::temp_directory_path() / "sm_refuse_rig_round.yaml";
+  const fs::path p = fs::temp_directory_path() /
+                      ("sm_refuse_rig_round_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << sm::rig::to_yaml(given);
   CHECK(sm::rig::load(p.string()).rectified.cx == 0.0);
 }
