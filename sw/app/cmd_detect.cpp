@@ -17,8 +17,8 @@
 #include "command.hpp"
 #include "sm/sw/highway.hpp"
 #include "sm/sw/io.hpp"
-#include "sm/sw/output.hpp"
 #include "sm/sw/obstacle.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/text.hpp"
 
 namespace {
@@ -33,13 +33,13 @@ class Given {
  public:
   explicit Given(const CLI::App& sub) : sub_(sub) {}
   bool operator()(const std::string& name) const { return sub_.count(name) > 0; }
-  /// Throws when any of `names` was given, saying that it needs `what`.
-  void refuse(const std::vector<std::string>& names, const std::string& what) const {
+  /// Throws when any of `names` was given: "<name> = '<value>' <why>".
+  void refuse(const std::vector<std::string>& names, const std::string& why) const {
     for (const auto& n : names) {
       if (!(*this)(n)) continue;
       const CLI::Option* opt = sub_.get_option(n);
       const bool flag = opt->get_type_size_max() == 0 || opt->results().empty();
-      throw InputError(n + (flag ? "" : " = '" + opt->results().back() + "'") + " needs " + what);
+      throw InputError(n + (flag ? "" : " = '" + opt->results().back() + "'") + " " + why);
     }
   }
 
@@ -131,8 +131,9 @@ sm::highway::ObstacleSpec parse_obstacle(const std::string& text, std::size_t in
   const std::string name = "--obstacle #" + std::to_string(index + 1);
   if (!(is >> o.range_m >> c1 >> o.height_m >> c2 >> o.width_m >> c3 >> o.lateral_m) || c1 != ',' ||
       c2 != ',' || c3 != ',' || (is >> rest)) {
-    throw InputError(name + " = '" + text +
-                     "' is not of the form kind,range,height,width,lateral (e.g. box,100,0.2,0.5,0)");
+    throw InputError(
+        name + " = '" + text +
+        "' is not of the form kind,range,height,width,lateral (e.g. box,100,0.2,0.5,0)");
   }
   if (kind != "box" && kind != "cone") {
     throw InputError(name + " kind = '" + kind + "' is not one of box, cone");
@@ -157,11 +158,11 @@ json obstacle_json(const sm::highway::TrueObstacle& t) {
 }
 
 const std::vector<std::string> kSceneOnly{
-    "--rig",   "--kind",  "--range",        "--height", "--obstacle-width", "--lateral",
-    "--obstacle", "--no-obstacle", "--frames", "--speed",  "--pitch-jitter",   "--noise",
-    "--supersample", "--no-rails", "--no-markings", "--seed"};
-const std::vector<std::string> kImagesOnly{"--baseline", "--focal-px", "--cx", "--cy",
-                                           "--downscale", "--min-disparity"};
+    "--rig",         "--kind",        "--range",       "--height", "--obstacle-width", "--lateral",
+    "--obstacle",    "--no-obstacle", "--frames",      "--speed",  "--pitch-jitter",   "--noise",
+    "--supersample", "--no-rails",    "--no-markings", "--seed"};
+const std::vector<std::string> kImagesOnly{"--baseline", "--focal-px",  "--cx",
+                                           "--cy",       "--downscale", "--min-disparity"};
 
 /// The words and the checks between options (each number's own range is checked by CLI11).
 void check_combinations(const DetectCliOptions& o, const Given& given) {
@@ -176,17 +177,19 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
     throw InputError(
         "no input: give camera images (base first) with --baseline, or --scene highway");
   }
-  given.refuse(use_scene ? kImagesOnly : kSceneOnly,
-           use_scene ? "camera images (the scene's rig is --rig)" : "--scene highway");
+  given.refuse(
+      use_scene ? kImagesOnly : kSceneOnly,
+      use_scene ? "needs camera images (the scene's rig is --rig)" : "needs --scene highway");
   if (o.no_obstacle) {
     given.refuse({"--obstacle", "--kind", "--range", "--height", "--obstacle-width", "--lateral"},
-             "an obstacle, but --no-obstacle is given");
+                 "contradicts --no-obstacle");
   } else if (!o.obstacles.empty()) {
     given.refuse({"--kind", "--range", "--height", "--obstacle-width", "--lateral"},
-             "no --obstacle (--obstacle gives every field)");
+                 "is replaced by --obstacle (which gives every field)");
   }
   if (o.table == "road") {
-    given.refuse({"--min-disparity"}, "--table rectified (the road table starts at the road)");
+    given.refuse({"--min-disparity"},
+                 "needs --table rectified (the road table starts at the road)");
     if (o.below_px >= o.disparities) {
       throw InputError("--below = " + std::to_string(o.below_px) +
                        (given("--below") ? "" : " (the default)") + " must be less than " +
@@ -194,26 +197,27 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
                        " (the road plane must be one of the planes searched)");
     }
   } else {
-    given.refuse({"--below"}, "--table road");
+    given.refuse({"--below"}, "needs --table road");
   }
   if (o.window % 2 == 0) {
-    throw InputError("--window = " + std::to_string(o.window) + " is not odd (the SSAD window "
+    throw InputError("--window = " + std::to_string(o.window) +
+                     " is not odd (the SSAD window "
                      "has a centre pixel)");
   }
   if (!(o.max_range_m > o.min_range_m)) {
-    throw InputError("--max-range = " + num(o.max_range_m) + " must exceed --min-range = " +
-                     num(o.min_range_m));
+    throw InputError("--max-range = " + num(o.max_range_m) +
+                     " must exceed --min-range = " + num(o.min_range_m));
   }
   given.refuse({o.method == "plane" ? "--row-fraction" : "--min-height"},
-           o.method == "plane" ? "--method rows" : "--method plane");
+               o.method == "plane" ? "needs --method rows" : "needs --method plane");
   if (o.prefix.find('/') != std::string::npos) {
     throw InputError("--prefix = '" + o.prefix + "' holds a '/' (give the directory with -o)");
   }
   if (fs::exists(o.out_dir) && !fs::is_directory(o.out_dir)) {
     throw InputError("--out = '" + o.out_dir + "' exists and is not a directory");
   }
-  sm::io::OutputTransaction::check_target((fs::path(o.out_dir) / (o.prefix + "_obstacles.json"))
-                                              .string());
+  sm::io::OutputTransaction::check_target(
+      (fs::path(o.out_dir) / (o.prefix + "_obstacles.json")).string());
 }
 
 /// \brief Everything checked and built before the first frame is computed.
@@ -307,8 +311,10 @@ sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const Given& given
     }
   }
   const int w = s.cams[0].width(), h = s.cams[0].height();
-  if (given("--cx")) sm::cli::check_range("--cx (inside the image)", o.cx, 0, w * o.downscale - 1.0);
-  if (given("--cy")) sm::cli::check_range("--cy (inside the image)", o.cy, 0, h * o.downscale - 1.0);
+  if (given("--cx"))
+    sm::cli::check_range("--cx (inside the image)", o.cx, 0, w * o.downscale - 1.0);
+  if (given("--cy"))
+    sm::cli::check_range("--cy (inside the image)", o.cy, 0, h * o.downscale - 1.0);
   sm::obstacle::Geometry geo;
   geo.focal_px = o.focal_px / o.downscale;
   geo.baseline_m = o.baseline_m;
@@ -351,9 +357,12 @@ void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s
     fj["obstacles"][i]["class"] = sm::obstacle::to_string(s.classes[i]);
     fj["obstacles"][i]["truth_id"] = s.truth_id[i] > 0 ? json(s.truth_id[i]) : json(nullptr);
   }
-  fj["score"] = {{"visible", s.visible},       {"detected", s.detected},
-                 {"duplicates", s.duplicates}, {"false_obstacles", s.false_obstacles},
-                 {"structure", s.structure},   {"range_error", s.range_error},
+  fj["score"] = {{"visible", s.visible},
+                 {"detected", s.detected},
+                 {"duplicates", s.duplicates},
+                 {"false_obstacles", s.false_obstacles},
+                 {"structure", s.structure},
+                 {"range_error", s.range_error},
                  {"height_error_m", s.height_error}};
   t.visible += s.visible;
   t.detected += s.detected;
@@ -425,8 +434,8 @@ json summary(const Setup& s, const Totals& t) {
   if (!s.use_scene) return j;
   j["visible"] = t.visible;
   j["detected"] = t.detected;
-  j["detection_rate"] = t.visible > 0 ? json(static_cast<double>(t.detected) / t.visible)
-                                      : json(nullptr);
+  j["detection_rate"] =
+      t.visible > 0 ? json(static_cast<double>(t.detected) / t.visible) : json(nullptr);
   j["false_per_frame"] = t.false_obstacles / frames;
   j["structure_per_frame"] = t.structure / frames;
   j["duplicates_per_frame"] = t.duplicates / frames;
@@ -491,29 +500,28 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
   json frames_json = json::array();
   Totals t;
   for (int f = 0; f < s.frames; ++f) frames_json.push_back(run_frame(o, s, machine, f, out, t));
-  json report{{"tool", "stereomachine detect"},
-              {"input", s.input},
-              {"machine",
-               {{"table", o.table},
-                {"disparities", s.ms.disparities},
-                {"below_px", s.ms.table == sm::highway::TableKind::kRoadPlane
-                                 ? json(s.ms.below_px)
-                                 : json(nullptr)},
-                {"window", s.ms.window},
-                {"subpixel", s.ms.subpixel},
-                {"min_disparity", o.min_disparity}}},
-              {"detector",
-               {{"method", o.method},
-                {"min_height_m", o.method == "plane" ? json(o.min_height_m) : json(nullptr)},
-                {"min_confidence", o.min_confidence},
-                {"min_range_m", o.min_range_m},
-                {"max_range_m", o.max_range_m},
-                {"min_pixels", o.min_pixels},
-                {"max_lateral_m",
-                 s.dopt.max_lateral_m ? json(*s.dopt.max_lateral_m) : json(nullptr)},
-                {"row_fraction", o.method == "rows" ? json(o.row_fraction) : json(nullptr)},
-                {"min_road_seen", o.min_road_seen}}},
-              {"frames", frames_json}};
+  json report{
+      {"tool", "stereomachine detect"},
+      {"input", s.input},
+      {"machine",
+       {{"table", o.table},
+        {"disparities", s.ms.disparities},
+        {"below_px",
+         s.ms.table == sm::highway::TableKind::kRoadPlane ? json(s.ms.below_px) : json(nullptr)},
+        {"window", s.ms.window},
+        {"subpixel", s.ms.subpixel},
+        {"min_disparity", o.min_disparity}}},
+      {"detector",
+       {{"method", o.method},
+        {"min_height_m", o.method == "plane" ? json(o.min_height_m) : json(nullptr)},
+        {"min_confidence", o.min_confidence},
+        {"min_range_m", o.min_range_m},
+        {"max_range_m", o.max_range_m},
+        {"min_pixels", o.min_pixels},
+        {"max_lateral_m", s.dopt.max_lateral_m ? json(*s.dopt.max_lateral_m) : json(nullptr)},
+        {"row_fraction", o.method == "rows" ? json(o.row_fraction) : json(nullptr)},
+        {"min_road_seen", o.min_road_seen}}},
+      {"frames", frames_json}};
   report["summary"] = summary(s, t);
   const std::string f_json = (fs::path(o.out_dir) / (o.prefix + "_obstacles.json")).string();
   out.add(f_json, report.dump(2) + "\n");
@@ -554,15 +562,13 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
   number(sub, "--min-disparity", r.min_disparity, "images, rectified table: disparity of plane 0",
          {0, 1024}, "px");
   number(sub, "--baseline-m", r.baseline_m, "length of the unit baseline", {0.01, 10}, "m");
-  number(sub, "--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20},
-         "m");
+  number(sub, "--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20}, "m");
   word(sub, "--scene", r.scene, "built-in scene instead of images: highway");
   word(sub, "--rig", r.rig, "scene: three cameras in a 'line' or an 'L'");
   word(sub, "--kind", r.kind, "scene: obstacle kind, box or cone");
   number(sub, "--range", r.range_m, "scene: obstacle range at frame 0", kObstacleRange, "m");
   number(sub, "--height", r.height_m, "scene: obstacle height", kObstacleHeight, "m");
-  number(sub, "--obstacle-width", r.obstacle_width_m, "scene: obstacle width", kObstacleWidth,
-         "m");
+  number(sub, "--obstacle-width", r.obstacle_width_m, "scene: obstacle width", kObstacleWidth, "m");
   number(sub, "--lateral", r.lateral_m, "scene: obstacle centre right of the camera", kLateral,
          "m");
   sub.add_option("--obstacle", r.obstacles,

@@ -2,7 +2,6 @@
 // Synthetic highway scenes (road, lane markings, guard rails, boxes, cones, sky), the seed's rig,
 // moving-vehicle frames with obstacle ground truth, and the road-plane table.
 #include "sm/sw/highway.hpp"
-#include "sm/sw/text.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <string>
 
 #include "sm/golden/limits.hpp"
+#include "sm/sw/text.hpp"
 
 namespace sm::highway {
 
@@ -416,8 +416,7 @@ bool augment(std::size_t t, const std::vector<std::vector<std::size_t>>& meets,
   for (std::size_t i : meets[t]) {
     if (seen[i]) continue;
     seen[i] = 1;
-    if (match_of[i] < 0 ||
-        augment(static_cast<std::size_t>(match_of[i]), meets, match_of, seen)) {
+    if (match_of[i] < 0 || augment(static_cast<std::size_t>(match_of[i]), meets, match_of, seen)) {
       match_of[i] = static_cast<int>(t);
       return true;
     }

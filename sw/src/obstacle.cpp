@@ -2,7 +2,6 @@
 // Ground plane by Hough vote, height above it, obstacle components, free space; seed 003's row
 // accumulation; the obstacle picture and JSON.
 #include "sm/sw/obstacle.hpp"
-#include "sm/sw/text.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -16,6 +15,7 @@
 #include "sm/golden/limits.hpp"
 #include "sm/sw/plot.hpp"
 #include "sm/sw/post.hpp"
+#include "sm/sw/text.hpp"
 
 namespace sm::obstacle {
 
@@ -152,10 +152,9 @@ void judge_sight(const Geometry& geo, double min_range_m, double max_range_m, do
     reason = "the road between " + num(min_range_m) + " and " + num(max_range_m) +
              " m is not in the image (camera height " + num(geo.camera_height_m) + " m)";
   } else if (det.road_seen < min_seen) {
-    reason = "road seen = " + num(std::round(det.road_seen * 1000) / 10) +
-             " % of rows " + std::to_string(det.road.first_row) + ".." +
-             std::to_string(det.road.last_row) + " processed, below min_road_seen = " +
-             num(100 * min_seen) + " %";
+    reason = "road seen = " + num(std::round(det.road_seen * 1000) / 10) + " % of rows " +
+             std::to_string(det.road.first_row) + ".." + std::to_string(det.road.last_row) +
+             " processed, below min_road_seen = " + num(100 * min_seen) + " %";
   }
   if (!reason.empty()) {
     det.blind_reason += (det.blind_reason.empty() ? "" : "; ") + reason;
@@ -234,9 +233,10 @@ template <typename Options>
 void validate_common(const Options& o) {
   require(o.min_confidence >= 0 && o.min_confidence <= 1, "min_confidence", o.min_confidence,
           "is out of range [0, 1]");
-  require(o.max_height_m > o.min_height_m && std::isfinite(o.max_height_m), "max_height_m", o.max_height_m,
-          "must exceed min_height_m = " + num(o.min_height_m));
-  require(o.min_range_m > 0 && std::isfinite(o.min_range_m), "min_range_m", o.min_range_m, "must be > 0");
+  require(o.max_height_m > o.min_height_m && std::isfinite(o.max_height_m), "max_height_m",
+          o.max_height_m, "must exceed min_height_m = " + num(o.min_height_m));
+  require(o.min_range_m > 0 && std::isfinite(o.min_range_m), "min_range_m", o.min_range_m,
+          "must be > 0");
   require(o.max_range_m > o.min_range_m && std::isfinite(o.max_range_m), "max_range_m",
           o.max_range_m, "must be finite and exceed min_range_m = " + num(o.min_range_m));
   require(o.min_pixels >= 1, "min_pixels", o.min_pixels, "must be >= 1");
@@ -608,11 +608,11 @@ void draw_legend(cv::Mat& out, const std::vector<DetectionClass>& classes, std::
   std::vector<std::pair<std::string, std::optional<cv::Vec3b>>> rows;
   for (DetectionClass c : kClasses) {
     if (classes.empty() && c != DetectionClass::kObstacle) continue;  // unscored: one class
-    const auto n = classes.empty() ? detections
-                                   : static_cast<std::size_t>(
-                                         std::count(classes.begin(), classes.end(), c));
-    rows.emplace_back(to_string(c) + (c == DetectionClass::kStructure ? " (roadside)" : "") +
-                          ": " + std::to_string(n),
+    const auto n = classes.empty()
+                       ? detections
+                       : static_cast<std::size_t>(std::count(classes.begin(), classes.end(), c));
+    rows.emplace_back(to_string(c) + (c == DetectionClass::kStructure ? " (roadside)" : "") + ": " +
+                          std::to_string(n),
                       class_colour(c));
   }
   if (!classes.empty()) rows.emplace_back("(classes from the ground truth)", std::nullopt);
@@ -644,8 +644,8 @@ cv::Mat overlay(const GreyImage& base, const Detection& det,
   }
   if (!classes.empty() && classes.size() != det.obstacles.size()) {
     throw std::invalid_argument("overlay: classes = " + std::to_string(classes.size()) +
-                                " but the detection has " +
-                                std::to_string(det.obstacles.size()) + " obstacles");
+                                " but the detection has " + std::to_string(det.obstacles.size()) +
+                                " obstacles");
   }
   const auto cls = [&](std::size_t i) {
     return classes.empty() ? DetectionClass::kObstacle : classes[i];
@@ -671,8 +671,8 @@ cv::Mat overlay(const GreyImage& base, const Detection& det,
   }
   for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
     const Obstacle& ob = det.obstacles[i];
-    const cv::Vec3b c = cls(i) == DetectionClass::kObstacle ? cv::Vec3b(0, 255, 0)
-                                                            : class_colour(cls(i));
+    const cv::Vec3b c =
+        cls(i) == DetectionClass::kObstacle ? cv::Vec3b(0, 255, 0) : class_colour(cls(i));
     const cv::Scalar colour(c[0], c[1], c[2]);
     cv::rectangle(out, cv::Point(ob.x0 - 3, ob.y0 - 3), cv::Point(ob.x1 + 3, ob.y1 + 3), colour, 1);
     if (cls(i) != DetectionClass::kObstacle) continue;  // labels only on obstacles: legible
@@ -704,8 +704,8 @@ cv::Mat confidence_image(const Image<float>& conf) {
   }
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
-  const cv::Mat bar = plot::colour_bar(colour.cols, 0.0, 1.0,
-                                       "combined confidence, 0..1 (no unit)", cv::COLORMAP_INFERNO);
+  const cv::Mat bar = plot::colour_bar(colour.cols, 0.0, 1.0, "combined confidence, 0..1 (no unit)",
+                                       cv::COLORMAP_INFERNO);
   cv::Mat out;
   cv::vconcat(colour, bar, out);
   return out;

@@ -198,8 +198,8 @@ struct FrameScore {
   int false_obstacles = 0;
   int structure = 0;                              ///< detections of the guard rails
   std::vector<obstacle::DetectionClass> classes;  ///< per detection
-  std::vector<int> truth_id;  ///< per detection: the obstacle matched or met (1..N), 0 = none
-  std::vector<double> range_error;   ///< per detected obstacle: (range - true) / true
+  std::vector<int> truth_id;        ///< per detection: the obstacle matched or met (1..N), 0 = none
+  std::vector<double> range_error;  ///< per detected obstacle: (range - true) / true
   std::vector<double> height_error;  ///< per detected obstacle: height - true height, m
 };
 FrameScore score(const Frame& frame, const obstacle::Detection& det, int grow_px);
