@@ -304,17 +304,13 @@ sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const Given& given
   sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
   s.cams = std::move(in.cams);
   baselines = std::move(in.baselines);
-  for (std::size_t i = 0; i < baselines.size(); ++i) {
-    if (!(std::hypot(baselines[i].bx, baselines[i].by) > 0)) {
-      throw InputError("--baseline #" + std::to_string(i + 1) + " = '" + o.baselines[i] +
-                       "' is zero: the camera would see no disparity");
-    }
-  }
   const int w = s.cams[0].width(), h = s.cams[0].height();
-  if (given("--cx"))
+  if (given("--cx")) {
     sm::cli::check_range("--cx (inside the image)", o.cx, 0, w * o.downscale - 1.0);
-  if (given("--cy"))
+  }
+  if (given("--cy")) {
     sm::cli::check_range("--cy (inside the image)", o.cy, 0, h * o.downscale - 1.0);
+  }
   sm::obstacle::Geometry geo;
   geo.focal_px = o.focal_px / o.downscale;
   geo.baseline_m = o.baseline_m;
@@ -414,6 +410,7 @@ json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Mac
   }
   std::printf(", post-processing %.1f ms\n", p.post_ms);
   if (det.blind()) {
+    std::fflush(stdout);  // the warning after the frame's line, also in a merged log
     std::fprintf(stderr, "warning: frame %d is blind (%s): free range unknown\n", f,
                  det.blind_reason.c_str());
   }
