@@ -101,8 +101,8 @@ int main(int argc, char** argv) {
               1e3 / t_chain.second >= 30 ? "met" : "NOT met");
   std::printf("  chain / golden pipeline: %.3f (cpu)\n", t_chain.second / t_pipe.second);
   std::printf(
-      "  obstacles found in the frame: %zu (the seed: about 20 s per frame on a "
-      "Sparcstation 5)\n",
-      p.detection.obstacles.size());
+      "  frame status %s (road seen %.0f %%), %zu detections, guard-rail pieces included (the "
+      "seed: about 20 s per frame on a Sparcstation 5)\n",
+      p.detection.status().c_str(), 100 * p.detection.road_seen, p.detection.obstacles.size());
   return 0;
 }
