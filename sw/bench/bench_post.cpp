@@ -101,8 +101,7 @@ int main(int argc, char** argv) {
               1e3 / t_chain.second >= 30 ? "met" : "NOT met");
   std::printf("  chain / golden pipeline: %.3f (cpu)\n", t_chain.second / t_pipe.second);
   std::printf(
-      "  frame status %s (road seen %.0f %%), %zu detections, guard-rail pieces included (the "
-      "seed: about 20 s per frame on a Sparcstation 5)\n",
+      "  frame %s, road seen %.0f %%, %zu detections with guard-rail pieces (seed: 20 s/frame)\n",
       p.detection.status().c_str(), 100 * p.detection.road_seen, p.detection.obstacles.size());
   return 0;
 }
