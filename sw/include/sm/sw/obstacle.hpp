@@ -140,7 +140,9 @@ struct Detection {
 };
 
 /// The seed's detector. Checks inputs (empty disparity, confidence of another size, bad options)
-/// with std::invalid_argument naming the field and value before computing anything.
+/// with std::invalid_argument naming the field and value before computing anything. The frame is
+/// blind when the ground plane is not found (nothing is then processed) or when less than
+/// min_road_seen of the road region is processed; blind_reason says which, with the figures.
 Detection detect(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                  const DetectOptions& opt);
 
@@ -161,7 +163,8 @@ struct RowOptions {
 };
 /// Per row, disparities whose 1-px bin collects >= min_fraction of the row are ground; the other
 /// processed pixels nearer than the row's ground are obstacle pixels; then components as detect.
-/// Heights use the nominal camera height and the row's ground disparity.
+/// Heights use the nominal camera height and the row's ground disparity. Blind when no row has a
+/// ground disparity or less than min_road_seen of the road region is processed.
 Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                       const RowOptions& opt);
 
