@@ -135,7 +135,8 @@ void free_space(const Image<float>& disp, const Geometry& geo, double ground_ban
 }
 
 /// Measures the processed share of the road region and adds the reason to det.blind_reason when
-/// it is below min_seen; a blind frame's free range is unknown in every column.
+/// it is below min_seen; a blind frame's free range is unknown in every column and its free-space
+/// mask empty.
 void judge_sight(const Geometry& geo, double min_range_m, double max_range_m, double min_seen,
                  Detection& det) {
   const int w = det.processed.width();
@@ -159,7 +160,10 @@ void judge_sight(const Geometry& geo, double min_range_m, double max_range_m, do
   if (!reason.empty()) {
     det.blind_reason += (det.blind_reason.empty() ? "" : "; ") + reason;
   }
-  if (det.blind()) det.free_range_m.assign(det.free_range_m.size(), std::nullopt);
+  if (det.blind()) {  // vouches for no free space: no free range, no free-space pixel
+    det.free_range_m.assign(det.free_range_m.size(), std::nullopt);
+    std::fill(det.free_space.data(), det.free_space.data() + det.free_space.size(), 0);
+  }
 }
 
 }  // namespace

@@ -142,6 +142,7 @@ TEST_CASE("a frame that processes too little of the road is blind even with a gr
   CHECK(det.blind());
   CHECK_THAT(det.blind_reason, Catch::Contains("road seen = 41.5 % of rows 287..479"));
   for (const auto& r : det.free_range_m) CHECK_FALSE(r.has_value());
+  CHECK(std::count(det.free_space.data(), det.free_space.data() + det.free_space.size(), 1) == 0);
   // With the threshold below the share seen, the same frame is ok, free up to the farthest
   // confident road pixel of each column (row 400: 3500 / (0.5 * 160.5) = 43.6 m).
   ob::DetectOptions lenient;

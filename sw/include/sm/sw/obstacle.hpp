@@ -129,7 +129,8 @@ struct Detection {
   /// road is seen free up to there); unknown (empty) when neither, and in every column of a
   /// blind frame.
   std::vector<std::optional<float>> free_range_m;
-  Image<std::uint8_t> free_space;  ///< 1 = road free up to the nearest obstacle of the column
+  /// 1 = road free up to the nearest obstacle of the column; all 0 in a blind frame.
+  Image<std::uint8_t> free_space;
   RoadRegion road;                 ///< the region road_seen is measured on
   double road_seen = 0.0;          ///< processed share of the road region, 0..1
   /// Why the frame is blind (the ground was not found, too little of the road was seen); empty
