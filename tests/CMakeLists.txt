@@ -19,6 +19,7 @@ catch_discover_tests(test_golden PROPERTIES LABELS golden)
 add_executable(test_sw ${SM_TEST_SW})
 target_link_libraries(test_sw PRIVATE sm_test_main sm_sw sm_warnings)
 target_compile_definitions(test_sw PRIVATE SM_CLI="$<TARGET_FILE:stereomachine>"
+  SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs" SM_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 add_dependencies(test_sw stereomachine)
