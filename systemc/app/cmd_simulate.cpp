@@ -143,12 +143,17 @@ const sm::cli::Registrar kSimulate(
       sub.add_option("images", o->images, "camera images, base first (default: built-in scene)");
       sub.add_option("-b,--baseline", o->baselines, "baseline bx,by of each non-base image");
       sub.add_option("--frames", o->frames,
-                     "frames to simulate, >= 1 (overrides board.frames; a frame rate needs 2)");
+                     "frames to simulate, 1..1000 (overrides board.frames; a frame rate needs 2)")
+          ->check(sm::cli::in_range(1, 1000));
       sub.add_option("--set", o->sets, "override a field, e.g. --set cameras.width=128 (repeat)");
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sub.add_option("--trace", o->trace, "write every cycle's waveforms to FILE.fst (any engine)");
-      sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
-      sub.add_option("--prefix", o->prefix, "output file prefix")->capture_default_str();
+      sub.add_option("-o,--out", o->out_dir, "output directory")
+          ->capture_default_str()
+          ->check(sm::cli::non_empty());
+      sub.add_option("--prefix", o->prefix, "output file prefix")
+          ->capture_default_str()
+          ->check(sm::cli::non_empty());
       sub.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
       return [o, q] {
         o->quantum_given = q->count() > 0;

@@ -284,9 +284,12 @@ const sm::cli::Registrar kSweep(
           ->required();
       sub.add_option("--set", o->sets, "grid axis key=v1,v2,... (e.g. matching.chains=1,2,4)");
       sub.add_option("--frames", o->frames,
-                     "frames per point, >= 2 (overrides board.frames; a rate needs 2 frames)");
+                     "frames per point, 2..1000 (overrides board.frames; a rate needs 2 frames)")
+          ->check(sm::cli::in_range(2, 1000));
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
-      sub.add_option("-o,--out", o->out_dir, "output directory")->capture_default_str();
+      sub.add_option("-o,--out", o->out_dir, "output directory")
+          ->capture_default_str()
+          ->check(sm::cli::non_empty());
       return [o, q] {
         o->quantum_given = q->count() > 0;
         return cmd_sweep(*o);

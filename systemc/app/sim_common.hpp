@@ -34,7 +34,8 @@ inline CLI::Option* add_engine_options(CLI::App& sub, std::string& engine, unsig
                  "systemc-fused: cycles per SystemC activation, 1.." +
                      std::to_string(kMaxQuantum) + " (temporal decoupling; every cycle is still "
                      "evaluated)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::in_range(1, kMaxQuantum));
 }
 
 /// Runs `sim` on `engine` (checked by check_engine): waveforms to `trace` if not empty, a

@@ -336,7 +336,15 @@ TEST_CASE("simulate: a bad board file exits 2 and writes nothing", "[sc][cli]") 
   CHECK(run_cli("simulate --board " + good + " -o " + out + " --engine systemc --quantum 8") == 2);
   CHECK(cli_log().find("--quantum = 8 applies to --engine systemc-fused only") != std::string::npos);
   CHECK(run_cli("simulate --board " + good + " -o " + out + " --quantum 0") == 2);
-  CHECK(cli_log().find("--quantum = 0 is not in 1..") != std::string::npos);
+  CHECK(cli_log().find("error: --quantum = 0 is out of range [1, 1048576]") != std::string::npos);
+  // an empty value is refused, never read as "not given"
+  for (const char* bad : {"--frames ''", "--frames 0", "--frames 1001", "--quantum ''",
+                          "--prefix ''", "-o ''"}) {
+    INFO(bad);
+    const std::string where = std::string(bad).rfind("-o ", 0) == 0 ? "" : " -o " + out;
+    CHECK(run_cli("simulate --board " + good + where + " " + bad) == 2);
+    CHECK(cli_log().find("error: ") != std::string::npos);
+  }
   CHECK_FALSE(fs::exists(out));
 }
 
