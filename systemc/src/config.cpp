@@ -50,9 +50,10 @@ std::string path(const std::string& where, const std::string& key) {
 
 /// The path of entry i of the list at `where`: `slots.<name>` for a slot with a name.
 std::string entry_path(const std::string& where, std::size_t i, const YAML::Node& entry) {
-  if (where == "slots" && entry.IsMap() && entry["name"].IsScalar() &&
-      !entry["name"].Scalar().empty()) {
-    return "slots." + entry["name"].Scalar();
+  // a const lookup of a missing key gives an invalid node, on which IsScalar() throws
+  const YAML::Node name = entry.IsMap() ? entry["name"] : YAML::Node();
+  if (where == "slots" && name.IsDefined() && name.IsScalar() && !name.Scalar().empty()) {
+    return "slots." + name.Scalar();
   }
   return where + "[" + std::to_string(i) + "]";
 }
@@ -920,7 +921,8 @@ void apply_override(YAML::Node root, const std::string& key, const std::string& 
     YAML::Node sl = root["slots"];
     bool found = false;
     for (std::size_t i = 0; sl.IsSequence() && i < sl.size(); ++i) {
-      if (sl[i].IsMap() && sl[i]["name"].IsScalar() && sl[i]["name"].Scalar() == parts[1]) {
+      const YAML::Node name = sl[i].IsMap() ? YAML::Node(sl[i]["name"]) : YAML::Node();
+      if (name.IsDefined() && name.IsScalar() && name.Scalar() == parts[1]) {
         sl[i][parts[2]] = v;
         found = true;
       }
