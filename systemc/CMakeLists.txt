@@ -6,11 +6,6 @@ pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# Board configuration: yaml-cpp only (fast to test, no SystemC).
-add_library(sm_board_config STATIC src/config.cpp)
-target_include_directories(sm_board_config PUBLIC include)
-target_link_libraries(sm_board_config PUBLIC sm_golden yaml-cpp PRIVATE sm_warnings)
-
 # GTKWave's FST writer/reader, compiled from the copy Debian's verilator package ships (it is
 # what Verilator's own --trace-fst uses); needs zlib.
 enable_language(C)
@@ -27,10 +22,12 @@ target_include_directories(sm_fst SYSTEM PUBLIC ${SM_FST_DIR})
 target_compile_options(sm_fst PRIVATE -w)
 target_link_libraries(sm_fst PUBLIC ZLIB::ZLIB)
 
-# Cycle models, board, report, waveforms: no SystemC either (the plain clock loop runs them too).
-add_library(sm_board STATIC src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp
-            src/wave.cpp)
-target_link_libraries(sm_board PUBLIC sm_board_config sm_sw nlohmann_json::nlohmann_json
+# Board configuration (reading, checks), the table of module kinds, cycle models, board, report,
+# waveforms: no SystemC (the plain clock loop runs them too).
+add_library(sm_board STATIC src/config_parse.cpp src/config_check.cpp src/kinds.cpp
+            src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp src/wave.cpp)
+target_include_directories(sm_board PUBLIC include)
+target_link_libraries(sm_board PUBLIC sm_golden yaml-cpp sm_sw nlohmann_json::nlohmann_json
                       PRIVATE sm_fst sm_warnings)
 
 # The Verilated wrappers of the matching units (the models of rtl/match/unit.cmake) and of the
@@ -84,7 +81,8 @@ if(TARGET sm_test_main)
   set(SM_SC_TESTS ${PROJECT_SOURCE_DIR}/tests/sc)
   add_executable(test_sc ${SM_SC_TESTS}/test_config.cpp ${SM_SC_TESTS}/test_chan.cpp
                  ${SM_SC_TESTS}/test_board.cpp ${SM_SC_TESTS}/test_rtl_agree.cpp
-                 ${SM_SC_TESTS}/test_report.cpp ${SM_SC_TESTS}/test_report_plot.cpp)
+                 ${SM_SC_TESTS}/test_report.cpp ${SM_SC_TESTS}/test_report_plot.cpp
+                 ${SM_SC_TESTS}/test_kinds.cpp)
   target_link_libraries(test_sc PRIVATE sm_test_main sm_board_rtl sm_warnings)
   target_compile_definitions(test_sc PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
                              SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")

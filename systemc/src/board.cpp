@@ -14,6 +14,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "sm/board/kinds.hpp"
 #include "sm/sw/render.hpp"
 
 namespace sm::board {
@@ -22,11 +23,6 @@ namespace {
 RtlFactory& rtl_factory() {
   static RtlFactory f;
   return f;
-}
-
-int stripe_rows(const Board& b, const Slot& s) {
-  const int r = b.params.window / 2;
-  return std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
 }
 
 }  // namespace
@@ -126,62 +122,35 @@ BeatBuffer* BoardSim::make_buffer(const std::string& name, unsigned depth, std::
   return buffers_.back().get();
 }
 
+Unit* BoardSim::build_unit(const Slot& s) {
+  const Board& b = board_;
+  std::unique_ptr<Unit> u;
+  if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);
+  if (s.impl == "rtl") {
+    if (!rtl_factory()) {
+      throw std::invalid_argument("slots." + s.name + ".impl = 'rtl': this build has no "
+                                  "Verilated models (configure with the front and match RTL "
+                                  "folders in SM_RTL_UNITS)");
+    }
+    const auto [y0, y1] = matching_span(b, s);
+    u = rtl_factory()(b, s, *data_, y1 - y0, y0);
+  } else {
+    u = kind_info(s.kind).build(BuildContext{b, s, *data_, &gate_});
+  }
+  if (auto* d = dynamic_cast<DigitizerModel*>(u.get())) dig_ = d;
+  if (auto* d = dynamic_cast<DspLinkModel*>(u.get())) sink_ = d;
+  units_.push_back(std::move(u));
+  return units_.back().get();
+}
+
 BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
                    const std::vector<GreyImage>& grey)
     : board_(board) {
   data_ = std::make_unique<FrameData>(config, grey);
   const Board& b = board_;
   std::map<std::string, Unit*> by_name;
-  // merge inputs, from the routes
-  std::vector<MergeModel::Input> merge_inputs;
-  for (const Route& r : b.routes) {
-    for (const auto& [ts, tp] : r.to) {
-      if (b.slot(ts).kind == Kind::Merge) {
-        const Slot& m = b.slot(r.from_slot);
-        merge_inputs.push_back(MergeModel::Input{tp, m.d0, m.d1, m.y0, m.y1});
-      }
-    }
-  }
   for (const Slot& s : b.slots) {
-    std::unique_ptr<Unit> u;
-    const int r = b.params.window / 2;
-    if (s.impl == "rtl") {
-      if (!rtl_factory()) {
-        throw std::invalid_argument("slots." + s.name + ".impl = 'rtl': this build has no "
-                                    "Verilated models (configure with the front and match RTL "
-                                    "folders in SM_RTL_UNITS)");
-      }
-      u = rtl_factory()(b, s, *data_, stripe_rows(b, s), std::max(0, s.y0 - r));
-      if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);
-    } else {
-      switch (s.kind) {
-        case Kind::Digitizer: {
-          auto d = std::make_unique<DigitizerModel>(s.name, b, *data_, &gate_);
-          dig_ = d.get();
-          u = std::move(d);
-          break;
-        }
-        case Kind::Front: u = std::make_unique<FrontModel>(s.name, b, *data_); break;
-        case Kind::Gc: u = std::make_unique<GcModel>(s.name, b, s, &gate_); break;
-        case Kind::Sad: u = std::make_unique<SadModel>(s.name, b, s); break;
-        case Kind::Ssad:
-          u = std::make_unique<SsadModel>(s.name, b, s, stripe_rows(b, s), std::max(0, s.y0 - r));
-          break;
-        case Kind::MinFind:
-          data_->want_subrange(s.d0, s.d1);
-          u = std::make_unique<MinFindModel>(s.name, b, s, *data_);
-          break;
-        case Kind::Merge: u = std::make_unique<MergeModel>(s.name, b, merge_inputs); break;
-        case Kind::DspLink: {
-          auto d = std::make_unique<DspLinkModel>(s.name, b, s, *data_);
-          sink_ = d.get();
-          u = std::move(d);
-          break;
-        }
-      }
-    }
-    by_name[s.name] = u.get();
-    units_.push_back(std::move(u));
+    by_name[s.name] = build_unit(s);
   }
   // channels: one FIFO per (route, destination), the crossbar latency on top of its register
   const bool split = b.split();
@@ -276,8 +245,6 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
   return buf;
 }
 
-int groups_of(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
-
 /// The gc slot of the chain that ends in min-finder `mf` (same sub-range and stripe).
 const Slot* chain_gc(const Board& b, const Slot& mf) {
   for (const Slot& s : b.slots) {
@@ -309,7 +276,7 @@ Bounds board_bounds(const Board& b) {
   out.peak_fps = 1e300;
   for (const Slot& s : b.slots) {
     if (s.kind != Kind::MinFind) continue;
-    const double rows = stripe_rows(b, s), G = groups_of(s);
+    const double rows = matching_rows(b, s), G = lane_groups(s);
     const double slots = G * (W * rows + r * (W + rows));
     out.chains.push_back(
         {s.name, clk / slots,
@@ -441,25 +408,7 @@ std::string BoardSim::explain(const Unit& top, std::uint64_t cycles) const {
   os << "'" << top.name() << "' (" << kind_name(top.kind()) << ") is busy " << std::fixed;
   os.precision(1);
   os << 100 * busy << " % of the cycles";
-  if (top.kind() == Kind::Digitizer) {
-    os << ": the board is camera-limited (frame period " << top.frame_cycles()
-       << " cycles including blanking)";
-  } else if (top.kind() == Kind::Merge || top.kind() == Kind::Front) {
-    os << "; it handles at most one beat per cycle (bound 'front' / 'merge')";
-  } else if (top.kind() == Kind::DspLink) {
-    os << ": the host link is the limit";
-  } else if (top.kind() == Kind::Gc || top.kind() == Kind::Sad || top.kind() == Kind::Ssad ||
-             top.kind() == Kind::MinFind) {
-    const Slot& s = b.slot(top.name());
-    const int G = groups_of(s);
-    os << "; its chain's matching bound counts ceil(D / lanes) = " << G << " groups";
-    if (G * s.lanes != s.d1 - s.d0) {
-      os << " (lanes do not divide the " << s.d1 - s.d0 << " disparities)";
-    }
-    os << " and the SSAD's r (W + rows) = " << (b.params.window / 2) * (b.width + stripe_rows(b, s))
-       << " flush slots per group";
-    if (s.y1 - s.y0 < b.height) os << "; its stripe re-reads the window overlap rows";
-  }
+  os << kind_info(top.kind()).explain(b, b.slot(top.name()), top);
   return os.str();
 }
 

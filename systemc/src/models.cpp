@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace sm::board {
 namespace {
-
-int groups(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
 
 /// Steps x along a line of w pixels; true when it wraps to 0.
 bool step_line(int& x, int w) {
@@ -22,11 +21,6 @@ bool step_line(int& x, int w) {
 bool step_raster(int& x, int& y, int w, int h) { return step_line(x, w) && step_line(y, h); }
 
 }  // namespace
-
-int matching_rows(const Board& b, const Slot& s) {
-  const int r = b.params.window / 2;
-  return std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
-}
 
 std::uint64_t match_frame_cycles(int width, int rows, int groups) {
   return std::uint64_t(width) * std::uint64_t(rows) * std::uint64_t(groups);
@@ -229,10 +223,8 @@ void FrontModel::tick(std::uint64_t) {
 
 // ------------------------------------------------------------------------------------------- gc
 GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGate* gate)
-    : Unit(name, Kind::Gc), gate_(gate), W_(b.width), H_(b.height), G_(groups(s)) {
-  const int r = b.params.window / 2;
-  ye0_ = std::max(0, s.y0 - r);
-  ye1_ = std::min(H_, s.y1 + r);
+    : Unit(name, Kind::Gc), gate_(gate), W_(b.width), H_(b.height), G_(lane_groups(s)) {
+  std::tie(ye0_, ye1_) = matching_span(b, s);
   iy_ = ye0_;
   if (s.table_ports > 0) {
     const int reads = 1 + s.lanes * (b.cameras - 1);
@@ -340,13 +332,12 @@ std::string GcModel::waiting_for() const {
 }
 
 // ------------------------------------------------------------------------------------------ sad
-SadModel::SadModel(const std::string& name, const Board& b, const Slot& s)
-    : Unit(name, Kind::Sad), beats_(match_frame_cycles(b.width, matching_rows(b, s), groups(s))) {
+RegStage::RegStage(const std::string& name, Kind kind) : Unit(name, kind) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
 
-void SadModel::tick(std::uint64_t) {
+void RegStage::tick(std::uint64_t) {
   const bool out_fire = reg_.cnt > 0 && out.Ready();
   if (out_fire) out.PushNB(reg_.head());
   const bool valid = in.Valid();
@@ -357,13 +348,17 @@ void SadModel::tick(std::uint64_t) {
   mark(fire, valid && !fire);
 }
 
+SadModel::SadModel(const std::string& name, const Board& b, const Slot& s)
+    : RegStage(name, Kind::Sad),
+      beats_(match_frame_cycles(b.width, matching_rows(b, s), lane_groups(s))) {}
+
 // ----------------------------------------------------------------------------------------- ssad
 SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int rows,
                      int y_offset)
     : Unit(name, Kind::Ssad),
       W_(b.width),
       H_(rows),
-      G_(groups(s)),
+      G_(lane_groups(s)),
       r_(b.params.window / 2),
       yoff_(y_offset) {
   ins_ = {{"in", &in}};
@@ -428,7 +423,7 @@ MinFindModel::MinFindModel(const std::string& name, const Board& b, const Slot& 
       data_(data),
       d0_(s.d0),
       d1_(s.d1),
-      beats_(match_frame_cycles(b.width, matching_rows(b, s), groups(s))) {
+      beats_(match_frame_cycles(b.width, matching_rows(b, s), lane_groups(s))) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }

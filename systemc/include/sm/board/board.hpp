@@ -143,6 +143,8 @@ class BoardSim {
  private:
   /// A FIFO of `depth` beats plus the crossbar's link registers; `from` says where depth came from.
   BeatBuffer* make_buffer(const std::string& name, unsigned depth, std::string from);
+  /// Builds slot s's unit (its kind's factory, or the RTL factory for impl: rtl) into units_.
+  Unit* build_unit(const Slot& s);
   /// The explanation of the bottleneck `top` (busy the most) after `cycles`.
   std::string explain(const Unit& top, std::uint64_t cycles) const;
   Board board_;

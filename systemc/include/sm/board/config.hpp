@@ -19,7 +19,10 @@ namespace sm::board {
 enum class Stream { Pixels, Codes, Gc, Sad, Ssad, MinFind };
 const char* stream_name(Stream s);
 
-enum class Kind { Digitizer, Front, Gc, Sad, Ssad, MinFind, Merge, DspLink };
+/// The built-in module kinds; what each is, is in the table of kinds (sm/board/kinds.hpp), which
+/// may hold more (add_kind).
+enum class Kind : int { Digitizer, Front, Gc, Sad, Ssad, MinFind, Merge, DspLink };
+/// The kind's name in a board file (the table of kinds).
 const char* kind_name(Kind k);
 
 /// \brief One slot: a module and its parameters.
@@ -91,7 +94,15 @@ struct Board {
   }
 };
 
-/// Input and output ports of a module kind, with their streams.
+/// Disparity groups per pixel of a matching slot: ceil((d1 - d0) / lanes).
+int lane_groups(const Slot& s);
+/// The rows [first, end) a matching module of slot s sees: its stripe with the SSAD window
+/// overlap r = window / 2 above and below, clipped to the image.
+std::pair<int, int> matching_span(const Board& b, const Slot& s);
+/// The number of those rows.
+int matching_rows(const Board& b, const Slot& s);
+
+/// Input and output ports of a module kind, with their streams (the table of kinds).
 std::vector<std::pair<std::string, Stream>> input_ports(Kind k);
 std::vector<std::pair<std::string, Stream>> output_ports(Kind k);
 

@@ -24,9 +24,6 @@ using BeatIn = chan::In<Beat>;
 using BeatOut = chan::Out<Beat>;
 using BeatBuffer = chan::Buffer<Beat>;
 
-/// Rows a matching module of slot s sees: its stripe with the SSAD window overlap r = window / 2
-/// above and below, clipped to the image.
-int matching_rows(const Board& b, const Slot& s);
 /// Own cycles per frame of a SAD or a min-finder: one input beat per cycle, W x rows x G beats
 /// (G = ceil(disparities / lanes) groups per pixel).
 std::uint64_t match_frame_cycles(int width, int rows, int groups);
@@ -128,7 +125,6 @@ class DigitizerModel : public Unit {
   void tick(std::uint64_t now) override;
   std::uint64_t frame_cycles() const override { return period_; }
   std::string waiting_for() const override;
-  int frames_started() const { return frame_; }
   int frames_dropped() const { return dropped_; }
   bool done() const { return frame_ == frames_ && !active_; }
   std::uint64_t frame_start(int f) const { return starts_.at(static_cast<std::size_t>(f)); }
@@ -222,18 +218,27 @@ class GcModel : public Unit {
   std::uint32_t frame_no_ = 0;
 };
 
-/// \brief SAD (sm_sad): combinational sum into a 2-beat register; latency 1, 1 beat/cycle.
-class SadModel : public Unit {
+/// \brief A register stage: each input beat passes into a 2-beat output register (sm_stream_reg),
+/// one beat per cycle, latency 1; busy when it takes a beat, stalled when a beat waits for room.
+class RegStage : public Unit {
  public:
-  SadModel(const std::string& name, const Board& b, const Slot& s);
+  RegStage(const std::string& name, Kind kind);
   void tick(std::uint64_t now) override;
-  std::uint64_t frame_cycles() const override { return beats_; }
   BeatIn in;
   BeatOut out;
 
  private:
-  std::uint64_t beats_;
   Reg2 reg_;
+};
+
+/// \brief SAD (sm_sad): combinational sum into a 2-beat register; latency 1, 1 beat/cycle.
+class SadModel : public RegStage {
+ public:
+  SadModel(const std::string& name, const Board& b, const Slot& s);
+  std::uint64_t frame_cycles() const override { return beats_; }
+
+ private:
+  std::uint64_t beats_;
 };
 
 /// \brief SSAD (sm_ssad), cycle for cycle: a sequencer over W h + r (W + h) slots per group

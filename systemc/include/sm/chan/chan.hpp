@@ -65,8 +65,6 @@ class Buffer : public Channel {
   unsigned latency() const { return latency_; }
   /// Beats stored (registered value: the state before this cycle's edge).
   unsigned level() const { return cnt_; }
-  /// The level register itself (for waveform tracing).
-  const unsigned& level_ref() const { return cnt_; }
   unsigned high_water() const { return hwm_; }
   std::uint64_t pushes() const { return pushes_; }
   std::uint64_t pops() const { return pops_; }
@@ -220,7 +218,6 @@ class Kernel {
     for (Channel* c : channels_) c->commit(now_);
     ++now_;
   }
-  const std::vector<Clocked*>& modules() const { return modules_; }
 
  private:
   std::vector<Clocked*> modules_;

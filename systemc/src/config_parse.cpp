@@ -1,39 +1,28 @@
 // SPDX-License-Identifier: MIT
-// Board configuration: YAML parsing and validation (docs/board.md). yaml-cpp only, no SystemC.
+// Board configuration: reading the YAML board file, the `matching` shorthand and --set overrides
+// (docs/board.md). The checks are in config_check.cpp.
 #include "sm/board/config.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
-#include <cmath>
-#include <cstdio>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <set>
 #include <sstream>
-#include <stdexcept>
+#include <tuple>
 
 #include <yaml-cpp/yaml.h>
+
+#include "config_util.hpp"
+#include "sm/board/kinds.hpp"
 
 namespace sm::board {
 namespace {
 
-[[noreturn]] void fail(const std::string& msg) { throw std::invalid_argument(msg); }
+using namespace cfg;
 
-/// A number in a message: integers in full ("1048576"), others with up to 10 significant digits.
-std::string num(double v) {
-  char buf[40];
-  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e18) {
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-  }
-  return buf;
-}
-
-/// A value as a message shows it: a scalar as written ('' when empty), a YAML null as `null`, a
 /// map or a list in flow style.
 std::string shown(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "null";
@@ -140,38 +129,6 @@ std::string to_text(const YAML::Node& n, const std::string& field) {
   return n.Scalar();
 }
 
-/// A documented integer range: values outside it are refused, printed as integers.
-struct Range {
-  std::int64_t lo, hi;
-};
-constexpr Range kFrames{1, 1000};
-constexpr Range kWatchdog{1, 1'000'000'000'000};
-constexpr Range kWidth{1, limits::kMaxWidth}, kHeight{1, limits::kMaxHeight};
-constexpr Range kBlank{0, 100000};
-constexpr Range kDepth{1, 1 << 20};
-constexpr Range kLinkWidth{1, 1 << 16};
-constexpr Range kLatency{0, 1000};
-constexpr Range kLanes{1, 16};
-constexpr Range kChains{1, 16};
-constexpr Range kTablePorts{1, 1 + 16 * (limits::kMaxCameras - 1)};  // a beat's reads at most
-constexpr Range kStallAfter{0, std::int64_t{1} << 50};
-constexpr Range kMinDisparity{-1000, 1000};
-constexpr double kMinLink = 0.001, kMaxLink = 1e6;  // link_mbytes_s
-
-std::int64_t in_range(const std::string& field, std::int64_t v, Range r) {
-  if (v < r.lo || v > r.hi) {
-    fail(field + " = " + std::to_string(v) + " is out of range [" + std::to_string(r.lo) + ", " +
-         std::to_string(r.hi) + "]");
-  }
-  return v;
-}
-
-/// A documented range of a real-valued field.
-void in_range(const std::string& field, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    fail(field + " = " + num(v) + " is out of range [" + num(lo) + ", " + num(hi) + "]");
-  }
-}
 
 /// An integer field within r, if given.
 std::optional<int> opt_int(const YAML::Node& map, const std::string& key, const std::string& where,
@@ -216,17 +173,14 @@ std::optional<std::pair<int, int>> opt_pair(const YAML::Node& map, const std::st
   return std::pair{v[0], v[1]};
 }
 
+/// The kind named `s` in the table of module kinds.
 Kind kind_of(const std::string& s, const std::string& where) {
-  static const std::map<std::string, Kind> kinds{
-      {"digitizer", Kind::Digitizer}, {"front", Kind::Front},        {"gc", Kind::Gc},
-      {"sad", Kind::Sad},             {"ssad", Kind::Ssad},          {"min_find", Kind::MinFind},
-      {"merge", Kind::Merge},         {"dsp_link", Kind::DspLink}};
-  const auto it = kinds.find(s);
-  if (it == kinds.end()) {
-    fail(where + ".module = '" + s +
-         "' is not a known module (digitizer, front, gc, sad, ssad, min_find, merge, dsp_link)");
+  const KindInfo* k = find_kind(s);
+  if (k == nullptr) {
+    fail(where + ".module = '" + s + "' is not a known module (" +
+         kind_names([](const KindInfo&) { return true; }) + ")");
   }
-  return it->second;
+  return k->kind;
 }
 
 std::pair<std::string, std::string> port_ref(const std::string& text, const std::string& where) {
@@ -235,10 +189,6 @@ std::pair<std::string, std::string> port_ref(const std::string& text, const std:
     fail(where + " = '" + text + "' is not of the form slot.port");
   }
   return {text.substr(0, dot), text.substr(dot + 1)};
-}
-
-bool is_matching(Kind k) {
-  return k == Kind::Gc || k == Kind::Sad || k == Kind::Ssad || k == Kind::MinFind;
 }
 
 /// The `matching:` shorthand: generates the whole topology.
@@ -302,99 +252,6 @@ void expand_matching(const YAML::Node& m, Board& b) {
   }
   b.slots.push_back(Slot{"link", Kind::DspLink});
 }
-
-}  // namespace
-
-const char* stream_name(Stream s) {
-  switch (s) {
-    case Stream::Pixels: return "pixels";
-    case Stream::Codes: return "codes";
-    case Stream::Gc: return "gc";
-    case Stream::Sad: return "sad";
-    case Stream::Ssad: return "ssad";
-    case Stream::MinFind: return "min_find";
-  }
-  return "?";
-}
-
-const char* kind_name(Kind k) {
-  switch (k) {
-    case Kind::Digitizer: return "digitizer";
-    case Kind::Front: return "front";
-    case Kind::Gc: return "gc";
-    case Kind::Sad: return "sad";
-    case Kind::Ssad: return "ssad";
-    case Kind::MinFind: return "min_find";
-    case Kind::Merge: return "merge";
-    case Kind::DspLink: return "dsp_link";
-  }
-  return "?";
-}
-
-std::vector<std::pair<std::string, Stream>> input_ports(Kind k) {
-  switch (k) {
-    case Kind::Digitizer: return {};
-    case Kind::Front: return {{"in", Stream::Pixels}};
-    case Kind::Gc: return {{"in", Stream::Codes}};
-    case Kind::Sad: return {{"in", Stream::Gc}};
-    case Kind::Ssad: return {{"in", Stream::Sad}};
-    case Kind::MinFind: return {{"in", Stream::Ssad}};
-    case Kind::Merge: {
-      std::vector<std::pair<std::string, Stream>> v;
-      for (int i = 0; i < 16; ++i) v.push_back({"in" + std::to_string(i), Stream::MinFind});
-      return v;
-    }
-    case Kind::DspLink: return {{"in", Stream::MinFind}};
-  }
-  return {};
-}
-
-std::vector<std::pair<std::string, Stream>> output_ports(Kind k) {
-  switch (k) {
-    case Kind::Digitizer: return {{"out", Stream::Pixels}};
-    case Kind::Front: return {{"out", Stream::Codes}};
-    case Kind::Gc: return {{"out", Stream::Gc}};
-    case Kind::Sad: return {{"out", Stream::Sad}};
-    case Kind::Ssad: return {{"out", Stream::Ssad}};
-    case Kind::MinFind: return {{"out", Stream::MinFind}};
-    case Kind::Merge: return {{"out", Stream::MinFind}};
-    case Kind::DspLink: return {};
-  }
-  return {};
-}
-
-int beat_bits(Stream s, int cameras, int lanes, bool split) {
-  switch (s) {
-    case Stream::Pixels: return 2 + 8 * cameras;
-    case Stream::Codes: return 2 + 4 * cameras;
-    case Stream::Gc: return 11 + 8 * lanes * (cameras - 1);
-    case Stream::Sad: return 3 + 11 * lanes;
-    case Stream::Ssad: return 3 + 18 * lanes;
-    case Stream::MinFind: return 82 + (split ? 4 * 18 : 0);
-  }
-  return 0;
-}
-
-const Slot& Board::slot(const std::string& n) const {
-  const int i = slot_index(n);
-  if (i < 0) throw std::invalid_argument("no slot named '" + n + "'");
-  return slots[static_cast<std::size_t>(i)];
-}
-
-int Board::slot_index(const std::string& n) const {
-  for (std::size_t i = 0; i < slots.size(); ++i) {
-    if (slots[i].name == n) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-bool Board::split() const {
-  int n = 0;
-  for (const Slot& s : slots) n += s.kind == Kind::MinFind;
-  return n > 1;
-}
-
-namespace {
 
 void parse_board_section(const YAML::Node& root, Board& b) {
   const YAML::Node bd = root["board"];
@@ -553,331 +410,6 @@ Board load_board(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return parse_board(ss.str(), path);
-}
-
-namespace {
-
-/// An odd integer field within r.
-void odd_in_range(const std::string& field, int v, Range r) {
-  in_range(field, v, r);
-  if (v % 2 == 0) fail(field + " = " + std::to_string(v) + " is not odd (it has a centre pixel)");
-}
-
-void check_scalars(Board& b) {
-  in_range("board.clock_mhz", b.clock_mhz, 0.001, 10000);
-  in_range("board.frames", b.frames, kFrames);
-  if (b.watchdog_cycles != 0) {
-    in_range("board.watchdog_cycles", static_cast<std::int64_t>(b.watchdog_cycles), kWatchdog);
-  }
-  in_range("cameras.count", b.cameras, Range{limits::kMinCameras, limits::kMaxCameras});
-  in_range("cameras.width", b.width, kWidth);
-  in_range("cameras.height", b.height, kHeight);
-  in_range("cameras.pixel_clock_mhz", b.pixel_clock_mhz, 0.001, 10000);
-  if (b.pixel_clock_mhz > b.clock_mhz) {
-    fail("cameras.pixel_clock_mhz = " + num(b.pixel_clock_mhz) + " is above board.clock_mhz = " +
-         num(b.clock_mhz) + " (the digitizer takes at most one pixel per board cycle)");
-  }
-  in_range("cameras.h_blank", b.h_blank, kBlank);
-  in_range("cameras.v_blank", b.v_blank, kBlank);
-  if (b.camera_mode != "trigger" && b.camera_mode != "live") {
-    fail("cameras.mode = '" + b.camera_mode + "' is not 'trigger' or 'live'");
-  }
-  PipelineParams& p = b.params;
-  p.num_cameras = b.cameras;
-  p.width = b.width;
-  p.height = b.height;
-  in_range("pipeline.disparities", p.disparities,
-           Range{limits::kMinDisparities, limits::kMaxDisparities});
-  odd_in_range("pipeline.window", p.window, Range{limits::kMinWindow, limits::kMaxWindow});
-  odd_in_range("pipeline.log_size", p.log_size, Range{limits::kMinLogSize, limits::kMaxLogSize});
-  in_range("pipeline.log_sigma", p.log_sigma, limits::kMinLogSigma, limits::kMaxLogSigma);
-  in_range("pipeline.compress_scale", p.compress_scale, Range{1, limits::kMaxCompressScale});
-  try {
-    p.validate();  // the golden model's own checks (the same ranges)
-  } catch (const std::invalid_argument& e) {
-    fail(std::string("pipeline: ") + e.what());
-  }
-  in_range("pipeline.min_disparity", b.min_disparity, kMinDisparity);
-  in_range("fifo_depth", b.fifo_depth, kDepth);
-  in_range("crossbar.link_width", b.link_width, kLinkWidth);
-  in_range("crossbar.latency", b.link_latency, kLatency);
-}
-
-/// Names, implementations and the parameters that apply to each kind; the counts of the kinds.
-void check_slots(Board& b) {
-  std::set<std::string> names;
-  std::map<Kind, int> n;
-  for (Slot& s : b.slots) {
-    const std::string w = "slots." + s.name;
-    if (s.name.empty() || s.name.find('.') != std::string::npos) {
-      fail("slots.name = '" + s.name + "' is empty or contains '.'");
-    }
-    if (!names.insert(s.name).second) fail("slots.name = '" + s.name + "' is used twice");
-    if (s.impl != "model" && s.impl != "rtl") {
-      fail(w + ".impl = '" + s.impl + "' is not 'model' or 'rtl'");
-    }
-    if (s.impl == "rtl" && s.kind != Kind::Front && s.kind != Kind::Sad &&
-        s.kind != Kind::Ssad && s.kind != Kind::MinFind) {
-      fail(w + ".impl = 'rtl': only front, sad, ssad and min_find have an RTL wrapper");
-    }
-    if (s.given.fifo_depth) in_range(w + ".fifo_depth", *s.given.fifo_depth, kDepth);
-    s.fifo_depth = s.given.fifo_depth.value_or(b.fifo_depth);
-    ++n[s.kind];
-    const Slot::Given& g = s.given;
-    if (!is_matching(s.kind) && (g.lanes || g.disparities || g.stripe)) {
-      fail(w + ": lanes / disparities / stripe apply only to gc, sad, ssad, min_find");
-    }
-    // 0: not given (a board file cannot give 0)
-    if (s.table_ports != 0) {
-      if (s.kind != Kind::Gc) fail(w + ".table_ports applies only to gc");
-      in_range(w + ".table_ports", s.table_ports, kTablePorts);
-    }
-    if ((s.stall_after || s.link_mbytes_s != 0) && s.kind != Kind::DspLink) {
-      fail(w + ".stall_after / link_mbytes_s apply only to dsp_link");
-    }
-    if (s.stall_after) in_range(w + ".stall_after", *s.stall_after, kStallAfter);
-    if (s.link_mbytes_s != 0) {
-      in_range(w + ".link_mbytes_s", s.link_mbytes_s, kMinLink, kMaxLink);
-    }
-  }
-  const auto exactly_one = [&](Kind k) {
-    if (n[k] != 1) {
-      fail(std::string("the board needs exactly one ") + kind_name(k) + " (has " +
-           std::to_string(n[k]) + ")");
-    }
-  };
-  exactly_one(Kind::Digitizer);
-  exactly_one(Kind::Front);
-  exactly_one(Kind::DspLink);
-  if (n[Kind::Merge] > 1) {
-    fail("the board has " + std::to_string(n[Kind::Merge]) + " merge modules (at most 1)");
-  }
-}
-
-/// The crossbar: "slot.port" of each input -> the "slot.port" output that drives it, and each
-/// slot's successors.
-struct Graph {
-  std::map<std::string, std::string> driver;
-  std::map<std::string, std::vector<std::string>> succ;
-};
-
-/// The stream of port `port` of slot s among `ports`, if it has one.
-std::optional<Stream> port_stream(const std::vector<std::pair<std::string, Stream>>& ports,
-                                  const std::string& port) {
-  for (const auto& p : ports) {
-    if (p.first == port) return p.second;
-  }
-  return std::nullopt;
-}
-
-/// Routes: ports exist, one driver per input, stream kinds agree, every port connected.
-Graph check_routes(const Board& b) {
-  Graph gr;
-  std::set<std::string> driven_outputs;
-  for (std::size_t i = 0; i < b.routes.size(); ++i) {
-    const Route& r = b.routes[i];
-    const std::string where = "crossbar.routes[" + std::to_string(i) + "]";
-    const std::string from = r.from_slot + "." + r.from_port;
-    const int fi = b.slot_index(r.from_slot);
-    if (fi < 0) fail(where + ".from = '" + from + "': no slot '" + r.from_slot + "'");
-    const Slot& fs = b.slots[static_cast<std::size_t>(fi)];
-    const auto st = port_stream(output_ports(fs.kind), r.from_port);
-    if (!st) {
-      fail(where + ".from = '" + from + "': a " + kind_name(fs.kind) + " has no output port '" +
-           r.from_port + "'");
-    }
-    if (!driven_outputs.insert(from).second) {
-      fail(where + ".from = '" + from +
-           "' is routed twice (list all its destinations in one route)");
-    }
-    for (const auto& [ts, tp] : r.to) {
-      const std::string to = ts + "." + tp;
-      const int ti = b.slot_index(ts);
-      if (ti < 0) fail(where + ".to = '" + to + "': no slot '" + ts + "'");
-      const Slot& tsl = b.slots[static_cast<std::size_t>(ti)];
-      const auto want = port_stream(input_ports(tsl.kind), tp);
-      if (!want) {
-        fail(where + ".to = '" + to + "': a " + kind_name(tsl.kind) + " has no input port '" +
-             tp + "' (route to a missing port)");
-      }
-      if (*want != *st) {
-        fail(where + ": '" + from + "' carries " + stream_name(*st) + " beats but '" + to +
-             "' takes " + stream_name(*want) + " beats");
-      }
-      const auto it = gr.driver.find(to);
-      if (it != gr.driver.end()) {
-        fail(where + ".to = '" + to + "' has two drivers: '" + it->second + "' and '" + from + "'");
-      }
-      gr.driver[to] = from;
-      gr.succ[r.from_slot].push_back(ts);
-    }
-  }
-  for (const Slot& s : b.slots) {
-    for (const auto& p : input_ports(s.kind)) {
-      if (s.kind != Kind::Merge && !gr.driver.count(s.name + "." + p.first)) {
-        fail("input '" + s.name + "." + p.first + "' has no driver (add a crossbar route to it)");
-      }
-    }
-    for (const auto& p : output_ports(s.kind)) {
-      if (!driven_outputs.count(s.name + "." + p.first)) {
-        fail("output '" + s.name + "." + p.first + "' is not routed anywhere");
-      }
-    }
-  }
-  return gr;
-}
-
-/// Refuses a loop (depth-first search over the slot graph), printing it.
-void check_loops(const Board& b, const Graph& gr) {
-  std::map<std::string, int> state;
-  std::vector<std::string> trail;
-  std::function<void(const std::string&)> dfs = [&](const std::string& n) {
-    state[n] = 1;
-    trail.push_back(n);
-    const auto it = gr.succ.find(n);
-    for (const auto& m : it != gr.succ.end() ? it->second : std::vector<std::string>{}) {
-      if (state[m] == 1) {
-        std::string loop;
-        bool on = false;
-        for (const auto& p : trail) {
-          if (p == m) on = true;
-          if (on) loop += p + " -> ";
-        }
-        fail("the routes form a loop: " + loop + m);
-      }
-      if (state[m] == 0) dfs(m);
-    }
-    trail.pop_back();
-    state[n] = 2;
-  };
-  for (const Slot& s : b.slots) {
-    if (state[s.name] == 0) dfs(s.name);
-  }
-}
-
-/// [first, end) as a board file writes it.
-std::string range_text(int a, int c) {
-  return "[" + std::to_string(a) + ", " + std::to_string(c) + "]";
-}
-
-/// lanes / disparities / stripe of one matching slot: a gc's given or its defaults, a later
-/// module's given (which must agree with its input's) or its input's.
-void resolve_matching(Slot& s, const Slot* u, int D, int H) {
-  const std::string w = "slots." + s.name;
-  const Slot::Given& g = s.given;
-  const std::pair<int, int> dis = u ? std::pair{u->d0, u->d1} : std::pair{0, D};
-  const std::pair<int, int> str = u ? std::pair{u->y0, u->y1} : std::pair{0, H};
-  s.lanes = g.lanes.value_or(u ? u->lanes : 8);
-  std::tie(s.d0, s.d1) = g.disparities.value_or(dis);
-  std::tie(s.y0, s.y1) = g.stripe.value_or(str);
-  if (u != nullptr) {
-    if (s.lanes != u->lanes) {
-      fail(w + ".lanes = " + std::to_string(s.lanes) + " differs from its input '" + u->name +
-           "' (" + std::to_string(u->lanes) + ")");
-    }
-    if (std::pair{s.d0, s.d1} != dis) {
-      fail(w + ".disparities = " + range_text(s.d0, s.d1) + " differs from its input '" +
-           u->name + "' (" + range_text(dis.first, dis.second) + ")");
-    }
-    if (std::pair{s.y0, s.y1} != str) {
-      fail(w + ".stripe = " + range_text(s.y0, s.y1) + " differs from its input '" + u->name +
-           "' (" + range_text(str.first, str.second) + ")");
-    }
-  }
-  in_range(w + ".lanes", s.lanes, kLanes);
-  if (!(s.d0 >= 0 && s.d0 < s.d1 && s.d1 <= D)) {
-    fail(w + ".disparities = " + range_text(s.d0, s.d1) +
-         " is not [first, end) with 0 <= first < end <= " + std::to_string(D) +
-         " (pipeline.disparities)");
-  }
-  if (!(s.y0 >= 0 && s.y0 < s.y1 && s.y1 <= H)) {
-    fail(w + ".stripe = " + range_text(s.y0, s.y1) +
-         " is not [first, end) with 0 <= first < end <= " + std::to_string(H) +
-         " (cameras.height)");
-  }
-}
-
-/// The min-finders tile disparities x rows exactly once; several feed the merge, one the link.
-void check_coverage(const Board& b, int n_merge) {
-  const int D = b.params.disparities, H = b.height;
-  std::vector<const Slot*> mfs;
-  for (const Slot& s : b.slots) {
-    if (s.kind == Kind::MinFind) mfs.push_back(&s);
-  }
-  if (mfs.empty()) fail("the board has no min_find module");
-  std::set<int> ycuts{0, H};
-  for (const Slot* s : mfs) ycuts.insert(s->y0), ycuts.insert(s->y1);
-  for (auto it = ycuts.begin(); std::next(it) != ycuts.end(); ++it) {
-    const int y = *it;
-    std::vector<int> cover(static_cast<std::size_t>(D), 0);
-    for (const Slot* s : mfs) {
-      if (s->y0 <= y && y < s->y1) {
-        for (int d = s->d0; d < s->d1; ++d) ++cover[static_cast<std::size_t>(d)];
-      }
-    }
-    for (int d = 0; d < D; ++d) {
-      if (cover[static_cast<std::size_t>(d)] != 1) {
-        fail("the disparity range is not covered exactly once: disparity " + std::to_string(d) +
-             " of row " + std::to_string(y) + " is covered by " +
-             std::to_string(cover[static_cast<std::size_t>(d)]) + " min_find modules");
-      }
-    }
-  }
-  const bool split = mfs.size() > 1;
-  for (const Slot* s : mfs) {
-    const auto& r = std::find_if(b.routes.begin(), b.routes.end(),
-                                 [&](const Route& x) { return x.from_slot == s->name; });
-    for (const auto& [ts, tp] : r->to) {
-      if (split && b.slot(ts).kind != Kind::Merge) {
-        fail("'" + s->name + ".out' goes to '" + ts + "." + tp +
-             "' but a board with several min_find modules must merge them (route to a merge)");
-      }
-    }
-  }
-  if (split && n_merge != 1) fail("a board with several min_find modules needs a merge module");
-  if (!split && n_merge != 0) fail("a merge module needs several min_find modules");
-}
-
-/// Every route's beats fit the crossbar links.
-void check_link_width(const Board& b) {
-  const bool split = b.split();
-  for (const Route& r : b.routes) {
-    const Slot& fs = b.slot(r.from_slot);
-    const Stream st = output_ports(fs.kind).front().second;
-    const int lanes = fs.lanes > 0 ? fs.lanes : 1;
-    const int bits = beat_bits(st, b.cameras, lanes, split && fs.kind == Kind::MinFind);
-    if (bits > b.link_width) {
-      fail("crossbar.link_width = " + std::to_string(b.link_width) +
-           " bits is too narrow for the " + stream_name(st) + " stream of '" + r.from_slot +
-           "." + r.from_port + "' (" + std::to_string(bits) + " bits per beat)");
-    }
-  }
-}
-
-}  // namespace
-
-void validate(Board& b) {
-  check_scalars(b);
-  check_slots(b);
-  const Graph gr = check_routes(b);
-  check_loops(b, gr);
-  // matching parameters: resolved from the gc along each chain (kind by kind: every input of a
-  // kind is resolved before it), consistent everywhere
-  for (Kind k : {Kind::Gc, Kind::Sad, Kind::Ssad, Kind::MinFind}) {
-    for (Slot& s : b.slots) {
-      if (s.kind != k) continue;
-      const Slot* u = nullptr;
-      if (k != Kind::Gc) {
-        const std::string& from = gr.driver.at(s.name + ".in");
-        u = &b.slot(from.substr(0, from.find('.')));
-      }
-      resolve_matching(s, u, b.params.disparities, b.height);
-    }
-  }
-  int n_merge = 0;
-  for (const Slot& s : b.slots) n_merge += s.kind == Kind::Merge;
-  check_coverage(b, n_merge);
-  check_link_width(b);
 }
 
 namespace {
