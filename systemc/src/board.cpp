@@ -264,7 +264,7 @@ const Bound& Bounds::lowest() const {
 
 Bounds board_bounds(const Board& b) {
   Bounds out;
-  const double clk = b.clock_mhz * 1e6, W = b.width, H = b.height, r = b.params.window / 2;
+  const double clk = b.clock_mhz * 1e6, W = b.width, H = b.height, r = window_radius(b);
   out.limits.push_back({"camera", b.pixel_clock_mhz * 1e6 / double(b.camera_frame_clocks()),
                         fmt("%g MHz pixel clock / ((%g + %g) x (%g + %g))", b.pixel_clock_mhz, W,
                             b.h_blank, H, b.v_blank)});

@@ -62,7 +62,7 @@ bool Board::split() const {
 int lane_groups(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
 
 std::pair<int, int> matching_span(const Board& b, const Slot& s) {
-  const int r = b.params.window / 2;
+  const int r = window_radius(b);
   return {std::max(0, s.y0 - r), std::min(b.height, s.y1 + r)};
 }
 

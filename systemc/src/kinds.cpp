@@ -31,7 +31,7 @@ std::string matching_chain(const Board& b, const Slot& s, const Unit&) {
   if (G * s.lanes != s.d1 - s.d0) {
     os << " (lanes do not divide the " << s.d1 - s.d0 << " disparities)";
   }
-  os << " and the SSAD's r (W + rows) = " << (b.params.window / 2) * (b.width + matching_rows(b, s))
+  os << " and the SSAD's r (W + rows) = " << window_radius(b) * (b.width + matching_rows(b, s))
      << " flush slots per group";
   if (s.y1 - s.y0 < b.height) os << "; its stripe re-reads the window overlap rows";
   return os.str();

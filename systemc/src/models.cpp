@@ -359,7 +359,7 @@ SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int
       W_(b.width),
       H_(rows),
       G_(lane_groups(s)),
-      r_(b.params.window / 2),
+      r_(window_radius(b)),
       yoff_(y_offset) {
   ins_ = {{"in", &in}};
   out_ = &out;

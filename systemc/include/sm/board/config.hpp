@@ -94,10 +94,12 @@ struct Board {
   }
 };
 
+/// The SSAD window's radius r = window / 2: the overlap rows a stripe reads above and below.
+inline int window_radius(const Board& b) { return b.params.window / 2; }
 /// Disparity groups per pixel of a matching slot: ceil((d1 - d0) / lanes).
 int lane_groups(const Slot& s);
 /// The rows [first, end) a matching module of slot s sees: its stripe with the SSAD window
-/// overlap r = window / 2 above and below, clipped to the image.
+/// overlap window_radius above and below, clipped to the image.
 std::pair<int, int> matching_span(const Board& b, const Slot& s);
 /// The number of those rows.
 int matching_rows(const Board& b, const Slot& s);
