@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # RTL: Verilated models of the units (one static library, one Verilator runtime), a lint test per
-# RTL file, the generated limits package check. Each unit folder rtl/<unit>/ has a unit.cmake that
+# RTL file, the checks of the generated packages. Each unit folder rtl/<unit>/ has a unit.cmake that
 # declares its models (sm_verilate) and its Catch2 testbench (sm_rtl_test); SM_RTL_UNITS selects
 # folders (empty = all), so that work on one unit builds only that unit.
 find_package(verilator 5 REQUIRED HINTS /usr/share/verilator $ENV{VERILATOR_ROOT})
@@ -13,14 +13,20 @@ set(SM_VLT ${SM_RTL_DIR}/lint/verilator.vlt)
 set(SM_VERILATOR_ARGS --assert -O3 --x-assign fast --x-initial fast -Wno-lint -Wno-style
     -Wno-UNOPTFLAT)
 
-# The generator of the limits package, and a test that the committed package is its output.
-add_executable(gen_sm_limits_pkg tools/gen_sm_limits_pkg.cpp)
-target_link_libraries(gen_sm_limits_pkg PRIVATE sm_golden)
-set_target_properties(gen_sm_limits_pkg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-add_test(NAME rtl_limits_pkg_up_to_date
-         COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:gen_sm_limits_pkg>
-                 -DPKG=${SM_RTL_DIR}/pkg/sm_limits_pkg.sv -P ${SM_RTL_DIR}/tools/check_pkg.cmake)
-set_tests_properties(rtl_limits_pkg_up_to_date PROPERTIES LABELS rtl)
+# sm_generated_pkg(<test> <gen> <pkg>): the generator rtl/tools/<gen>.cpp (an executable
+# build/<gen>) and a CTest <test> that the committed rtl/pkg/<pkg>.sv is its output.
+function(sm_generated_pkg test gen pkg)
+  add_executable(${gen} tools/${gen}.cpp)
+  target_link_libraries(${gen} PRIVATE sm_golden)
+  set_target_properties(${gen} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  add_test(NAME ${test}
+           COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:${gen}>
+                   -DPKG=${SM_RTL_DIR}/pkg/${pkg}.sv -P ${SM_RTL_DIR}/tools/check_pkg.cmake)
+  set_tests_properties(${test} PROPERTIES LABELS rtl)
+endfunction()
+# The limits package (sm/golden/limits.hpp) and the stream beat package (sm/golden/beats.hpp).
+sm_generated_pkg(rtl_limits_pkg_up_to_date gen_sm_limits_pkg sm_limits_pkg)
+sm_generated_pkg(rtl_sm_pkg_up_to_date gen_sm_pkg sm_pkg)
 
 # All Verilated models live in one library so the Verilator runtime is compiled once.
 add_library(sm_vmodels STATIC ${SM_RTL_DIR}/tools/vmodels_anchor.cpp)

@@ -53,7 +53,7 @@ module sm_chain #(
 
   localparam int unsigned CodeBits = sm_limits_pkg::CodeBits;
   localparam int unsigned CodesBits = 2 + CodeBits * NumCams;
-  localparam int unsigned GreyBeatBits = 2 + sm_limits_pkg::GreyBits;  // grey_beat_t
+  localparam int unsigned GreyBeatBits = $bits(sm_pkg::grey_beat_t);
   localparam int unsigned GcBits = 3 + 8 + 8 * Lanes * (NumCams - 1);
   localparam int unsigned SadBits = 3 + sm_limits_pkg::SadBits * Lanes;
   localparam int unsigned SsadBits = 3 + sm_limits_pkg::SsadBits * Lanes;

@@ -36,9 +36,9 @@ module sm_front #(
   localparam int unsigned RespBits = sm_limits_pkg::LogRespBits,
   localparam int unsigned NumThr = sm_limits_pkg::NumThresholds,
   localparam int unsigned CodeBits = sm_limits_pkg::CodeBits,
-  localparam int unsigned GreyBeatBits = 2 + sm_limits_pkg::GreyBits,  // grey_beat_t
-  localparam int unsigned RespBeatBits = 2 + RespBits,                  // resp_beat_t
-  localparam int unsigned CodeBeatBits = 2 + CodeBits,                  // code_beat_t
+  localparam int unsigned GreyBeatBits = $bits(sm_pkg::grey_beat_t),
+  localparam int unsigned RespBeatBits = $bits(sm_pkg::resp_beat_t),
+  localparam int unsigned CodeBeatBits = $bits(sm_pkg::code_beat_t),
   localparam int unsigned CodesBits = 2 + CodeBits * NumCams
 ) (
   input  logic                            clk_i,

@@ -75,7 +75,7 @@ module sm_log_conv #(
   // Output FIFO depth. At full rate R + 5 outputs are between the c0 decision and the FIFO (the
   // horizontal stage lags R + 1 columns, c1 .. c5 hold 4) and one is in the FIFO: by this count
   // R + 7 sustains 1 beat/cycle with the registered FIFO level; R + 8 keeps one beat of margin.
-  localparam int unsigned OutDepth = R + 8;
+  localparam int unsigned OutDepth = R + sm_pkg::LogFifoSlack;
   localparam int unsigned LvlBits = $clog2(OutDepth + 1);
 
   `SM_ASSERT_INIT(size_odd, Size % 2 == 1, "Size must be odd")

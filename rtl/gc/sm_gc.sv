@@ -111,7 +111,7 @@ module sm_gc #(
   localparam int unsigned CamNodes = MaxSegs * BaseNodes,
   localparam int unsigned LdAddrBits = Compact != 0 ? $clog2(4 * CamNodes) : TblAddrBits,
   localparam int unsigned InBits = 2 + CodeBits * NumCams,
-  localparam int unsigned OutBits = 3 + SampleBits + SampleBits * Lanes * (NumCams - 1)
+  localparam int unsigned OutBits = sm_pkg::MatchHdrBits + SampleBits + SampleBits * Lanes * (NumCams - 1)
 ) (
   input  logic                   clk_i,
   input  logic                   rst_ni,
@@ -156,7 +156,7 @@ module sm_gc #(
   localparam int unsigned NumSamp = 1 + Lanes * (NumCams - 1);     // sample 0 = base
   localparam int unsigned NumOther = Lanes * (NumCams - 1);
   localparam int unsigned Extra = Compact != 0 ? 5 : 0;            // compact stages K1..K5
-  localparam int unsigned FifoDepth = 6 + Extra;                   // 4 + Extra stages, FIFO, pop
+  localparam int unsigned FifoDepth = sm_pkg::GcFifoDepth + Extra;                   // 4 + Extra stages, FIFO, pop
   localparam int unsigned CntBits = $clog2(FifoDepth + 1);
   localparam int unsigned SumBits = DBits + 1;                     // d + Lanes without overflow
   localparam int unsigned CtlBits = 3 + 1 + 1 + Lanes;             // {hdr, last, buf, lane on}

@@ -16,10 +16,10 @@ module sm_match_bench #(
   parameter int unsigned MaxHeight = 24,
   /// Largest disparity count, 1..256.
   parameter int unsigned MaxDisp = 16,
-  localparam int unsigned GcW = 3 + 8 + 8 * Lanes * (NumCams - 1),
-  localparam int unsigned SadW = 3 + sm_limits_pkg::SadBits * Lanes,
-  localparam int unsigned SsadW = 3 + sm_limits_pkg::SsadBits * Lanes,
-  localparam int unsigned MfW = 2 + sm_limits_pkg::DispBits + 4 * sm_limits_pkg::SsadBits,
+  localparam int unsigned GcW = sm_pkg::MatchHdrBits + 8 + 8 * Lanes * (NumCams - 1),
+  localparam int unsigned SadW = sm_pkg::MatchHdrBits + sm_limits_pkg::SadBits * Lanes,
+  localparam int unsigned SsadW = sm_pkg::MatchHdrBits + sm_limits_pkg::SsadBits * Lanes,
+  localparam int unsigned MfW = $bits(sm_pkg::mf_beat_t),
   localparam int unsigned WBits = $clog2(MaxWidth + 1),
   localparam int unsigned HBits = $clog2(MaxHeight + 1),
   localparam int unsigned DBits = $clog2(MaxDisp + 1)

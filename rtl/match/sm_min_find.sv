@@ -44,9 +44,9 @@ module sm_min_find #(
   localparam int unsigned SsadW = sm_limits_pkg::SsadBits,
   localparam int unsigned DispW = sm_limits_pkg::DispBits,
   /// SSAD beat width: 3 markers, ssad per lane.
-  localparam int unsigned InW = 3 + SsadW * Lanes,
+  localparam int unsigned InW = sm_pkg::MatchHdrBits + SsadW * Lanes,
   /// mf_beat_t width: 2 markers, disp, 4 SSAD values.
-  localparam int unsigned OutW = 2 + DispW + 4 * SsadW,
+  localparam int unsigned OutW = $bits(sm_pkg::mf_beat_t),
   localparam int unsigned DBits = $clog2(MaxDisp + 1)
 ) (
   input  logic             clk_i,
@@ -103,7 +103,7 @@ module sm_min_find #(
   logic [SsadW-1:0] right1_d, right1_q, after1_d, after1_q, v01_d, v01_q, rest1_d, rest1_q;
 
   always_comb begin
-    hdr = ssad_data_i[InW-1 -: 3];
+    hdr = ssad_data_i[InW-1 -: sm_pkg::MatchHdrBits];
     d_eff = hdr[2] ? cfg_disp_i : cfgd_q;
     last_grp = d0_q + D0Bits'(Lanes) >= D0Bits'(d_eff);
     for (int unsigned l = 0; l < Lanes; l++) begin

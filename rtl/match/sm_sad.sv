@@ -26,9 +26,9 @@ module sm_sad #(
   localparam int unsigned SadW = sm_limits_pkg::SadBits,
   localparam int unsigned SampAllW = SampW * Lanes * (NumCams - 1),
   /// GC beat width: 3 markers, base, samples.
-  localparam int unsigned InW = 3 + SampW + SampAllW,
+  localparam int unsigned InW = sm_pkg::MatchHdrBits + SampW + SampAllW,
   /// SAD beat width: 3 markers, sad per lane.
-  localparam int unsigned OutW = 3 + SadW * Lanes
+  localparam int unsigned OutW = sm_pkg::MatchHdrBits + SadW * Lanes
 ) (
   input  logic            clk_i,
   input  logic            rst_ni,
@@ -43,10 +43,10 @@ module sm_sad #(
   `SM_ASSERT_INIT(lanes_range, Lanes >= 1 && Lanes <= 16, "Lanes must be 1..16")
 
   logic [SampW-1:0] base;
-  logic [2:0] hdr;
+  logic [sm_pkg::MatchHdrBits-1:0] hdr;
   logic [SadW*Lanes-1:0] sad;
 
-  assign hdr = gc_data_i[InW-1 -: 3];
+  assign hdr = gc_data_i[InW-1 -: sm_pkg::MatchHdrBits];
   assign base = gc_data_i[SampAllW +: SampW];
 
   function automatic logic [SampW-1:0] abs_diff(logic [SampW-1:0] a, logic [SampW-1:0] b);

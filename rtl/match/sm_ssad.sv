@@ -54,9 +54,9 @@ module sm_ssad #(
   localparam int unsigned SadW = sm_limits_pkg::SadBits,
   localparam int unsigned SsadW = sm_limits_pkg::SsadBits,
   /// SAD beat width: 3 markers, sad per lane.
-  localparam int unsigned InW = 3 + SadW * Lanes,
+  localparam int unsigned InW = sm_pkg::MatchHdrBits + SadW * Lanes,
   /// SSAD beat width: 3 markers, ssad per lane.
-  localparam int unsigned OutW = 3 + SsadW * Lanes,
+  localparam int unsigned OutW = sm_pkg::MatchHdrBits + SsadW * Lanes,
   localparam int unsigned WBits = $clog2(MaxWidth + 1),
   localparam int unsigned HBits = $clog2(MaxHeight + 1),
   localparam int unsigned DBits = $clog2(MaxDisp + 1)

@@ -5,7 +5,6 @@
 //   SM_ASSERT_CLK(name, prop, clk, rst, msg) concurrent, explicit clock and active-high reset
 //   SM_ASSERT_INIT(name, cond, msg)         elaboration-time parameter check ($fatal)
 //   SM_ASSERT_STABLE(name, valid, ready, data)  valid/ready stream rule: a stalled beat stays
-//   SM_ASSERT_KNOWN(name, sig)              no X/Z after reset (a no-op on 2-state Verilator)
 `ifndef SM_ASSERT_SVH
 `define SM_ASSERT_SVH
 
@@ -21,14 +20,11 @@
 `define SM_ASSERT_STABLE(name, valid, ready, data) \
   `SM_ASSERT(name, (valid) && !(ready) |=> (valid) && $stable(data), \
              "a stalled beat must keep valid high and data stable")
-`define SM_ASSERT_KNOWN(name, sig) \
-  `SM_ASSERT(name, !$isunknown(sig), "signal is X or Z")
 `else
 `define SM_ASSERT_CLK(name, prop, clk, rst, msg)
 `define SM_ASSERT(name, prop, msg)
 `define SM_ASSERT_INIT(name, cond, msg)
 `define SM_ASSERT_STABLE(name, valid, ready, data)
-`define SM_ASSERT_KNOWN(name, sig)
 `endif
 
 `endif  // SM_ASSERT_SVH

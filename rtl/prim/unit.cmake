@@ -15,4 +15,5 @@ add_test(NAME rtl_fifo_depth0_rejected
 set_tests_properties(rtl_fifo_depth0_rejected PROPERTIES LABELS rtl
                      PASS_REGULAR_EXPRESSION "Depth must be >= 1")
 
-sm_rtl_test(test_rtl_prim SOURCES ${PROJECT_SOURCE_DIR}/tests/rtl/test_fifo.cpp)
+sm_rtl_test(test_rtl_prim SOURCES ${PROJECT_SOURCE_DIR}/tests/rtl/test_fifo.cpp
+            ${PROJECT_SOURCE_DIR}/tests/rtl/test_beats.cpp)

@@ -4,10 +4,9 @@
 // is checked against this program's output by the CTest `rtl_limits_pkg_up_to_date`.
 // Usage: gen_sm_limits_pkg [OUT.sv]   (stdout without an argument)
 #include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <sstream>
 
+#include "gen_output.hpp"
 #include "sm/golden/limits.hpp"
 
 int main(int argc, char** argv) {
@@ -46,11 +45,5 @@ int main(int argc, char** argv) {
   os << "  localparam logic [SsadBits-1:0] SsadNone = " << l::kSsadBits << "'h" << std::hex
      << l::kSsadNone << std::dec << ";  // \"no such value\" sentinel\n";
   os << "endpackage\n";
-  if (argc > 1) {
-    std::ofstream f(argv[1]);
-    f << os.str();
-    return f ? 0 : 1;
-  }
-  std::cout << os.str();
-  return 0;
+  return write_generated(argc, argv, os.str());
 }

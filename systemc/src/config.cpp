@@ -17,6 +17,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sm/golden/beats.hpp"
+
 namespace sm::board {
 namespace {
 
@@ -365,12 +367,12 @@ std::vector<std::pair<std::string, Stream>> output_ports(Kind k) {
 
 int beat_bits(Stream s, int cameras, int lanes, bool split) {
   switch (s) {
-    case Stream::Pixels: return 2 + 8 * cameras;
-    case Stream::Codes: return 2 + 4 * cameras;
-    case Stream::Gc: return 11 + 8 * lanes * (cameras - 1);
-    case Stream::Sad: return 3 + 11 * lanes;
-    case Stream::Ssad: return 3 + 18 * lanes;
-    case Stream::MinFind: return 82 + (split ? 4 * 18 : 0);
+    case Stream::Pixels: return beats::joint_bits(beats::kGreyBeat, cameras);
+    case Stream::Codes: return beats::joint_bits(beats::kCodeBeat, cameras);
+    case Stream::Gc: return beats::gc_bits(lanes, cameras);
+    case Stream::Sad: return beats::sad_bits(lanes);
+    case Stream::Ssad: return beats::ssad_bits(lanes);
+    case Stream::MinFind: return beats::kMfBeat.bits() + (split ? 4 * limits::kSsadBits : 0);
   }
   return 0;
 }

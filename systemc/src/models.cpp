@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sm/golden/beats.hpp"
+
 namespace sm::board {
 namespace {
 
@@ -149,7 +151,7 @@ FrontModel::FrontModel(const std::string& name, const Board& b, const FrameData&
       W_(b.width),
       H_(b.height),
       R_(b.params.log_size / 2),
-      depth_(b.params.log_size / 2 + 8) {
+      depth_(b.params.log_size / 2 + beats::kLogFifoSlack) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
@@ -248,7 +250,7 @@ std::uint64_t GcModel::frame_cycles() const {
 }
 
 void GcModel::tick(std::uint64_t now) {
-  constexpr int kFifoDepth = 6;
+  constexpr int kFifoDepth = beats::kGcFifoDepth;  // sm_gc, full tables
   // ---- combinational decisions from the registered state
   const bool in_take = in.Valid() && !slice_.full();
   const bool in_pop = slice_.cnt > 0 && st_[static_cast<std::size_t>(wsel_)] == Buf::Free;
@@ -584,7 +586,7 @@ DspLinkModel::DspLinkModel(const std::string& name, const Board& b, const Slot& 
       stall_after_(s.stall_after) {
   beats_per_cycle_ = 0;
   if (s.link_mbytes_s > 0) {
-    const double bytes = (82 + 7) / 8;
+    const double bytes = (beats::kMfBeat.bits() + 7) / 8;
     beats_per_cycle_ = s.link_mbytes_s / (bytes * b.clock_mhz);
   }
   ins_ = {{"in", &in}};

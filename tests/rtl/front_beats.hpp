@@ -8,6 +8,7 @@
 #include <deque>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "harness.hpp"
@@ -15,7 +16,7 @@
 
 namespace sm::rtl::front {
 
-inline constexpr int kRespBits = 20;
+inline constexpr int kRespBits = beats::kRespBeat.width("resp");
 inline constexpr std::uint32_t kRespMask = (1u << kRespBits) - 1;
 
 /// Markers of raster position (x, y) in a w-wide frame.
@@ -23,18 +24,31 @@ inline std::uint32_t marks(int x, int y, int w) {
   return (x == 0 && y == 0 ? 2u : 0u) | (x == w - 1 ? 1u : 0u);
 }
 
+/// A beat of layout L (beats.hpp): markers m ({sof, eol}) in field "m", v in field `field`.
+template <typename Layout>
+std::uint32_t beat_of(const Layout& L, std::string_view field, std::uint32_t m, std::uint64_t v) {
+  std::uint32_t b = 0;
+  sm::bits::put(b, L.lsb("m"), beats::kMarkBits, m);
+  sm::bits::put(b, L.lsb(field), L.width(field), v);
+  return b;
+}
 /// rgb_beat_t: sof, eol, R, G, B (26 bits).
 inline std::uint32_t rgb_beat(std::uint32_t m, Rgb p) {
-  return m << 24 | std::uint32_t{p.r} << 16 | std::uint32_t{p.g} << 8 | p.b;
+  return beat_of(beats::kRgbBeat, "rgb", m,
+                 std::uint32_t{p.r} << 16 | std::uint32_t{p.g} << 8 | p.b);
 }
 /// grey_beat_t: sof, eol, grey (10 bits).
-inline std::uint32_t grey_beat(std::uint32_t m, std::uint32_t g) { return m << 8 | (g & 0xFFu); }
+inline std::uint32_t grey_beat(std::uint32_t m, std::uint32_t g) {
+  return beat_of(beats::kGreyBeat, "grey", m, g);
+}
 /// resp_beat_t: sof, eol, resp (signed 20 bits, two's complement low bits of v).
 inline std::uint32_t resp_beat(std::uint32_t m, std::int32_t v) {
-  return m << kRespBits | (static_cast<std::uint32_t>(v) & kRespMask);
+  return beat_of(beats::kRespBeat, "resp", m, static_cast<std::uint32_t>(v));
 }
 /// code_beat_t: sof, eol, code (6 bits).
-inline std::uint32_t code_beat(std::uint32_t m, std::uint32_t c) { return m << 4 | (c & 0xFu); }
+inline std::uint32_t code_beat(std::uint32_t m, std::uint32_t c) {
+  return beat_of(beats::kCodeBeat, "code", m, c);
+}
 
 /// Raster beats of an image, pack(marks, pixel) per pixel.
 template <typename T, typename Pack>

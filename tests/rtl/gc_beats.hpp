@@ -41,15 +41,8 @@ inline constexpr int kLatency = 7;
 inline constexpr int kFreeDelay = 3;
 
 // ---- port access for any Verilator port type (CData .. QData, VlWide)
-template <typename P>
-std::uint64_t get_field(const P& port, int lsb, int width) {
-  if constexpr (std::is_integral_v<P>) {
-    const std::uint64_t mask = width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1;
-    return (static_cast<std::uint64_t>(port) >> lsb) & mask;
-  } else {
-    return get_bits(port.data(), lsb, width);
-  }
-}
+using sm::bits::get;
+inline constexpr int kCode = sm::limits::kCodeBits, kSamp = sm::limits::kSampleBits;
 
 /// SM_TEST_TMP, created if missing.
 inline std::string tmp_dir() {
@@ -120,9 +113,9 @@ inline std::deque<std::uint64_t> input_beats(
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         std::uint64_t b = 0;
-        for (int c = 0; c < n; ++c) b |= std::uint64_t{codes[sz(c)].at(x, y)} << (4 * c);
-        b |= std::uint64_t{x == w - 1} << (4 * n);
-        b |= std::uint64_t{x == 0 && y == 0} << (4 * n + 1);
+        for (int c = 0; c < n; ++c) sm::bits::put(b, kCode * c, kCode, codes[sz(c)].at(x, y));
+        sm::bits::put(b, kCode * n + beats::kMark.lsb("eol"), 1, x == w - 1);
+        sm::bits::put(b, kCode * n + beats::kMark.lsb("sof"), 1, x == 0 && y == 0);
         beats.push_back(b);
       }
     }
@@ -225,7 +218,7 @@ template <typename T, typename G>
 RunResult stream(typename T::Model& m, G g, const std::vector<std::vector<sm::GreyImage>>& frames,
                  double p_in, double p_out, std::uint32_t salt, const char* stalled) {
   constexpr int kN = T::kCams, kP = T::kLanes;
-  const int out_bits = 11 + 8 * kP * (kN - 1);
+  const int out_bits = beats::gc_bits(kP, kN);
   const std::size_t beats = frames.size() * sz(g.w * g.h * groups(g.d, kP));
   Source<std::uint64_t> src(input_beats(frames), Pacer(salt, p_in));
   Sink<int> sink(Pacer(salt + 1, p_out));
@@ -244,12 +237,13 @@ RunResult stream(typename T::Model& m, G g, const std::vector<std::vector<sm::Gr
     }
     if (out_fire) {
       REQUIRE(n_out < beats);  // nothing beyond the expected beats
-      r.got.push_back(static_cast<std::uint32_t>(get_field(m.gc_data_o, out_bits - 3, 3)));
-      r.got.push_back(static_cast<std::uint32_t>(get_field(m.gc_data_o, 8 * kP * (kN - 1), 8)));
+      const int hdr = out_bits - beats::kMatchHdrBits;
+      r.got.push_back(static_cast<std::uint32_t>(get(m.gc_data_o, hdr, beats::kMatchHdrBits)));
+      r.got.push_back(static_cast<std::uint32_t>(get(m.gc_data_o, kSamp * kP * (kN - 1), kSamp)));
       for (int l = 0; l < kP; ++l) {
         for (int c = 1; c < kN; ++c) {
           r.got.push_back(
-              static_cast<std::uint32_t>(get_field(m.gc_data_o, 8 * (l * (kN - 1) + c - 1), 8)));
+              static_cast<std::uint32_t>(get(m.gc_data_o, kSamp * (l * (kN - 1) + c - 1), kSamp)));
         }
       }
       r.out_cycles.push_back(cycle);

@@ -23,6 +23,9 @@
 #include <catch2/catch.hpp>
 #include <verilated.h>
 
+#include "sm/golden/beats.hpp"
+#include "sm/golden/bit_pack.hpp"
+
 namespace sm::rtl {
 
 /// Seeded source of "go" decisions: go with probability p (p = 1: never stall).
@@ -130,26 +133,11 @@ class Watchdog {
   std::uint64_t idle_ = 0;
 };
 
-// ---- bit packing for payloads wider than 64 bits (Verilator VlWide: 32-bit words, LSB first)
-inline void put_bits(std::uint32_t* words, int lsb, int width, std::uint64_t value) {
-  for (int i = 0; i < width; ++i) {
-    const int b = lsb + i;
-    const std::uint32_t bit = static_cast<std::uint32_t>((value >> i) & 1u);
-    words[b / 32] = (words[b / 32] & ~(1u << (b % 32))) | (bit << (b % 32));
-  }
-}
-inline std::uint64_t get_bits(const std::uint32_t* words, int lsb, int width) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < width; ++i) {
-    const int b = lsb + i;
-    v |= static_cast<std::uint64_t>((words[b / 32] >> (b % 32)) & 1u) << i;
-  }
-  return v;
-}
-inline std::uint64_t sext(std::uint64_t v, int width) {
-  const std::uint64_t m = std::uint64_t{1} << (width - 1);
-  return (v ^ m) - m;
-}
+// ---- bit packing (the one implementation the Verilated wrappers use too) and the beat layouts
+using sm::bits::get_bits;
+using sm::bits::put_bits;
+using sm::bits::sext;
+namespace beats = sm::beats;
 
 /// Compares whole outputs; on mismatch FAILs with the count, the first index (described by
 /// where(i), e.g. "(x, y, d)"), expected and actual (printed by show).

@@ -22,6 +22,8 @@
 #include "Vsm_match_bench_p16.h"
 #include "Vsm_match_bench_p3.h"
 #include "Vsm_match_bench_p8.h"
+#include <string_view>
+
 #include "harness.hpp"
 #include "sm/golden/pipeline.hpp"
 
@@ -179,13 +181,18 @@ inline std::vector<LaneBeat> lane_frame(const Geo& g,
   return out;
 }
 
+/// The header {sof, eol, eop} (beats::kMatchHdr) of a matching beat at bit `at`.
+inline void set_hdr(Bits& out, int at, const LaneBeat& b) {
+  out.set(at + beats::kMatchHdr.lsb("eop"), 1, b.eop);
+  out.set(at + beats::kMatchHdr.lsb("eol"), 1, b.eol);
+  out.set(at + beats::kMatchHdr.lsb("sof"), 1, b.sof);
+}
+
 inline Bits pack_lanes(const LaneBeat& b, int lane_bits) {
   const int p = static_cast<int>(b.v.size());
-  Bits out(3 + lane_bits * p);
+  Bits out(beats::kMatchHdrBits + lane_bits * p);
   for (int l = 0; l < p; ++l) out.set(l * lane_bits, lane_bits, b.v[static_cast<std::size_t>(l)]);
-  out.set(lane_bits * p, 1, b.eop);
-  out.set(lane_bits * p + 1, 1, b.eol);
-  out.set(lane_bits * p + 2, 1, b.sof);
+  set_hdr(out, lane_bits * p, b);
   return out;
 }
 
@@ -194,23 +201,22 @@ inline LaneBeat unpack_lanes(const Bits& bits, int lanes, int lane_bits) {
   for (int l = 0; l < lanes; ++l) {
     b.v.push_back(static_cast<std::uint32_t>(bits.get(l * lane_bits, lane_bits)));
   }
-  b.eop = bits.get(lane_bits * lanes, 1) != 0;
-  b.eol = bits.get(lane_bits * lanes + 1, 1) != 0;
-  b.sof = bits.get(lane_bits * lanes + 2, 1) != 0;
+  const int at = lane_bits * lanes;
+  b.eop = bits.get(at + beats::kMatchHdr.lsb("eop"), 1) != 0;
+  b.eol = bits.get(at + beats::kMatchHdr.lsb("eol"), 1) != 0;
+  b.sof = bits.get(at + beats::kMatchHdr.lsb("sof"), 1) != 0;
   return b;
 }
 
 /// GC beat: sof, eol, eop, base[7:0], samp[P-1:0][N-2:0][7:0] (samp[l][c-1] is camera c).
 inline Bits pack_gc(const LaneBeat& m, int base, const std::vector<int>& samp, int lanes,
                     int cams) {
-  const int n = lanes * (cams - 1);
-  Bits out(11 + 8 * n);
+  const int n = lanes * (cams - 1), s = limits::kSampleBits;
+  Bits out(beats::gc_bits(lanes, cams));
   for (int i = 0; i < n; ++i)
-    out.set(8 * i, 8, static_cast<std::uint64_t>(samp[static_cast<std::size_t>(i)]));
-  out.set(8 * n, 8, static_cast<std::uint64_t>(base));
-  out.set(8 * n + 8, 1, m.eop);
-  out.set(8 * n + 9, 1, m.eol);
-  out.set(8 * n + 10, 1, m.sof);
+    out.set(s * i, s, static_cast<std::uint64_t>(samp[static_cast<std::size_t>(i)]));
+  out.set(s * n, s, static_cast<std::uint64_t>(base));
+  set_hdr(out, s * n + s, m);
   return out;
 }
 
@@ -222,16 +228,21 @@ struct MfBeat {
     return a.sof == b.sof && a.eol == b.eol && a.o == b.o;
   }
 };
-inline constexpr int kMfBits = 2 + 8 + 4 * kSsadBits;
+inline constexpr int kMfBits = beats::kMfBeat.bits();
+/// Field f of an mf_beat_t.
+inline std::uint64_t mf_field(const Bits& bits, std::string_view f) {
+  return bits.get(beats::kMfBeat.lsb(f), beats::kMfBeat.width(f));
+}
 inline MfBeat unpack_mf(const Bits& bits) {
   MfBeat b;
-  b.o.second = static_cast<std::uint32_t>(bits.get(0, kSsadBits));
-  b.o.right = static_cast<std::uint32_t>(bits.get(kSsadBits, kSsadBits));
-  b.o.left = static_cast<std::uint32_t>(bits.get(2 * kSsadBits, kSsadBits));
-  b.o.best = static_cast<std::uint32_t>(bits.get(3 * kSsadBits, kSsadBits));
-  b.o.disp = static_cast<std::uint16_t>(bits.get(4 * kSsadBits, 8));
-  b.eol = bits.get(4 * kSsadBits + 8, 1) != 0;
-  b.sof = bits.get(4 * kSsadBits + 9, 1) != 0;
+  b.o.second = static_cast<std::uint32_t>(mf_field(bits, "second"));
+  b.o.right = static_cast<std::uint32_t>(mf_field(bits, "right"));
+  b.o.left = static_cast<std::uint32_t>(mf_field(bits, "left"));
+  b.o.best = static_cast<std::uint32_t>(mf_field(bits, "best"));
+  b.o.disp = static_cast<std::uint16_t>(mf_field(bits, "disp"));
+  const int m = beats::kMfBeat.lsb("m");
+  b.eol = bits.get(m + beats::kMark.lsb("eol"), 1) != 0;
+  b.sof = bits.get(m + beats::kMark.lsb("sof"), 1) != 0;
   return b;
 }
 inline std::string show_mf(const MfBeat& b) {
@@ -369,7 +380,7 @@ Trace drive(M& m, Io& io, const std::vector<Bits>& in, const std::vector<int>& f
 template <typename M>
 struct SadIo {
   static constexpr int kLanes = Bench<M>::kLanes, kCams = Bench<M>::kCams;
-  int in_width() const { return 11 + 8 * kLanes * (kCams - 1); }
+  int in_width() const { return beats::gc_bits(kLanes, kCams); }
   void cfg(M&, int) {}
   void in(M& m, bool v, const Bits& b) {
     m.sad_in_valid_i = v;
@@ -378,7 +389,7 @@ struct SadIo {
   bool in_ready(M& m) const { return m.sad_in_ready_o; }
   void out_ready(M& m, bool r) { m.sad_out_ready_i = r; }
   bool out_valid(M& m) const { return m.sad_out_valid_o; }
-  Bits out_data(M& m) const { return load(m.sad_out_data_o, 3 + kSadBits * kLanes); }
+  Bits out_data(M& m) const { return load(m.sad_out_data_o, beats::sad_bits(kLanes)); }
 };
 
 /// SSAD configuration of one frame.
@@ -399,7 +410,7 @@ template <typename M>
 struct SsadIo {
   static constexpr int kLanes = Bench<M>::kLanes;
   std::vector<SsadCfg> frames;
-  int in_width() const { return 3 + kSadBits * kLanes; }
+  int in_width() const { return beats::sad_bits(kLanes); }
   void cfg(M& m, int f) {
     const SsadCfg& c = frames[static_cast<std::size_t>(f)];
     m.ssad_cfg_width_i = static_cast<std::uint8_t>(c.geo.w);
@@ -414,14 +425,14 @@ struct SsadIo {
   bool in_ready(M& m) const { return m.ssad_in_ready_o; }
   void out_ready(M& m, bool r) { m.ssad_out_ready_i = r; }
   bool out_valid(M& m) const { return m.ssad_out_valid_o; }
-  Bits out_data(M& m) const { return load(m.ssad_out_data_o, 3 + kSsadBits * kLanes); }
+  Bits out_data(M& m) const { return load(m.ssad_out_data_o, beats::ssad_bits(kLanes)); }
 };
 
 template <typename M>
 struct MfIo {
   static constexpr int kLanes = Bench<M>::kLanes;
   std::vector<int> disp;  // D per frame
-  int in_width() const { return 3 + kSsadBits * kLanes; }
+  int in_width() const { return beats::ssad_bits(kLanes); }
   void cfg(M& m, int f) {
     m.mf_cfg_disp_i = static_cast<std::uint8_t>(disp[static_cast<std::size_t>(f)]);
   }

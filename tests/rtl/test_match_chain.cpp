@@ -114,7 +114,7 @@ std::vector<MfBeat> run_chain(M& m, const Case& k, const std::vector<Bits>& in, 
   while (got.size() < n_out) {
     const bool valid = src.valid();
     m.sad_in_valid_i = valid;
-    store(m.sad_in_data_i, valid ? src.data() : Bits(11 + 8 * kLanes * (kCams - 1)));
+    store(m.sad_in_data_i, valid ? src.data() : Bits(beats::gc_bits(kLanes, kCams)));
     const bool ready = sink.ready();
     m.mf_out_ready_i = ready;
     settle(m);

@@ -313,36 +313,14 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 #include "Vsm_gc_n3_p3.h"
 #include "Vsm_gc_n6_p1.h"
 #include "Vsm_gc_n6_p8.h"
+#include "sm/golden/bit_pack.hpp"
 #include "verilated.h"
 
 namespace {
 
-template <typename T>
-void gput(T& port, int lsb, int width, std::uint64_t v) {
-  if constexpr (std::is_integral_v<T>) {
-    const std::uint64_t mask = (width >= 64 ? ~0ull : ((1ull << width) - 1)) << lsb;
-    port = static_cast<T>((static_cast<std::uint64_t>(port) & ~mask) | ((v << lsb) & mask));
-  } else {
-    for (int i = 0; i < width; ++i) {
-      const int b = lsb + i;
-      const std::uint32_t bit = static_cast<std::uint32_t>((v >> i) & 1u);
-      port[b / 32] = (port[b / 32] & ~(1u << (b % 32))) | (bit << (b % 32));
-    }
-  }
-}
-template <typename T>
-std::uint64_t gget(const T& port, int lsb, int width) {
-  if constexpr (std::is_integral_v<T>) {
-    return (static_cast<std::uint64_t>(port) >> lsb) & (width >= 64 ? ~0ull : ((1ull << width) - 1));
-  } else {
-    std::uint64_t v = 0;
-    for (int i = 0; i < width; ++i) {
-      const int b = lsb + i;
-      v |= static_cast<std::uint64_t>((port[b / 32] >> (b % 32)) & 1u) << i;
-    }
-    return v;
-  }
-}
+using sm::bits::get;
+using sm::bits::put;
+constexpr int kCode = sm::limits::kCodeBits, kSamp = sm::limits::kSampleBits;
 
 /// sm_gc in the same thin wrapper as the matching units (test only).
 template <typename M>
@@ -392,9 +370,10 @@ class RtlGc : public Unit {
     const bool oready = out.Ready();
     if (valid) {
       const Beat& b = in.Peek();
-      gput(m_->codes_data_i, 4 * N_ + 1, 1, b.sof);
-      gput(m_->codes_data_i, 4 * N_, 1, b.eol);
-      for (int c = 0; c < N_; ++c) gput(m_->codes_data_i, 4 * c, 4, b.v[static_cast<std::size_t>(c)]);
+      // codes beat: one marker pair above the codes of every camera (sm::beats::joint_bits)
+      put(m_->codes_data_i, kCode * N_ + sm::beats::kMark.lsb("sof"), 1, b.sof);
+      put(m_->codes_data_i, kCode * N_ + sm::beats::kMark.lsb("eol"), 1, b.eol);
+      for (int c = 0; c < N_; ++c) put(m_->codes_data_i, kCode * c, kCode, b.v[static_cast<std::size_t>(c)]);
     }
     m_->codes_valid_i = valid;
     m_->gc_ready_i = oready;
@@ -413,22 +392,23 @@ class RtlGc : public Unit {
 
  private:
   Beat take() {
-    const int S = 8 * P_ * (N_ - 1);
+    const int S = kSamp * P_ * (N_ - 1);  // the base sample's lsb
     const auto& p = m_->gc_data_o;
     Beat b;
     b.frame = frame_;
     b.x = static_cast<std::uint16_t>(x_);
     b.y = static_cast<std::uint16_t>(y_);
     b.g = static_cast<std::uint16_t>(g_);
-    b.sof = static_cast<std::uint8_t>(gget(p, S + 10, 1));
-    b.eol = static_cast<std::uint8_t>(gget(p, S + 9, 1));
-    b.eop = static_cast<std::uint8_t>(gget(p, S + 8, 1));
-    if (gget(p, S, 8) != data_.base_sample(x_, y_)) ++bad;
+    const sm::bits::Marks m = sm::bits::get_match_hdr(p, S + kSamp);
+    b.sof = static_cast<std::uint8_t>(m.sof);
+    b.eol = static_cast<std::uint8_t>(m.eol);
+    b.eop = static_cast<std::uint8_t>(m.eop);
+    if (get(p, S, kSamp) != data_.base_sample(x_, y_)) ++bad;
     for (int l = 0; l < P_; ++l) {
       const int d = g_ * P_ + l;
       for (int c = 1; c < N_; ++c) {
         const std::uint64_t want = d < D_ ? data_.sample(c, d, x_, y_) : 0;
-        if (gget(p, 8 * (l * (N_ - 1) + c - 1), 8) != want) ++bad;
+        if (get(p, kSamp * (l * (N_ - 1) + c - 1), kSamp) != want) ++bad;
       }
     }
     if (++g_ == G_) {
