@@ -51,19 +51,10 @@
 // slice 1, writer 1, S0..S3 4, compact stages Extra, FIFO 1); Extra = 0 (full) or 5 (compact).
 // Throughput: 1 input beat per cycle while a frame buffer is free; 1 output beat per cycle while a
 // stored frame is matched (the matching of one frame takes exactly W H G cycles, in both modes).
-// Cycles per frame, counted from the transfer of the first input beat (cycle 0) to the transfer
-// of the last output beat, both included, input always offered and output always ready:
-//   one frame into an idle unit:                          W H + W H G + 6 + Extra
-//   F back-to-back frames, W H (G - 1) >= 3 + Extra:      W H + F W H G + 6 + Extra
-//   (the output never pauses); in general (e.g. G = 1, where the input waits for a free buffer),
-//   with w_k the cycle the writer stores the last pixel of frame k and l_k the cycle the last beat
-//   of frame k is issued (w_-1 = 0, l_-1 = l_-2 = -infinity):
-//     w_k = max(w_k-1 + 1, l_k-2 + 4 + Extra) + W H - 1   (a buffer is free 3 + Extra cycles
-//                                                          after its last issue)
-//     l_k = max(w_k + 1, l_k-1 + 1) + W H G - 1
-//   the last output beat of frame k is transferred at cycle l_k + 5 + Extra; so for G = 1 two
-//   frames take 2 W H + 3 + Extra cycles in the steady state.
-// The output FIFO holds FifoDepth = 6 + Extra beats: the credits of every beat in flight.
+// Cycles per frame: one frame W H + W H G + 6 + Extra; the general recurrence (back-to-back
+// frames, buffer reuse) and its closed forms: docs/rtl.md "sm_gc: cycles per frame".
+// The output FIFO holds FifoDepth = sm_pkg::GcFifoDepth (6) + Extra beats: the credits of every
+// beat in flight.
 // Paths cut: codes_ready_o comes from the input slice's registers, gc_valid_o / gc_data_o from the
 // output FIFO's registers, and gc_ready_i only feeds the FIFO and the credit counter registers:
 // there is no combinational path from any input to any output. idle_o is decoded from registers.

@@ -6,28 +6,9 @@
 //   SSAD beat (MSB..LSB): sof, eol, eop, ssad[Lanes-1:0][17:0]
 // Every lane is summed alike, the lanes with d >= D of a last group included (deterministic).
 //
-// Algorithm (running column and row sums, w = cfg_window_i = 2 r + 1):
-//   colsum memory  cs(x, g)    = sum of the SAD of the last w rows at column x, group g; updated
-//                                per input beat by + SAD(new row) - SAD(row leaving the window),
-//                                the latter read from a SAD-history ring of w rows at the address
-//                                the new SAD is written to (read-modify-write, one address);
-//   delay line     dl(x mod w, g) = the colsums of the last w columns (same ring trick);
-//   row sums       hs(g)        += cs(x, g) - cs(x - w, g).
-// The SSAD of output pixel (x, y) is hs after column xc = x + r of row yc = y + r has been added.
-// The sequencer walks a virtual grid of rows yc = 0 .. H+r-1 and columns xc, and per (xc, yc) the
-// G = ceil(D / Lanes) groups: rows yc < r (no output yet) have columns 0..W-1, the other rows
-// columns 0..W+r-1. Slots with xc >= W or yc >= H are flush slots with SAD 0 that consume no input
-// (that clips the window at the right and bottom borders); the first rows and columns start from
-// zero sums (the left and top borders). A beat is sent for every slot with xc >= r and yc >= r.
-//
-// Latency: 2 cycles (the beat of slot (xc, yc, g), taken at edge n, leaves at edge n + 2 at the
-// earliest), input beat to output beat of the same slot.
-// Throughput: one slot per cycle when not stalled; real slots take 1 input beat/cycle.
-// Cycles per frame: S = (W H + r (W + H)) G slots (= (W + r) (H + r) G - r^2 G: the first r rows
-// need no flush columns). Without stalls the first input beat of a frame is taken at edge E, its
-// last output beat leaves at edge E + S + 1, and the next frame's first input beat is taken at
-// edge E + S (back-to-back frames: one frame every S cycles; the input idles during the r flush
-// columns of a row and the r flush rows of a frame, W H G / S of the cycles take a beat).
+// Algorithm (running column and row sums over a virtual grid with flush slots), latency 2 cycles,
+// throughput one slot per cycle and S = (W H + r (W + H)) G slots per frame, derived in
+// docs/rtl.md "sm_ssad: algorithm and cycles per frame".
 // Paths: valid, ready and data are cut: ssad_* come from an sm_stream_reg; sad_ready_o is a
 // function of registers only (sequencer state, pipeline valid, output FIFO level).
 // Configuration: cfg_* are sampled with the first beat (sof) of every frame and held for the frame

@@ -4,7 +4,8 @@
 // flattened output of golden sm::gc_remap and a description of any flattened index, model
 // construction and the table write port, a stream driver with random input gaps and output
 // back-pressure that records the cycle of every output transfer, the cycles-per-frame recurrence
-// of the sm_gc.sv header with its checks, and a probe for the run-time assertions.
+// of docs/rtl.md "sm_gc: cycles per frame" with its checks, and a probe for the run-time
+// assertions.
 //
 // Models are described by a traits struct T: T::Model (the Verilated sm_gc class), T::kCams,
 // T::kLanes and T::kName. Geometries G are any struct with the fields w, h, d (image width,
@@ -308,8 +309,8 @@ std::vector<std::int64_t> predicted_last_out(G g, int lanes, int n_frames, int e
 }
 
 /// Checks the output cycles of n_frames back-to-back frames of geometry g streamed without
-/// stalls against the header of sm_gc.sv (extra = Extra): the recurrence, its closed forms, one
-/// output beat per cycle within a frame, and the latency of the first beat.
+/// stalls against docs/rtl.md "sm_gc: cycles per frame" (extra = Extra): the recurrence, its
+/// closed forms, one output beat per cycle within a frame, and the latency of the first beat.
 template <typename G>
 void check_cycles(const RunResult& r, G g, int lanes, int n_frames, int extra) {
   const std::int64_t wh = g.w * g.h, whg = wh * groups(g.d, lanes);
