@@ -235,16 +235,9 @@ cv::Mat error_picture(const Image<float>& worst16) {
   }
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_TURBO);
-  // The colour bar (PLplot) below the map, as wide as the map and at least 320 px.
-  const int width = std::max(colour.cols, 320);
-  cv::Mat map(colour.rows, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  colour.copyTo(map(cv::Rect(0, 0, colour.cols, colour.rows)));
   char text[128];
   std::snprintf(text, sizeof text, "max compact error per pixel (1/16 px), 0 .. %.3f", top);
-  cv::Mat out;
-  cv::vconcat(map, plot::colour_bar(width, 0.0, top > 0 ? top : 1.0, text, cv::COLORMAP_TURBO),
-              out);
-  return out;
+  return plot::with_colour_bar(colour, 0.0, top > 0 ? top : 1.0, text, cv::COLORMAP_TURBO);
 }
 
 cv::Mat column_plot(const GcTable& t, int camera, int column) {

@@ -300,4 +300,14 @@ cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, in
   return canvas.finish();
 }
 
+cv::Mat with_colour_bar(const cv::Mat& picture, double lo, double hi, const std::string& label,
+                        int colormap) {
+  const int width = std::max(picture.cols, kMinBarWidth);
+  cv::Mat canvas(picture.rows, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  picture.copyTo(canvas(cv::Rect(0, 0, picture.cols, picture.rows)));
+  cv::Mat out;
+  cv::vconcat(canvas, colour_bar(width, lo, hi, label, colormap), out);
+  return out;
+}
+
 }  // namespace sm::plot

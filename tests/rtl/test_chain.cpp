@@ -66,7 +66,7 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
   for (const char* n : names) {
     const std::string f = dir + "scene1.row3." + n + ".ppm";
     if (!fs::exists(f)) {
-      std::cout << "SKIPPED: " << f << " not found (../shared/data is missing)" << std::endl;
+      std::cout << "SKIPPED: " << f << " not found (the shared data folder is missing: set SM_SHARED_DATA)" << std::endl;
       return;
     }
     views.push_back(sm::io::read_rgb(f, n));

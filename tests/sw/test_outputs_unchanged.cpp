@@ -71,7 +71,11 @@ json outputs_of(const std::string& args, const std::string& report, const std::s
   return out;
 }
 
-bool have_simulate() { return sm::test::run_cli("simulate --help").code == 0; }
+/// Whether this build has the simulate command (`simulate --help` exits 0 in any build: CLI11
+/// answers --help before it checks the sub-command, so ask the top-level help instead).
+bool have_simulate() {
+  return sm::test::run_cli("--help").output.find("\n  simulate ") != std::string::npos;
+}
 
 /// Compares `now` with the recorded case `name` (or records it with SM_RECORD_OUTPUTS).
 void check_case(const std::string& name, const json& now) {

@@ -62,5 +62,10 @@ cv::Mat render(const Figure& f);
 /// to hi (right), with ticks and the label (give the unit) below. Returns CV_8UC3 BGR; stack it
 /// under a picture with cv::vconcat.
 cv::Mat colour_bar(int width, double lo, double hi, const std::string& label, int colormap);
+/// `picture` (CV_8UC3) with colour_bar() below it: a picture narrower than kMinBarWidth px is
+/// padded with white on the right, so that the bar's ticks and label stay legible.
+cv::Mat with_colour_bar(const cv::Mat& picture, double lo, double hi, const std::string& label,
+                        int colormap);
+inline constexpr int kMinBarWidth = 320;
 
 }  // namespace sm::plot
