@@ -48,7 +48,8 @@ json params_json(const sm::PipelineParams& p) {
 
 json scores_json(const sm::eval::Scores& s) {
   return json{{"known_pixels", s.known}, {"bad1", s.bad1},       {"bad2", s.bad2},
-              {"density", s.density},    {"mae_px", s.mae},      {"border_px", 18}};
+              {"density", s.density},    {"mae_px", s.mae},
+              {"border_px", sm::eval::kBorderPx}};
 }
 
 struct RunOptions {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sm/golden/limits.hpp"
+#include "sm/sw/text.hpp"
 
 namespace sm::confidence {
 
@@ -19,7 +20,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-std::string size_of(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+using text::size_of;
 
 cv::Mat as_mat(Image<float>& img) { return cv::Mat(img.height(), img.width(), CV_32F, img.data()); }
 

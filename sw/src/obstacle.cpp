@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Ground plane by Hough vote, height above it, obstacle components, free space; seed 003's row
-// accumulation; the obstacle picture and JSON.
+// Ground plane by Hough vote, height above it, obstacle components, free space; the row
+// accumulation detector. The pictures are in obstacle_draw.cpp, the JSON in obstacle_json.cpp.
 #include "sm/sw/obstacle.hpp"
 
 #include <Eigen/Dense>
@@ -30,7 +30,7 @@ void require(bool ok, const std::string& field, double v, const std::string& rul
   if (!ok) throw std::invalid_argument(field + " = " + num(v) + " " + rule);
 }
 
-std::string size_of(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+using text::size_of;
 
 void check_inputs(const Image<float>& disp, const Image<float>& conf) {
   if (disp.empty()) throw std::invalid_argument("disparity is empty (0x0)");
@@ -284,14 +284,47 @@ RoadRegion road_region(int width, int height, const Geometry& geo, double min_ra
 
 // ---------------------------------------------------------------- ground plane
 
-GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
-                       const HoughOptions& opt) {
-  check_inputs(disp, conf);
-  geo.validate();
-  opt.validate();
-  struct Sample {
-    float u, v, d;  // x - cx, y - cy, disparity
-  };
+namespace {
+
+/// One confident sample of the plane search, centred on the principal point.
+struct Sample {
+  float u, v, d;  // x - cx, y - cy, disparity
+};
+
+/// The stage-1 peak: the plane d = b v + c (roll ignored) and the b bin width it was found with.
+struct CoarsePeak {
+  double b = 0.0, c = 0.0, db = 0.0;
+};
+
+// Bins of the Hough votes. A coarse vote over (b, c) finds the pitch and height, then a fine vote
+// over (a, b, c) near that peak adds the roll; least squares over the inliers finishes the plane.
+/// The coarse b axis has this many bins over the searched camera heights: with the default 1..4 m,
+/// a bin near h = 2 m is about 4 cm of camera height (dh = h^2 db / B)...
+constexpr double kCoarseBBins = 80.0;
+/// ...but is no finer than this (b = B ny / h, px of disparity per row). One b bin moves a
+/// sample's vote by db |v| px: at 0.002 that is half a c bin 250 rows from the centre, so finer
+/// bins would not separate planes the c axis can tell apart.
+constexpr double kMinCoarseDb = 0.002;
+/// Coarse c bin, px of disparity.
+constexpr double kCoarseDc = 1.0;
+/// Margin of the c axis beyond the largest pitch, px: the peak search sums 3 c bins and skips the
+/// edge bins, so the axis reaches a bin further than the largest c on each side, and one more.
+constexpr double kCoarseCMargin = 2.0;
+/// Margin of the fine c band beyond what the roll range can move c, px: the coarse peak sums 3
+/// bins of 1 px, so the plane's c may lie up to that far from the coarse c.
+constexpr double kFineCMargin = 3.0;
+/// Fine b bins around the coarse peak, a quarter of a coarse b bin apart: the peak +-half a bin.
+constexpr int kFineBBins = 5;
+constexpr double kFineDbShare = 1.0 / 4;
+/// Fine c bin, px of disparity: half the coarse one, below the default inlier band (0.75 px).
+constexpr double kFineDc = 0.5;
+/// Least-squares rounds: the fit to the Hough plane's inliers, then two fits to the inliers of the
+/// plane before (the inliers move with the plane).
+constexpr int kRefineRounds = 3;
+
+/// Every step-th valid, confident pixel of disp, centred on (cx, cy).
+std::vector<Sample> plane_samples(const Image<float>& disp, const Image<float>& conf,
+                                  const Geometry& geo, const HoughOptions& opt) {
   std::vector<Sample> samples;
   for (int y = opt.step / 2; y < disp.height(); y += opt.step) {
     for (int x = opt.step / 2; x < disp.width(); x += opt.step) {
@@ -300,20 +333,21 @@ GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const
       samples.push_back(Sample{static_cast<float>(x - geo.cx), static_cast<float>(y - geo.cy), d});
     }
   }
-  GroundPlane plane;
-  plane.samples = static_cast<std::int64_t>(samples.size());
-  if (samples.size() < static_cast<std::size_t>(opt.min_support)) return plane;
+  return samples;
+}
 
-  // Stage 1: (b, c), roll ignored. b = B ny / h, c = f B nz / h. Along the b axis the vote of one
-  // sample moves by -db v per bin, so the inner loop is an arithmetic progression.
+/// Stage 1: (b, c), roll ignored. b = B ny / h, c = f B nz / h. Along the b axis the vote of one
+/// sample moves by -db v per bin, so the inner loop is an arithmetic progression.
+CoarsePeak coarse_vote(const std::vector<Sample>& samples, const Geometry& geo,
+                       const HoughOptions& opt) {
   const double b_lo = geo.baseline_m / opt.max_camera_height_m;
   const double b_hi = geo.baseline_m / opt.min_camera_height_m;
   const double c_max =
       geo.focal_px * geo.baseline_m * std::sin(opt.max_pitch_deg * kDeg) / opt.min_camera_height_m +
-      2.0;
-  const double db = std::max(0.002, (b_hi - b_lo) / 80.0);
+      kCoarseCMargin;
+  const double db = std::max(kMinCoarseDb, (b_hi - b_lo) / kCoarseBBins);
   const int nb = static_cast<int>(std::ceil((b_hi - b_lo) / db)) + 1;
-  const double dc = 1.0;
+  const double dc = kCoarseDc;
   const int nc = static_cast<int>(std::ceil(2 * c_max / dc)) + 1;
   std::vector<std::int32_t> acc(static_cast<std::size_t>(nb) * static_cast<std::size_t>(nc), 0);
   for (const Sample& s : samples) {
@@ -338,21 +372,24 @@ GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const
       }
     }
   }
-  const double b1 = b_lo + best_i * db;
-  const double c1 = best_k * dc - c_max;
+  return CoarsePeak{b_lo + best_i * db, best_k * dc - c_max, db};
+}
 
-  // Stage 2: (a, b, c) around the peak, from the samples near it.
-  // a / b = nx / ny = tan(roll), so the roll range bounds a once b is known.
+/// Stage 2: (a, b, c) around the coarse peak, from the samples near it.
+/// a / b = nx / ny = tan(roll), so the roll range bounds a once b is known.
+Eigen::Vector3d fine_vote(const std::vector<Sample>& samples, const CoarsePeak& pk,
+                          const HoughOptions& opt) {
+  const double b1 = pk.b, c1 = pk.c, db = pk.db;
   const double a_max = b1 * std::tan(opt.max_roll_deg * kDeg);
   double half_w = 1;
   for (const Sample& s : samples) half_w = std::max(half_w, std::abs(static_cast<double>(s.u)));
-  const double c_band = a_max * half_w + 3.0;
+  const double c_band = a_max * half_w + kFineCMargin;
   const double da_target = 1.0 / half_w;  // one pixel of disparity across half the image
   const int na = 2 * static_cast<int>(std::ceil(a_max / da_target)) + 1;
   const double da = na > 1 ? 2 * a_max / (na - 1) : 0.0;
-  const int nb2 = 5;
-  const double db2 = db / 4;
-  const double dc2 = 0.5;
+  const int nb2 = kFineBBins;
+  const double db2 = db * kFineDbShare;
+  const double dc2 = kFineDc;
   const int nc2 = static_cast<int>(std::ceil(2 * c_band / dc2)) + 1;
   std::vector<std::int32_t> acc2(static_cast<std::size_t>(na * nb2 * nc2), 0);
   for (const Sample& s : samples) {
@@ -367,26 +404,27 @@ GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const
       }
     }
   }
-  best = -1;
-  double a2 = 0, b2 = b1, c2 = c1;
+  std::int32_t best = -1;
+  Eigen::Vector3d p(0, b1, c1);
   for (int ia = 0; ia < na; ++ia) {
     for (int ib = 0; ib < nb2; ++ib) {
       for (int k = 0; k < nc2; ++k) {
         const std::int32_t v = acc2[static_cast<std::size_t>((ia * nb2 + ib) * nc2 + k)];
         if (v > best) {
           best = v;
-          a2 = -a_max + ia * da;
-          b2 = b1 + (ib - nb2 / 2) * db2;
-          c2 = c1 - c_band + k * dc2;
+          p = Eigen::Vector3d(-a_max + ia * da, b1 + (ib - nb2 / 2) * db2, c1 - c_band + k * dc2);
         }
       }
     }
   }
+  return p;
+}
 
-  // Stage 3: least squares over the inliers of the Hough plane, twice.
-  Eigen::Vector3d p(a2, b2, c2);
+/// Stage 3: least squares over the inliers of the plane p, kRefineRounds times; sets the plane.
+void refine(const std::vector<Sample>& samples, Eigen::Vector3d p, const Geometry& geo,
+            const HoughOptions& opt, GroundPlane& plane) {
   std::int64_t support = 0;
-  for (int iter = 0; iter < 3; ++iter) {
+  for (int iter = 0; iter < kRefineRounds; ++iter) {
     Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
     Eigen::Vector3d atb = Eigen::Vector3d::Zero();
     support = 0;
@@ -411,6 +449,21 @@ GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const
       std::sqrt(p[0] * p[0] + p[1] * p[1] + (p[2] / geo.focal_px) * (p[2] / geo.focal_px));
   plane.camera_height_m = n > 0 ? geo.baseline_m / n : 0.0;
   plane.found = support >= opt.min_support && p[1] > 0;
+}
+
+}  // namespace
+
+GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                       const HoughOptions& opt) {
+  check_inputs(disp, conf);
+  geo.validate();
+  opt.validate();
+  const std::vector<Sample> samples = plane_samples(disp, conf, geo, opt);
+  GroundPlane plane;
+  plane.samples = static_cast<std::int64_t>(samples.size());
+  if (samples.size() < static_cast<std::size_t>(opt.min_support)) return plane;
+  const CoarsePeak peak = coarse_vote(samples, geo, opt);
+  refine(samples, fine_vote(samples, peak, opt), geo, opt, plane);
   return plane;
 }
 
@@ -567,210 +620,6 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
   free_space(disp, geo, std::max(opt.min_height_m, 0.05), det);
   judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
   return det;
-}
-
-// ---------------------------------------------------------------- pictures and JSON
-
-std::string to_string(DetectionClass c) {
-  switch (c) {
-    case DetectionClass::kObstacle:
-      return "obstacle";
-    case DetectionClass::kDuplicate:
-      return "duplicate";
-    case DetectionClass::kStructure:
-      return "structure";
-    case DetectionClass::kFalse:
-      return "false";
-  }
-  return "?";
-}
-
-namespace {
-
-constexpr DetectionClass kClasses[] = {DetectionClass::kObstacle, DetectionClass::kStructure,
-                                       DetectionClass::kDuplicate, DetectionClass::kFalse};
-
-/// Pixel colour of a class in the overlay (BGR); obstacles keep the seed's red.
-cv::Vec3b class_colour(DetectionClass c) {
-  switch (c) {
-    case DetectionClass::kObstacle:
-      return {0, 0, 255};
-    case DetectionClass::kStructure:
-      return {0, 230, 255};
-    case DetectionClass::kDuplicate:
-      return {255, 255, 0};
-    case DetectionClass::kFalse:
-      return {255, 0, 255};
-  }
-  return {255, 255, 255};
-}
-
-/// The legend: one swatch and label per class (with its count when scored) and the tint of the
-/// unprocessed pixels, on a dark panel in the top-left corner.
-void draw_legend(cv::Mat& out, const std::vector<DetectionClass>& classes, std::size_t detections,
-                 const cv::Vec3b& tint) {
-  std::vector<std::pair<std::string, std::optional<cv::Vec3b>>> rows;
-  for (DetectionClass c : kClasses) {
-    if (classes.empty() && c != DetectionClass::kObstacle) continue;  // unscored: one class
-    const auto n = classes.empty()
-                       ? detections
-                       : static_cast<std::size_t>(std::count(classes.begin(), classes.end(), c));
-    rows.emplace_back(to_string(c) + (c == DetectionClass::kStructure ? " (roadside)" : "") + ": " +
-                          std::to_string(n),
-                      class_colour(c));
-  }
-  if (!classes.empty()) rows.emplace_back("(classes from the ground truth)", std::nullopt);
-  rows.emplace_back("not processed", tint);
-  const int line = 13, width = 190;
-  const int height = line * static_cast<int>(rows.size()) + 6;
-  cv::Mat panel = out(cv::Rect(0, 0, std::min(width, out.cols), std::min(height, out.rows)));
-  panel *= 0.3;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const int y = 4 + line * static_cast<int>(i);
-    const bool swatch = rows[i].second.has_value();
-    if (swatch) {
-      const cv::Vec3b& c = *rows[i].second;
-      cv::rectangle(out, cv::Rect(4, y, 10, 9), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
-    }
-    cv::putText(out, rows[i].first, cv::Point(swatch ? 19 : 4, y + 9), cv::FONT_HERSHEY_SIMPLEX,
-                0.35, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  }
-}
-
-}  // namespace
-
-cv::Mat overlay(const GreyImage& base, const Detection& det,
-                const std::vector<DetectionClass>& classes) {
-  if (!base.same_size(det.labels)) {
-    throw std::invalid_argument("overlay: base image is " + size_of(base.width(), base.height()) +
-                                " but the detection is " +
-                                size_of(det.labels.width(), det.labels.height()));
-  }
-  if (!classes.empty() && classes.size() != det.obstacles.size()) {
-    throw std::invalid_argument("overlay: classes = " + std::to_string(classes.size()) +
-                                " but the detection has " + std::to_string(det.obstacles.size()) +
-                                " obstacles");
-  }
-  const auto cls = [&](std::size_t i) {
-    return classes.empty() ? DetectionClass::kObstacle : classes[i];
-  };
-  const cv::Vec3b tint(255, 140, 40);  // blue-ish: not processed
-  cv::Mat out(base.height(), base.width(), CV_8UC3);
-  for (int y = 0; y < base.height(); ++y) {
-    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < base.width(); ++x) {
-      const int g = base.at(x, y);
-      const int l = det.labels.at(x, y);
-      if (l > 0) {
-        o[x] = class_colour(cls(static_cast<std::size_t>(l - 1)));
-      } else if (!det.processed.at(x, y)) {
-        o[x] = cv::Vec3b(static_cast<std::uint8_t>((g * 6 + tint[0] * 4) / 10),
-                         static_cast<std::uint8_t>((g * 6 + tint[1] * 4) / 10),
-                         static_cast<std::uint8_t>((g * 6 + tint[2] * 4) / 10));
-      } else {
-        o[x] = cv::Vec3b(static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(g),
-                         static_cast<std::uint8_t>(g));
-      }
-    }
-  }
-  for (std::size_t i = 0; i < det.obstacles.size(); ++i) {
-    const Obstacle& ob = det.obstacles[i];
-    const cv::Vec3b c =
-        cls(i) == DetectionClass::kObstacle ? cv::Vec3b(0, 255, 0) : class_colour(cls(i));
-    const cv::Scalar colour(c[0], c[1], c[2]);
-    cv::rectangle(out, cv::Point(ob.x0 - 3, ob.y0 - 3), cv::Point(ob.x1 + 3, ob.y1 + 3), colour, 1);
-    if (cls(i) != DetectionClass::kObstacle) continue;  // labels only on obstacles: legible
-    char text[64];
-    std::snprintf(text, sizeof text, "%.0f m %.2f m", ob.range_m, ob.height_m);
-    cv::putText(out, text, cv::Point(ob.x0, std::max(10, ob.y0 - 6)), cv::FONT_HERSHEY_SIMPLEX,
-                0.35, colour, 1, cv::LINE_AA);
-  }
-  draw_legend(out, classes, det.obstacles.size(), tint);
-  if (det.blind()) {
-    const cv::Point at(out.cols / 2 - 60, out.rows / 2);
-    cv::putText(out, "BLIND", at, cv::FONT_HERSHEY_SIMPLEX, 1.5, cv::Scalar(0, 0, 255), 3,
-                cv::LINE_AA);
-    cv::putText(out, det.blind_reason.substr(0, 90), cv::Point(4, out.rows - 8),
-                cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
-  }
-  return out;
-}
-
-cv::Mat confidence_image(const Image<float>& conf) {
-  cv::Mat grey(conf.height(), conf.width(), CV_8U);
-  for (int y = 0; y < conf.height(); ++y) {
-    std::uint8_t* o = grey.ptr<std::uint8_t>(y);
-    for (int x = 0; x < conf.width(); ++x) {
-      const float c = conf.at(x, y);
-      o[x] = static_cast<std::uint8_t>(
-          std::lround(255.0 * std::clamp(std::isnan(c) ? 0.0f : c, 0.0f, 1.0f)));
-    }
-  }
-  cv::Mat colour;
-  cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
-  const cv::Mat bar = plot::colour_bar(colour.cols, 0.0, 1.0, "combined confidence, 0..1 (no unit)",
-                                       cv::COLORMAP_INFERNO);
-  cv::Mat out;
-  cv::vconcat(colour, bar, out);
-  return out;
-}
-
-cv::Mat free_space_image(const GreyImage& base, const Detection& det) {
-  if (!base.same_size(det.free_space)) {
-    throw std::invalid_argument("free-space image: base image is " +
-                                size_of(base.width(), base.height()) + " but the detection is " +
-                                size_of(det.free_space.width(), det.free_space.height()));
-  }
-  cv::Mat out(base.height(), base.width(), CV_8UC3);
-  for (int y = 0; y < base.height(); ++y) {
-    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < base.width(); ++x) {
-      const auto g = static_cast<std::uint8_t>(base.at(x, y));
-      if (det.labels.at(x, y) > 0) {
-        o[x] = cv::Vec3b(0, 0, 0);
-      } else if (det.free_space.at(x, y)) {
-        o[x] = cv::Vec3b(static_cast<std::uint8_t>(g / 2), static_cast<std::uint8_t>(g / 2 + 127),
-                         static_cast<std::uint8_t>(g / 2));
-      } else {
-        o[x] = cv::Vec3b(g, g, g);
-      }
-    }
-  }
-  return out;
-}
-
-nlohmann::json to_json(const Detection& det) {
-  using nlohmann::json;
-  json obs = json::array();
-  for (const Obstacle& o : det.obstacles) {
-    obs.push_back({{"bbox", {o.x0, o.y0, o.x1, o.y1}},
-                   {"pixels", o.pixels},
-                   {"disparity_px", o.disparity_px},
-                   {"range_m", o.range_m},
-                   {"height_m", o.height_m},
-                   {"lateral_m", o.lateral_m},
-                   {"width_m", o.width_m},
-                   {"confidence", o.confidence}});
-  }
-  json free = json::array();
-  for (const auto& r : det.free_range_m) free.push_back(r ? json(*r) : json(nullptr));
-  json out{{"method", det.method},
-           {"status", det.status()},
-           {"blind_reason", det.blind() ? json(det.blind_reason) : json(nullptr)},
-           {"road_seen", det.road_seen},
-           {"road_rows", {det.road.first_row, det.road.last_row}},
-           {"obstacles", obs},
-           {"free_range_m", free}};
-  if (det.method == "plane") {
-    out["ground_plane"] = {{"a", det.plane.a},
-                           {"b", det.plane.b},
-                           {"c", det.plane.c},
-                           {"camera_height_m", det.plane.camera_height_m},
-                           {"samples", det.plane.samples},
-                           {"support", det.plane.support},
-                           {"found", det.plane.found}};
-  }
-  return out;
 }
 
 }  // namespace sm::obstacle

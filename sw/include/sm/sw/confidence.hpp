@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sm/golden/pipeline.hpp"
+#include "sm/sw/eval.hpp"
 #include "sm/sw/lut.hpp"
 
 namespace sm::confidence {
@@ -93,7 +94,7 @@ struct CoveragePoint {
 std::vector<CoveragePoint> bad_vs_coverage(const Image<float>& conf,
                                            const Image<std::uint16_t>& disp16,
                                            const Image<std::uint16_t>& gt, double gt_scale,
-                                           const std::vector<double>& coverages, int border = 18,
-                                           double bad_px = 1.0);
+                                           const std::vector<double>& coverages,
+                                           int border = eval::kBorderPx, double bad_px = 1.0);
 
 }  // namespace sm::confidence

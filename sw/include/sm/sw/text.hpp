@@ -14,4 +14,7 @@ inline std::string num(double v) {
   return buf;
 }
 
+/// An image size in messages: "384x288" (width x height, px).
+inline std::string size_of(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
 }  // namespace sm::text
