@@ -1,4 +1,4 @@
-# The default board of the main job (`stereomachine run` on the built-in scene): 3 cameras in a
+# The default board, at the geometry of `stereomachine run` on the built-in scene: 3 cameras in a
 # line, 384x288, 32 disparities, window 13, one matching chain of 8 lanes at 100 MHz.
 # docs/board.md explains every field.
 name: default

@@ -9,7 +9,7 @@ set(SM_RTL_UNITS "" CACHE STRING "rtl/<unit> folders to build, ;-separated (empt
 set(SM_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(SM_RTL_PKG ${SM_RTL_DIR}/pkg/sm_limits_pkg.sv ${SM_RTL_DIR}/pkg/sm_pkg.sv)
 set(SM_VLT ${SM_RTL_DIR}/lint/verilator.vlt)
-# Speed build: -O3 and fast X handling (CONVENTIONS.md section 8); assertions stay on.
+# Speed build: -O3 and fast X handling (docs/conventions.md, Build); assertions stay on.
 set(SM_VERILATOR_ARGS --assert -O3 --x-assign fast --x-initial fast -Wno-lint -Wno-style
     -Wno-UNOPTFLAT)
 

@@ -2,7 +2,7 @@
 // stereomachine calibrate: `chessboard` calibrates a 2..6 camera rig from chessboard views with
 // OpenCV and writes the rig file `lut --rig` reads; `homography` estimates the homography of a
 // plane between two images from four or more point pairs (normalised DLT) and refines it by
-// minimising the SSD over an image region, as the seed's calibration program does.
+// minimising the SSD over an image region, as Williamson's calibration program does.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

@@ -2,8 +2,8 @@
 // stereomachine detect: the golden pipeline plus the DSP-side post-processing (sub-pixel
 // disparity, confidence, obstacle detection) on N camera images (base first) or on the built-in
 // highway scene (a moving vehicle, several frames, scored against the ground truth). Writes the
-// obstacle image of the seed's Figure 6, a confidence image, the disparity in colour, a free-space
-// image and a JSON list of obstacles (docs/postprocessing.md).
+// obstacle image of Williamson's Figure 6, a confidence image, the disparity in colour, a
+// free-space image and a JSON list of obstacles (docs/postprocessing.md).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -585,14 +585,15 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
   number(sub, "--seed", r.seed, "scene: textures, noise and pitch", {0, 4294967295.0});
   word(sub, "--table", r.table,
        "geometry compensation: 'rectified' (disparity 0.. from the horizon) or 'road' (planes "
-       "around the road plane, seed 3.3.2)");
+       "around the road plane, Williamson (1997) 3.3.2)");
   number(sub, "-d,--disparities", r.disparities, "disparity planes searched", {1, 256});
   number(sub, "--below", r.below_px, "road table: planes below the road plane, < --disparities",
          {0, 255});
   number(sub, "-w,--window", r.window, "odd SSAD window side", {1, 13});
   sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
   word(sub, "--method", r.method,
-       "detector: 'plane' (Hough ground plane, seed 000) or 'rows' (row accumulation, seed 003)");
+       "detector: 'plane' (Hough ground plane, Williamson (1997)) or 'rows' (row accumulation, "
+       "docs/references.md)");
   number(sub, "--min-height", r.min_height_m,
          "plane: obstacle pixels above the road (below 4 m, the highest obstacle)", {0.01, 3.9},
          "m");

@@ -3,7 +3,7 @@
 // homographies (parallel planes or the ground-plane scheme) or from an existing table file; writes
 // the full table (binary, $readmemh hex per camera and memory), the compact form (binary, hex) and
 // a JSON report; --report prints sizes and compact-form errors and draws the error map and the
-// seed's Figure 4. docs/lut.md describes every file.
+// Williamson's Figure 4. docs/lut.md describes every file.
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -105,7 +105,8 @@ int yaml_int(const YAML::Node& n, const std::string& where) {
   }
 }
 
-/// A homography scheme file (docs/lut.md): planes (H1, H2, z1, z2) or ground (H_ground, H_infinity).
+/// A homography scheme file (docs/lut.md): planes (H1, H2, z1, z2) or ground (H_ground,
+/// H_infinity).
 std::unique_ptr<sm::lut::Mapping> load_homographies(const std::string& path, const LutOptions& o,
                                                     std::string& scheme, json& info) {
   YAML::Node root;

@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
               1e3 / t_chain.second >= 30 ? "met" : "NOT met");
   std::printf("  chain / golden pipeline: %.3f (cpu)\n", t_chain.second / t_pipe.second);
   std::printf(
-      "  frame %s, road seen %.0f %%, %zu detections with guard-rail pieces (seed: 20 s/frame)\n",
+      "  frame %s, road seen %.0f %%, %zu detections with guard-rail pieces "
+      "(Williamson 1997: 20 s/frame)\n",
       p.detection.status().c_str(), 100 * p.detection.road_seen, p.detection.obstacles.size());
   return 0;
 }

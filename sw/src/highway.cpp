@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Synthetic highway scenes (road, lane markings, guard rails, boxes, cones, sky), the seed's rig,
+// Synthetic highway scenes (road, lane markings, guard rails, boxes, cones, sky), Williamson's rig,
 // moving-vehicle frames with obstacle ground truth, and the road-plane table.
 #include "sm/sw/highway.hpp"
 

@@ -35,7 +35,7 @@ namespace {
 constexpr DetectionClass kClasses[] = {DetectionClass::kObstacle, DetectionClass::kStructure,
                                        DetectionClass::kDuplicate, DetectionClass::kFalse};
 
-/// Pixel colour of a class in the overlay (BGR); obstacles keep the seed's red.
+/// Pixel colour of a class in the overlay (BGR); obstacles keep Williamson's red.
 cv::Vec3b class_colour(DetectionClass c) {
   switch (c) {
     case DetectionClass::kObstacle:

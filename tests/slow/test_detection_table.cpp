@@ -3,7 +3,7 @@
 // obstacle on the highway scene, 8 frames of a vehicle at 25 m/s straddling the range, the line
 // and the L rig, the default machine and detector, scored strictly (sm::highway::score). The goal:
 // 20 cm at 100 m found in >= 90 % of the frames with <= 0.1 false obstacles per frame, no blind
-// frame and range error <= 5 %; 30 cm at 100 m (the seed's result) and 40 cm at 30 m alike; and
+// frame and range error <= 5 %; 30 cm at 100 m (Williamson's result) and 40 cm at 30 m alike; and
 // the same road without any obstacle gives <= 0.1 false obstacles per frame. Each cell's figures
 // are printed.
 #include <catch2/catch.hpp>
@@ -89,7 +89,7 @@ TEST_CASE("detection table: 30 cm at 100 m and 40 cm at 30 m, line and L rig",
   }
 }
 
-TEST_CASE("detection table: seed 003's row accumulation on the key cell (figures)",
+TEST_CASE("detection table: row accumulation (docs/references.md) on the key cell (figures)",
           "[detection][slow]") {
   // The alternative detector is printed for comparison; it must at least find the obstacle.
   for (auto shape : {sm::highway::RigShape::kLine, sm::highway::RigShape::kL}) {

@@ -25,7 +25,7 @@ using ob::DetectionClass;
 
 namespace {
 
-/// The level road of the seed's rig (f = 3500 px, B = 1 m, h = 2 m): disparity 0.5 (y - 239.5)
+/// The level road of Williamson's rig (f = 3500 px, B = 1 m, h = 2 m): disparity 0.5 (y - 239.5)
 /// below the horizon, confidence `conf` everywhere.
 struct Road {
   sm::Image<float> disp{640, 480, ob::kNoDisparity};
@@ -345,7 +345,7 @@ TEST_CASE("detect: every option refuses empty, NaN, infinite and out-of-range va
        {"--scene", "--rig", "--kind", "--table", "--method", "--out", "--prefix", "--obstacle"}) {
     cases.emplace_back(std::string(w) + " ''", w);
   }
-  // The issue's two cases, and combinations that make no sense.
+  // Two contradictory combinations, and more that make no sense.
   cases.emplace_back("--below 60 -d 48", "--below = 60 must be less than --disparities = 48");
   cases.emplace_back("--no-obstacle --obstacle box,50,0.2,0.5,0", "--obstacle = ");
   cases.emplace_back("--table rectified --below 3", "--below = '3' needs --table road");

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Highway scenes: the seed's rig, ground truth worked out from the camera geometry by hand, the
+// Highway scenes: Williamson's rig, ground truth worked out from the camera geometry by hand, the
 // road-plane table by hand, scoring, the detect command, and the key detection cell (20 cm at
 // 100 m) end to end with both rigs.
 #include <sys/wait.h>
@@ -54,7 +54,7 @@ CliResult run_cli(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("the seed's rig: 35 mm on a 1/2-inch CCD at 640 px is f = 3500 px", "[highway][sw]") {
+TEST_CASE("Williamson's rig: 35 mm on a 1/2-inch CCD at 640 px is f = 3500 px", "[highway][sw]") {
   sm::highway::RigSpec rig;
   CHECK(rig.focal_px() == Approx(3500.0));
   CHECK(rig.cx() == 319.5);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Obstacle detection on synthetic disparity images whose answers follow from the geometry by hand:
 // sub-pixel disparity, the Hough ground plane (with outliers, roll and pitch), the plane detector
-// (box, range, height, lateral offset, thresholds, free space), seed 003's row accumulation,
-// pictures, JSON, and every rejected input.
+// (box, range, height, lateral offset, thresholds, free space), row accumulation
+// (docs/references.md), pictures, JSON, and every rejected input.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -15,7 +15,7 @@ namespace ob = sm::obstacle;
 
 namespace {
 
-// The seed's rig: f = 3500 px, 640 x 480, B = 1 m, camera 2 m above a level road, so the road has
+// Williamson's rig: f = 3500 px, 640 x 480, B = 1 m, camera 2 m above a level road, so the road has
 // disparity 0.5 (y - 239.5) px below the horizon.
 ob::Geometry seed_geometry() { return ob::Geometry{}; }
 
@@ -160,7 +160,7 @@ TEST_CASE("plane detector: box, range, height and lateral offset from the geomet
   CHECK(ob::detect(s.disp, s.conf, g, narrow).obstacles.empty());
 }
 
-TEST_CASE("row accumulation (seed 003) finds the same box", "[obstacle][sw]") {
+TEST_CASE("row accumulation (row-accumulation paper) finds the same box", "[obstacle][sw]") {
   const Synthetic s = road_with_box(0.3);
   const ob::Detection det = ob::detect_rows(s.disp, s.conf, seed_geometry(), {});
   REQUIRE(det.obstacles.size() == 1);

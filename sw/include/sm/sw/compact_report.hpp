@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The compact form from a mapping (fit of the grid nodes), its error against the exact mapping,
 // the choice of grid spacing and segment length for a tolerance, and the pictures of
-// `stereomachine lut --report`: where the error is largest, and the seed's Figure 4 (position of the
-// matching pixel along one base column for every disparity level).
+// `stereomachine lut --report`: where the error is largest, and Williamson's Figure 4 (position of
+// the matching pixel along one base column for every disparity level).
 #pragma once
 
 #include <cstdint>
@@ -81,8 +81,8 @@ Choice choose(const lut::Mapping& m, double tolerance16, std::optional<int> grid
 /// Heat map of worst16 (TURBO, 0..max), with a scale bar and the maximum written on it.
 cv::Mat error_picture(const Image<float>& worst16);
 
-/// The seed's Figure 4: for base column `column`, the matching position in `camera` along the axis
-/// that moves most with disparity, one line per disparity plane, against the base row.
+/// Williamson's Figure 4: for base column `column`, the matching position in `camera` along the
+/// axis that moves most with disparity, one line per disparity plane, against the base row.
 cv::Mat column_plot(const GcTable& t, int camera, int column);
 
 }  // namespace sm::compact_report

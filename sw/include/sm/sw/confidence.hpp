@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Per-pixel confidence of the stereo machine's output (host side): the seed's texture measure
+// Per-pixel confidence of the stereo machine's output (host side): Williamson's texture measure
 // (absolute derivative of Gaussian along the epipolar direction, the LoG's sigma and size), the
-// sharpness of the SSAD minimum, the peak ratio (C2 - C1) / C1 of seed 001, and a combined measure
-// (docs/postprocessing.md derives it); plus the bad-pixel rate against coverage used to compare
-// them.
+// sharpness of the SSAD minimum, the peak ratio (C2 - C1) / C1 of Hedenberg and Åstrand, and a
+// combined measure (docs/postprocessing.md derives it); plus the bad-pixel rate against coverage
+// used to compare them.
 #pragma once
 
 #include <cstdint>
@@ -42,8 +42,8 @@ struct Options {
   void validate() const;
 };
 
-/// The seed's texture measure: at every pixel, the largest over the cameras of |dG/du|, u the unit
-/// epipolar direction (bx, by) / |b|, G the base image smoothed by a Gaussian of sigma (size x
+/// Williamson's texture measure: at every pixel, the largest over the cameras of |dG/du|, u the
+/// unit epipolar direction (bx, by) / |b|, G the base image smoothed by a Gaussian of sigma (size x
 /// size taps, replicated border). Units: grey levels per pixel (a unit ramp gives 1).
 Image<float> texture(const GreyImage& base, const Options& opt);
 
@@ -51,7 +51,8 @@ Image<float> texture(const GreyImage& base, const Options& opt);
 /// ends of the range 2 (neighbour - C1); 0 with a single disparity.
 Image<float> sharpness(const Image<MinFindOut>& mf);
 
-/// Seed 001's peak ratio (C2 - C1) / C1 (C1 = 0 counts as 1); +infinity where C2 does not exist.
+/// Hedenberg and Åstrand's peak ratio (C2 - C1) / C1 (C1 = 0 counts as 1); +infinity where C2 does
+/// not exist.
 Image<float> peak_ratio(const Image<MinFindOut>& mf);
 
 /// The combined measure, in [0, 1]: margin term x texture term x edge term,
@@ -59,10 +60,10 @@ Image<float> peak_ratio(const Image<MinFindOut>& mf);
 ///   conf = m / (1 + m) * T_w^2 / (T_w^2 + texture_half^2) * (edge_factor near a jump, else 1)
 /// with T_w the mean of the texture measure over the SSAD window. F keeps a near-zero C1 in a
 /// featureless region from making the ratio huge; the texture term says whether the LoG had real
-/// signal or amplified noise (seed section 3.4); the edge term marks pixels within window / 2 of
-/// the near side of a disparity jump (>= edge_jump indices between 4-neighbours), where the window
-/// straddles two depths: on Tsukuba every bad pixel among the 50 % with the best peak ratio lies
-/// there (docs/postprocessing.md). C2 missing counts as m = +infinity.
+/// signal or amplified noise (Williamson (1997) section 3.4); the edge term marks pixels within
+/// window / 2 of the near side of a disparity jump (>= edge_jump indices between 4-neighbours),
+/// where the window straddles two depths: on Tsukuba every bad pixel among the 50 % with the best
+/// peak ratio lies there (docs/postprocessing.md). C2 missing counts as m = +infinity.
 Image<float> combined(const Image<MinFindOut>& mf, const Image<float>& texture_map,
                       const Options& opt);
 

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Synthetic highway scenes for obstacle detection: a textured road with lane markings, optional
 // guard rails, boxes and traffic cones of given height, width and range, sky; the camera rig of the
-// seed's Figure 5 (1 m baseline, 35 mm lenses, 1/2" CCD, 2 m above the road) with three cameras in
-// a line or in an L; a moving vehicle over a sequence of frames; ground truth (disparity, obstacle
-// pixels and boxes). Also the road-plane geometry-compensation table of seed section 3.3.2.
+// Williamson's Figure 5 (1 m baseline, 35 mm lenses, 1/2" CCD, 2 m above the road) with three
+// cameras in a line or in an L; a moving vehicle over a sequence of frames; ground truth
+// (disparity, obstacle pixels and boxes). Also the road-plane geometry-compensation table of
+// Williamson (1997) section 3.3.2.
 #pragma once
 
 #include <cstdint>
@@ -104,10 +105,10 @@ render::Scene make_scene(const SceneSpec& spec);
 /// Renders frame k (0-based): the vehicle has moved k speed / frame_rate along the road.
 Frame render_frame(const SceneSpec& spec, int frame);
 
-/// \brief Road-plane geometry compensation (seed section 3.3.2): at row y, plane k searches the
-/// disparity base(y) + k px, where base(y) = max(0, g(y) - below_px) and g(y) = B (y - cy) / h is
-/// the disparity of the level road (unit baseline B, camera height h). A road pixel then matches
-/// near plane below_px at every row, with a square window, and D planes cover heights from
+/// \brief Road-plane geometry compensation (Williamson (1997) section 3.3.2): at row y, plane k
+/// searches the disparity base(y) + k px, where base(y) = max(0, g(y) - below_px) and g(y) = B (y -
+/// cy) / h is the disparity of the level road (unit baseline B, camera height h). A road pixel then
+/// matches near plane below_px at every row, with a square window, and D planes cover heights from
 /// below the road up to about D - below_px px of disparity above it.
 struct RoadTable {
   GcTable table;
@@ -133,9 +134,10 @@ TableKind parse_table_kind(const std::string& text);
 std::string to_string(TableKind kind);
 
 /// \brief How the machine is configured for the road (docs/postprocessing.md explains the
-/// defaults and measures the alternative): the road-plane table of seed 3.3.2 with 48 planes from
-/// 8 px below the road, and a 7 x 7 window (a 20 cm obstacle at 100 m is 7 px tall). A rectified
-/// table needs 128 disparities to reach the bottom row (29 m) and matches the slanted road badly.
+/// defaults and measures the alternative): the road-plane table of Williamson (1997) 3.3.2 with 48
+/// planes from 8 px below the road, and a 7 x 7 window (a 20 cm obstacle at 100 m is 7 px tall). A
+/// rectified table needs 128 disparities to reach the bottom row (29 m) and matches the slanted
+/// road badly.
 struct MachineSpec {
   TableKind table = TableKind::kRoadPlane;
   int disparities = 48;  ///< 1..256; road table: the road at plane below_px, up to 39 px above it

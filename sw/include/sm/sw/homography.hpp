@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Plane homographies for weakly calibrated rigs (the seed's calibration program): normalised DLT
+// Plane homographies for weakly calibrated rigs (Williamson's calibration program): normalised DLT
 // from four or more point pairs, refinement by minimising the SSD between an image region and its
 // warp (Levenberg-Marquardt), interpolation of parallel-plane homographies in 1/z (plane at
 // infinity included), and the two table schemes built on them: planes of constant disparity and
@@ -67,7 +67,7 @@ RefineResult refine_ssd(const cv::Mat& base, const cv::Mat& other, const Eigen::
 /// parts. h1 / relative_scale(h1, h2) and h2 then interpolate correctly.
 double relative_scale(const Eigen::Matrix3d& h1, const Eigen::Matrix3d& h2);
 
-/// The seed's interpolation of parallel-plane homographies in 1/z:
+/// Williamson's interpolation of parallel-plane homographies in 1/z:
 ///   H_z = ((1/z - 1/z2) H_z1 + (1/z1 - 1/z) H_z2) / (1/z1 - 1/z2),
 /// z2 may be +infinity (the plane at infinity: H_z = (z1/z) H_z1 + (1 - z1/z) H_inf). h1 is first
 /// brought to h2's scale (relative_scale). Result has unit Frobenius norm.
@@ -110,7 +110,7 @@ class PlanesMapping : public lut::Mapping {
 /// \brief The ground-plane scheme: the ground homography gives disparity 0, every further level
 /// steps 1 px along each pixel's epipolar line in camera 1 (towards larger disparity, i.e. nearer
 /// points); the other cameras see the same 3-D point of the base ray. The epipolar geometry comes
-/// from the homography of the plane at infinity (the seed points the cameras at the horizon; a
+/// from the homography of the plane at infinity (Williamson points the cameras at the horizon; a
 /// rectified rig has the identity). The bottom-centre base pixel must see the ground.
 struct GroundScheme {
   int width = 0, height = 0;

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Obstacle detection on the stereo machine's output (host side), as seed 000 section 3.5 does it:
-// the ground plane by a Hough vote in (column, row, disparity) space, each pixel's height above it,
-// thresholds on height and confidence, connected components into obstacles with box, range, height
-// and lateral offset, and a free-space map; plus seed 003's row-accumulation detector as an
-// alternative. Also the sub-pixel disparity in px of a run and the output pictures and JSON.
+// Obstacle detection on the stereo machine's output (host side), as Williamson (1997) section 3.5
+// does it: the ground plane by a Hough vote in (column, row, disparity) space, each pixel's height
+// above it, thresholds on height and confidence, connected components into obstacles with box,
+// range, height and lateral offset, and a free-space map; plus the row-accumulation detector
+// (docs/references.md) as an alternative. Also the sub-pixel disparity in px of a run and the
+// output pictures and JSON.
 #pragma once
 
 #include <cstdint>
@@ -140,20 +141,20 @@ struct Detection {
   std::string status() const { return blind() ? "blind" : "ok"; }  ///< "ok" or "blind"
 };
 
-/// The seed's detector. Checks inputs (empty disparity, confidence of another size, bad options)
+/// Williamson's detector. Checks inputs (empty disparity, confidence of another size, bad options)
 /// with std::invalid_argument naming the field and value before computing anything. The frame is
 /// blind when the ground plane is not found (nothing is then processed) or when less than
 /// min_road_seen of the road region is processed; blind_reason says which, with the figures.
 Detection detect(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                  const DetectOptions& opt);
 
-/// \brief Seed 003's row accumulation.
+/// \brief Row accumulation (docs/references.md).
 struct RowOptions {
   float min_confidence = 0.05f;
   /// A disparity bin (1 px) holding at least this fraction of a row's processed pixels is ground,
   /// 0 < fraction <= 1. Bins adjacent to a ground bin are ground too (sub-pixel spread).
   double min_fraction = 0.15;
-  double min_height_m = 0.0;  ///< optional height threshold (0: the seed's rule, none), >= 0
+  double min_height_m = 0.0;  ///< optional height threshold (0: none, as in the paper), >= 0
   double max_height_m = 4.0;  ///< > min_height_m
   double min_range_m = 5.0;
   double max_range_m = 150.0;
@@ -178,7 +179,7 @@ enum class DetectionClass {
 };
 std::string to_string(DetectionClass c);  ///< "obstacle", "duplicate", "structure", "false"
 
-/// The obstacle image of the seed's Figure 6: the base image in grey, unprocessed pixels tinted
+/// The obstacle image of Williamson's Figure 6: the base image in grey, unprocessed pixels tinted
 /// blue, each detection's pixels and box in its class's colour (obstacles red with a green box,
 /// structure yellow, duplicates cyan, false magenta) with its range and height, a legend of the
 /// classes drawn, and BLIND across a blind frame. `classes`: one per detection (empty: all
@@ -188,7 +189,8 @@ cv::Mat overlay(const GreyImage& base, const Detection& det,
 /// Confidence in [0, 1] through the INFERNO colour map (clamped, NaN as 0), the image's size,
 /// with a labelled colour bar of the same map stacked below it (sm::plot::colour_bar).
 cv::Mat confidence_image(const Image<float>& conf);
-/// Free space (green) and obstacles (black) over the base image, as seed 003's free-space map.
+/// Free space (green) and obstacles (black) over the base image, as the free-space map of the
+/// row-accumulation paper.
 cv::Mat free_space_image(const GreyImage& base, const Detection& det);
 
 /// The obstacle list and the plane as JSON (docs/postprocessing.md).

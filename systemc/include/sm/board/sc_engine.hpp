@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The SystemC engine of the board. Reference form: one SC_METHOD per module (sensitive to the
 // rising edge, calling the module's tick) and one primitive channel whose update phase commits
-// every FIFO at the edge: the registered handshakes of CONVENTIONS.md section 8 in a single delta
+// every FIFO at the edge: the registered handshakes of docs/conventions.md in a single delta
 // cycle per clock (the edge is a timed event, not an sc_clock: no falling edge to schedule).
 // Fused form: one SC_METHOD ticks all modules and commits, `quantum` cycles per activation.
 // SystemC elaborates once per process: call run_systemc at most once (the sweep forks).
