@@ -240,20 +240,30 @@ struct MinFindRow {
 
 }  // namespace
 
+namespace {
+
+/// One code image per configured camera, each of the configured size.
+void check_codes(const PipelineParams& p, const std::vector<GreyImage>& codes) {
+  detail::check_range("code images", static_cast<int>(codes.size()), p.num_cameras,
+                      p.num_cameras);
+  for (int c = 0; c < p.num_cameras; ++c) {
+    if (!codes[static_cast<std::size_t>(c)].same_size(p.width, p.height)) {
+      throw std::invalid_argument("code image of camera " + std::to_string(c) +
+                                  " does not match the configured size");
+    }
+  }
+}
+
+}  // namespace
+
 Image<MinFindOut> match(const PipelineConfig& config, const std::vector<GreyImage>& codes) {
   const PipelineParams& p = config.params;
+  check_codes(p, codes);
   const int w = p.width;
   const int h = p.height;
   const int nd = p.disparities;
   const int nc = p.num_cameras;
   const int r = p.window / 2;
-  detail::check_range("code images", static_cast<int>(codes.size()), nc, nc);
-  for (int c = 0; c < nc; ++c) {
-    if (!codes[static_cast<std::size_t>(c)].same_size(w, h)) {
-      throw std::invalid_argument("code image of camera " + std::to_string(c) +
-                                  " does not match the configured size");
-    }
-  }
   const std::size_t wz = static_cast<std::size_t>(w);
   std::vector<RowSampler> samplers(codes.begin(), codes.end());
 

@@ -115,6 +115,34 @@ RunInputs gather_inputs(const RunOptions& o) {
   return in;
 }
 
+/// The files of one run.
+struct RunFiles {
+  fs::path disp, col, rep;
+};
+
+/// Stages the disparity PNGs (and the base image of the built-in scene) and the report, with the
+/// output paths in it, and commits them together.
+RunFiles write_outputs(const RunOptions& o, const sm::PipelineParams& p, const sm::RgbImage& base,
+                       const sm::Image<std::uint16_t>& disp, json& report) {
+  const fs::path dir(o.out_dir);
+  const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
+  const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
+  const fs::path f_rep = dir / (o.prefix + "_report.json");
+  report["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
+                       {"report", f_rep.string()}};
+  sm::io::OutputTransaction out;
+  out.add_png(f_disp.string(), sm::io::to_mat(disp));
+  out.add_png(f_col.string(),
+              sm::io::colorize_disparity(disp, sm::limits::kSubpix *
+                                                   (o.min_disparity + p.disparities - 1)));
+  if (o.images.empty()) {
+    out.add_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(base));
+  }
+  out.add(f_rep.string(), report.dump(2) + "\n");
+  out.commit();
+  return RunFiles{f_disp, f_col, f_rep};
+}
+
 int cmd_run(const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
@@ -175,22 +203,7 @@ int cmd_run(const RunOptions& o) {
   }
 
   // ---- write: every file staged, all committed together
-  const fs::path dir(o.out_dir);
-  const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
-  const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
-  const fs::path f_rep = dir / (o.prefix + "_report.json");
-  report["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
-                       {"report", f_rep.string()}};
-  sm::io::OutputTransaction out;
-  out.add_png(f_disp.string(), sm::io::to_mat(disp));
-  out.add_png(f_col.string(),
-              sm::io::colorize_disparity(disp, sm::limits::kSubpix *
-                                                   (o.min_disparity + p.disparities - 1)));
-  if (o.images.empty()) {
-    out.add_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(cams[0]));
-  }
-  out.add(f_rep.string(), report.dump(2) + "\n");
-  out.commit();
+  const RunFiles files = write_outputs(o, p, cams[0], disp, report);
 
   std::printf("stereomachine run: %d cameras, %dx%d, %d disparities, window %d\n", p.num_cameras,
               p.width, p.height, p.disparities, p.window);
@@ -200,7 +213,7 @@ int cmd_run(const RunOptions& o) {
     std::printf("  bad > 1 px %6.2f %%   bad > 2 px %6.2f %%   density %6.2f %%   MAE %.3f px\n",
                 100 * scores.bad1, 100 * scores.bad2, 100 * scores.density, scores.mae);
   }
-  std::printf("  wrote %s, %s, %s\n", f_disp.c_str(), f_col.c_str(), f_rep.c_str());
+  std::printf("  wrote %s, %s, %s\n", files.disp.c_str(), files.col.c_str(), files.rep.c_str());
   return 0;
 }
 
