@@ -311,6 +311,112 @@ void print_camera_error(int c, const std::vector<std::string>& names,
   }
 }
 
+/// Which files --write asks for.
+struct Writes {
+  bool table = false, hex = false, compact = false;
+};
+
+Writes parse_writes(const std::vector<std::string>& write) {
+  Writes want;
+  for (const auto& w : write) {
+    if (w == "table") want.table = true;
+    else if (w == "hex") want.hex = true;
+    else if (w == "compact") want.compact = true;
+    else if (w != "none") throw InputError("--write = '" + w + "' is not table, hex, compact or none");
+  }
+  return want;
+}
+
+/// The column of the Figure-4 plot, with --plot-camera and --plot-column checked (with --report).
+int plot_column(const LutOptions& o, const sm::lut::Mapping& mapping) {
+  if (o.report && (o.plot_camera < 1 || o.plot_camera >= mapping.num_cameras())) {
+    throw InputError("--plot-camera = " + std::to_string(o.plot_camera) + " is out of range [1, " +
+                     std::to_string(mapping.num_cameras() - 1) + "]");
+  }
+  const int column = o.plot_column.value_or(mapping.width() / 2);
+  if (o.report && column >= mapping.width()) {
+    throw InputError("--plot-column = " + std::to_string(column) + " is out of range [0, " +
+                     std::to_string(mapping.width() - 1) + "]");
+  }
+  return column;
+}
+
+/// Bytes of the full table: 4 per entry, every plane of every camera.
+std::uint64_t full_table_bytes(const sm::GcTable& table) {
+  std::uint64_t full_bytes = 0;
+  const int w = table.width(), h = table.height();
+  for (int c = 0; c < table.num_cameras(); ++c) {
+    full_bytes += std::uint64_t{4} * static_cast<std::uint64_t>(table.planes_of(c)) *
+                  static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+  }
+  return full_bytes;
+}
+
+/// Every file to a temporary name (the report with the list of them), renamed only when all are
+/// written.
+void write_files(const LutOptions& o, const Writes& want, const sm::GcTable& table,
+                 const sm::compact_report::Choice& choice, int column, json& report,
+                 sm::io::OutputTransaction& out) {
+  const fs::path dir(o.out_dir);
+  const std::string base = (dir / o.prefix).string();
+  if (want.table) out.add(base + ".smgc", sm::lut_io::table_bytes(table));
+  if (want.hex) {
+    for (int c = 0; c < table.num_cameras(); ++c) {
+      out.add(sm::lut_io::table_hex_name(base, c), sm::lut_io::table_hex(table, c));
+    }
+  }
+  if (want.compact) {
+    out.add(base + ".smcpt", sm::lut_io::compact_bytes(choice.table));
+    for (int c = 0; c < table.num_cameras(); ++c) {
+      out.add(sm::lut_io::compact_hex_name(base, c), sm::lut_io::compact_hex(choice.table, c));
+    }
+  }
+  if (o.report) {
+    out.add(base + "_error.png",
+            png_bytes(sm::compact_report::error_picture(choice.evaluation.worst16)));
+    out.add(base + "_fig4.png",
+            png_bytes(sm::compact_report::column_plot(table, o.plot_camera, column)));
+  }
+  json files = json::array();
+  for (const auto& p : out.paths()) files.push_back(p);
+  files.push_back(base + "_report.json");
+  report["outputs"] = files;
+  out.add(base + "_report.json", report.dump(2) + "\n");
+  out.commit();
+}
+
+/// The summary on stdout: sizes, compact-form errors (with --report), entries outside the image.
+void print_summary(const LutOptions& o, const Source& src, const sm::GcTable& table,
+                   const sm::compact_report::Choice& choice, const sm::lut::TableStats& stats) {
+  const int w = table.width(), h = table.height();
+  const std::uint64_t full_bytes = full_table_bytes(table);
+  const std::uint64_t compact_bytes = choice.table.bytes();
+  const double ratio = static_cast<double>(full_bytes) / static_cast<double>(compact_bytes);
+  std::printf("stereomachine lut: %s, %d cameras, %dx%d, %d disparities from %d\n", src.title.c_str(),
+              table.num_cameras(), w, h, table.disparities(), o.min_disparity);
+  if (o.report) {
+    std::printf("  full table    %12llu bytes  (1 + %d x %d planes of %dx%d, 4 bytes per entry)\n",
+                static_cast<unsigned long long>(full_bytes), table.num_cameras() - 1,
+                table.disparities(), w, h);
+    std::printf("  compact form  %12llu bytes  (grid %d px, segments of %d disparities)  ratio %.1fx\n",
+                static_cast<unsigned long long>(compact_bytes), 1 << choice.table.grid_shift(),
+                1 << choice.table.segment_shift(), ratio);
+    std::printf("  compact error against the exact mapping, 1/16 px (tolerance %.3f: %s):\n",
+                o.tolerance, choice.tolerance_met ? "met" : "NOT met");
+    std::printf("    camera            worst    mean   at (x, y, plane)   entries != full table\n");
+    for (int c = 0; c < table.num_cameras(); ++c) print_camera_error(c, src.names, choice.evaluation);
+  }
+  if (stats.entries > 0) {
+    std::printf("  table entries outside the image %llu of %llu (the sample clamps them), beyond "
+                "the %d px margin %llu%s, behind a camera %llu\n",
+                static_cast<unsigned long long>(stats.outside),
+                static_cast<unsigned long long>(stats.entries), sm::limits::kGcMargin,
+                static_cast<unsigned long long>(stats.saturated),
+                stats.saturated > 0 ? " (clamped into it: --allow-outside)" : "",
+                static_cast<unsigned long long>(stats.non_finite));
+  }
+}
+
 int cmd_lut(const LutOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -319,29 +425,14 @@ int cmd_lut(const LutOptions& o) {
     throw InputError("give exactly one of --rig, --homographies, --table (got " +
                      std::to_string(sources) + ")");
   }
-  bool want_table = false, want_hex = false, want_compact = false;
-  for (const auto& w : o.write) {
-    if (w == "table") want_table = true;
-    else if (w == "hex") want_hex = true;
-    else if (w == "compact") want_compact = true;
-    else if (w != "none") throw InputError("--write = '" + w + "' is not table, hex, compact or none");
-  }
+  const Writes want = parse_writes(o.write);
 
   // ---- the mapping and the full table; everything is checked before anything is written
   Source src = load_source(o);
   const std::unique_ptr<sm::lut::Mapping>& mapping = src.mapping;
   const std::vector<std::string>& names = src.names;
   const json& source = src.source;
-  const std::string& title = src.title;
-  if (o.report && (o.plot_camera < 1 || o.plot_camera >= mapping->num_cameras())) {
-    throw InputError("--plot-camera = " + std::to_string(o.plot_camera) + " is out of range [1, " +
-                     std::to_string(mapping->num_cameras() - 1) + "]");
-  }
-  const int column = o.plot_column.value_or(mapping->width() / 2);
-  if (o.report && column >= mapping->width()) {
-    throw InputError("--plot-column = " + std::to_string(column) + " is out of range [0, " +
-                     std::to_string(mapping->width() - 1) + "]");
-  }
+  const int column = plot_column(o, *mapping);
   sm::lut::TableStats stats;
   const auto* as_table = dynamic_cast<const sm::lut::TableMapping*>(mapping.get());
   const sm::GcTable table =
@@ -355,11 +446,7 @@ int cmd_lut(const LutOptions& o) {
 
   // ---- report
   const int w = table.width(), h = table.height();
-  std::uint64_t full_bytes = 0;
-  for (int c = 0; c < table.num_cameras(); ++c) {
-    full_bytes += std::uint64_t{4} * static_cast<std::uint64_t>(table.planes_of(c)) *
-                  static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
-  }
+  const std::uint64_t full_bytes = full_table_bytes(table);
   const std::uint64_t compact_bytes = choice.table.bytes();
   const double ratio = static_cast<double>(full_bytes) / static_cast<double>(compact_bytes);
   const json cams = cameras_json(choice, names);
@@ -389,57 +476,10 @@ int cmd_lut(const LutOptions& o) {
               {"timings_ms", {{"table", ms(t0, t1)}, {"compact", ms(t1, t2)}}}};
 
   // ---- write: every file to a temporary name, renamed only when all are written
-  const fs::path dir(o.out_dir);
-  const std::string base = (dir / o.prefix).string();
   sm::io::OutputTransaction out;
-  if (want_table) out.add(base + ".smgc", sm::lut_io::table_bytes(table));
-  if (want_hex) {
-    for (int c = 0; c < table.num_cameras(); ++c) {
-      out.add(sm::lut_io::table_hex_name(base, c), sm::lut_io::table_hex(table, c));
-    }
-  }
-  if (want_compact) {
-    out.add(base + ".smcpt", sm::lut_io::compact_bytes(choice.table));
-    for (int c = 0; c < table.num_cameras(); ++c) {
-      out.add(sm::lut_io::compact_hex_name(base, c), sm::lut_io::compact_hex(choice.table, c));
-    }
-  }
-  if (o.report) {
-    out.add(base + "_error.png",
-            png_bytes(sm::compact_report::error_picture(choice.evaluation.worst16)));
-    out.add(base + "_fig4.png",
-            png_bytes(sm::compact_report::column_plot(table, o.plot_camera, column)));
-  }
-  json files = json::array();
-  for (const auto& p : out.paths()) files.push_back(p);
-  files.push_back(base + "_report.json");
-  report["outputs"] = files;
-  out.add(base + "_report.json", report.dump(2) + "\n");
-  out.commit();
+  write_files(o, want, table, choice, column, report, out);
 
-  std::printf("stereomachine lut: %s, %d cameras, %dx%d, %d disparities from %d\n", title.c_str(),
-              table.num_cameras(), w, h, table.disparities(), o.min_disparity);
-  if (o.report) {
-    std::printf("  full table    %12llu bytes  (1 + %d x %d planes of %dx%d, 4 bytes per entry)\n",
-                static_cast<unsigned long long>(full_bytes), table.num_cameras() - 1,
-                table.disparities(), w, h);
-    std::printf("  compact form  %12llu bytes  (grid %d px, segments of %d disparities)  ratio %.1fx\n",
-                static_cast<unsigned long long>(compact_bytes), 1 << choice.table.grid_shift(),
-                1 << choice.table.segment_shift(), ratio);
-    std::printf("  compact error against the exact mapping, 1/16 px (tolerance %.3f: %s):\n",
-                o.tolerance, choice.tolerance_met ? "met" : "NOT met");
-    std::printf("    camera            worst    mean   at (x, y, plane)   entries != full table\n");
-    for (int c = 0; c < table.num_cameras(); ++c) print_camera_error(c, names, choice.evaluation);
-  }
-  if (stats.entries > 0) {
-    std::printf("  table entries outside the image %llu of %llu (the sample clamps them), beyond "
-                "the %d px margin %llu%s, behind a camera %llu\n",
-                static_cast<unsigned long long>(stats.outside),
-                static_cast<unsigned long long>(stats.entries), sm::limits::kGcMargin,
-                static_cast<unsigned long long>(stats.saturated),
-                stats.saturated > 0 ? " (clamped into it: --allow-outside)" : "",
-                static_cast<unsigned long long>(stats.non_finite));
-  }
+  print_summary(o, src, table, choice, stats);
   for (const auto& p : out.paths()) std::printf("  wrote %s\n", p.c_str());
   return 0;
 }
