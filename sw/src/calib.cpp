@@ -152,10 +152,12 @@ std::vector<std::vector<std::string>> read_image_list(const std::string& path, i
   return views;
 }
 
-Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& views,
-                                 const std::vector<std::string>& names,
-                                 const BoardOptions& board, const Progress& progress) {
-  const int n = static_cast<int>(names.size());
+namespace {
+
+/// 2..6 cameras, a board of 3..64 inner corners each way and not square, a positive square size,
+/// one image per camera in every view.
+void check_chessboard_inputs(const std::vector<std::vector<std::string>>& views, int n,
+                             const BoardOptions& board) {
   if (n < 2 || n > 6) {
     throw std::invalid_argument("cameras = " + std::to_string(n) + " is out of range [2, 6]");
   }
@@ -176,6 +178,10 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
                                   std::to_string(n) + " (one per camera)");
     }
   }
+}
+
+/// The board's inner corners in board coordinates (z = 0), row by row.
+std::vector<cv::Point3f> board_points(const BoardOptions& board) {
   std::vector<cv::Point3f> object;
   for (int r = 0; r < board.rows; ++r) {
     for (int c = 0; c < board.cols; ++c) {
@@ -183,6 +189,53 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
                           static_cast<float>(r * board.square), 0.0f);
     }
   }
+  return object;
+}
+
+/// Rectified epipolar check: each corner of camera c must sit at (x0 - bx d, y0 - by d); per camera
+/// c >= 1 the rms of the residual perpendicular to its rectified baseline, px.
+std::vector<double> rectified_y_rms(const rig::Rig& rig,
+                                    const std::vector<std::vector<Corners>>& corners,
+                                    const std::vector<cv::Mat>& k, const std::vector<cv::Mat>& dist) {
+  const int n = static_cast<int>(rig.cameras.size());
+  std::vector<double> rms;
+  const rig::Rectification rect = rig::rectify(rig);
+  cv::Mat kr;
+  cv::eigen2cv(rect.K, kr);
+  for (int c = 1; c < n; ++c) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    const Eigen::Vector3d b = rect.baseline[static_cast<std::size_t>(c)];
+    for (std::size_t v = 0; v < corners.size(); ++v) {
+      if (corners[v][0].empty() || corners[v][static_cast<std::size_t>(c)].empty()) continue;
+      Corners r0, rc;
+      cv::Mat rot0, rotc;
+      cv::eigen2cv(rect.camera_rotation(rig, 0), rot0);
+      cv::eigen2cv(rect.camera_rotation(rig, c), rotc);
+      cv::undistortPoints(corners[v][0], r0, k[0], dist[0], rot0, kr);
+      cv::undistortPoints(corners[v][static_cast<std::size_t>(c)], rc, k[static_cast<std::size_t>(c)], dist[static_cast<std::size_t>(c)], rotc, kr);
+      for (std::size_t i = 0; i < r0.size(); ++i) {
+        // Residual perpendicular to the rectified baseline (bx, by).
+        const Eigen::Vector2d dir = b.head<2>().normalized();
+        const Eigen::Vector2d dp(rc[i].x - r0[i].x, rc[i].y - r0[i].y);
+        const double perp = dp.x() * -dir.y() + dp.y() * dir.x();
+        sum += perp * perp;
+        ++count;
+      }
+    }
+    rms.push_back(std::sqrt(sum / static_cast<double>(count)));
+  }
+  return rms;
+}
+
+}  // namespace
+
+Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& views,
+                                 const std::vector<std::string>& names,
+                                 const BoardOptions& board, const Progress& progress) {
+  const int n = static_cast<int>(names.size());
+  check_chessboard_inputs(views, n, board);
+  const std::vector<cv::Point3f> object = board_points(board);
   // Corners of every view and camera (empty: not found); read and check every image first.
   cv::Size size;
   Calibration out;
@@ -249,33 +302,7 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
     cam.t = te;
   }
   out.rig.validate();
-  // Rectified epipolar check: each corner of camera c must sit at (x0 - bx d, y0 - by d).
-  const rig::Rectification rect = rig::rectify(out.rig);
-  cv::Mat kr;
-  cv::eigen2cv(rect.K, kr);
-  for (int c = 1; c < n; ++c) {
-    double sum = 0.0;
-    std::size_t count = 0;
-    const Eigen::Vector3d b = rect.baseline[static_cast<std::size_t>(c)];
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      if (corners[v][0].empty() || corners[v][static_cast<std::size_t>(c)].empty()) continue;
-      Corners r0, rc;
-      cv::Mat rot0, rotc;
-      cv::eigen2cv(rect.camera_rotation(out.rig, 0), rot0);
-      cv::eigen2cv(rect.camera_rotation(out.rig, c), rotc);
-      cv::undistortPoints(corners[v][0], r0, k[0], dist[0], rot0, kr);
-      cv::undistortPoints(corners[v][static_cast<std::size_t>(c)], rc, k[static_cast<std::size_t>(c)], dist[static_cast<std::size_t>(c)], rotc, kr);
-      for (std::size_t i = 0; i < r0.size(); ++i) {
-        // Residual perpendicular to the rectified baseline (bx, by).
-        const Eigen::Vector2d dir = b.head<2>().normalized();
-        const Eigen::Vector2d dp(rc[i].x - r0[i].x, rc[i].y - r0[i].y);
-        const double perp = dp.x() * -dir.y() + dp.y() * dir.x();
-        sum += perp * perp;
-        ++count;
-      }
-    }
-    out.report.rectified_y_rms.push_back(std::sqrt(sum / static_cast<double>(count)));
-  }
+  out.report.rectified_y_rms = rectified_y_rms(out.rig, corners, k, dist);
   return out;
 }
 
