@@ -220,41 +220,27 @@ double reprojection_rms(const Eigen::Matrix3d& h, const Points& src, const Point
   return std::sqrt(s / static_cast<double>(src.size()));
 }
 
-RefineResult refine_ssd(const cv::Mat& base, const cv::Mat& other, const Eigen::Matrix3d& h0,
-                        const Region& region, const RefineOptions& opt) {
-  if (!(opt.sigma >= kMinSigma && opt.sigma <= kMaxSigma)) {  // also NaN
-    throw std::invalid_argument("sigma = " + text::num(opt.sigma) + " is out of range [" +
-                                text::num(kMinSigma) + ", " + text::num(kMaxSigma) + "] px");
-  }
-  const cv::Mat a = to_grey64(base, opt.sigma, "base");
-  const cv::Mat b = to_grey64(other, opt.sigma, "other");
-  if (region.x0 < 0 || region.y0 < 0 || region.x1 > a.cols || region.y1 > a.rows ||
-      region.x1 - region.x0 < 8 || region.y1 - region.y0 < 8) {
-    throw std::invalid_argument("region = [" + std::to_string(region.x0) + ", " +
-                                std::to_string(region.x1) + ") x [" + std::to_string(region.y0) +
-                                ", " + std::to_string(region.y1) +
-                                ") must lie inside the base image (" + std::to_string(a.cols) +
-                                "x" + std::to_string(a.rows) + ") and be at least 8 x 8 px");
-  }
-  check_invertible(h0, "initial homography");
-  if (std::abs(h0(2, 2)) < 1e-12 * h0.norm()) {
-    throw std::invalid_argument("initial homography has H(2,2) = 0 (maps the origin to infinity)");
-  }
-  cv::Mat gx, gy;
-  cv::Sobel(b, gx, CV_64F, 1, 0, 1, 0.5);
-  cv::Sobel(b, gy, CV_64F, 0, 1, 1, 0.5);
-  const std::size_t total = static_cast<std::size_t>(region.x1 - region.x0) *
-                            static_cast<std::size_t>(region.y1 - region.y0);
+namespace {
 
-  using Vec8 = Eigen::Matrix<double, 8, 1>;
-  using Mat8 = Eigen::Matrix<double, 8, 8>;
-  auto to_h = [](const Vec8& p) {
-    Matrix3d h;
-    h << p(0), p(1), p(2), p(3), p(4), p(5), p(6), p(7), 1.0;
-    return h;
-  };
-  // Mean squared residual over pixels warping inside; optionally the normal equations.
-  auto evaluate = [&](const Vec8& p, Mat8* jtj, Vec8* jtr, std::size_t* count) {
+using Vec8 = Eigen::Matrix<double, 8, 1>;
+using Mat8 = Eigen::Matrix<double, 8, 8>;
+
+/// The homography of the 8 parameters (H(2,2) = 1).
+Matrix3d to_h(const Vec8& p) {
+  Matrix3d h;
+  h << p(0), p(1), p(2), p(3), p(4), p(5), p(6), p(7), 1.0;
+  return h;
+}
+
+/// The SSD of `other` warped onto `base` over a region, for the Levenberg-Marquardt refinement.
+struct SsdCost {
+  const cv::Mat& a;   ///< base, smoothed grey
+  const cv::Mat& b;   ///< other, smoothed grey
+  const cv::Mat& gx;  ///< d b / dx
+  const cv::Mat& gy;  ///< d b / dy
+  const Region& region;
+  /// Mean squared residual over pixels warping inside; optionally the normal equations.
+  double operator()(const Vec8& p, Mat8* jtj, Vec8* jtr, std::size_t* count) const {
     const Matrix3d h = to_h(p);
     double cost = 0.0;
     std::size_t n = 0;
@@ -287,8 +273,43 @@ RefineResult refine_ssd(const cv::Mat& base, const cv::Mat& other, const Eigen::
     if (jtj) *jtj = jtj->selfadjointView<Eigen::Lower>();
     if (count) *count = n;
     return n > 0 ? cost / static_cast<double>(n) : std::numeric_limits<double>::infinity();
-  };
+  }
+};
 
+/// The region inside the base image and at least 8 x 8 px; h0 invertible, H(2,2) != 0.
+void check_refine_inputs(const cv::Mat& a, const Eigen::Matrix3d& h0, const Region& region) {
+  if (region.x0 < 0 || region.y0 < 0 || region.x1 > a.cols || region.y1 > a.rows ||
+      region.x1 - region.x0 < 8 || region.y1 - region.y0 < 8) {
+    throw std::invalid_argument("region = [" + std::to_string(region.x0) + ", " +
+                                std::to_string(region.x1) + ") x [" + std::to_string(region.y0) +
+                                ", " + std::to_string(region.y1) +
+                                ") must lie inside the base image (" + std::to_string(a.cols) +
+                                "x" + std::to_string(a.rows) + ") and be at least 8 x 8 px");
+  }
+  check_invertible(h0, "initial homography");
+  if (std::abs(h0(2, 2)) < 1e-12 * h0.norm()) {
+    throw std::invalid_argument("initial homography has H(2,2) = 0 (maps the origin to infinity)");
+  }
+}
+
+}  // namespace
+
+RefineResult refine_ssd(const cv::Mat& base, const cv::Mat& other, const Eigen::Matrix3d& h0,
+                        const Region& region, const RefineOptions& opt) {
+  if (!(opt.sigma >= kMinSigma && opt.sigma <= kMaxSigma)) {  // also NaN
+    throw std::invalid_argument("sigma = " + text::num(opt.sigma) + " is out of range [" +
+                                text::num(kMinSigma) + ", " + text::num(kMaxSigma) + "] px");
+  }
+  const cv::Mat a = to_grey64(base, opt.sigma, "base");
+  const cv::Mat b = to_grey64(other, opt.sigma, "other");
+  check_refine_inputs(a, h0, region);
+  cv::Mat gx, gy;
+  cv::Sobel(b, gx, CV_64F, 1, 0, 1, 0.5);
+  cv::Sobel(b, gy, CV_64F, 0, 1, 1, 0.5);
+  const std::size_t total = static_cast<std::size_t>(region.x1 - region.x0) *
+                            static_cast<std::size_t>(region.y1 - region.y0);
+
+  const SsdCost evaluate{a, b, gx, gy, region};
   const Matrix3d hs = h0 / h0(2, 2);
   Vec8 p;
   p << hs(0, 0), hs(0, 1), hs(0, 2), hs(1, 0), hs(1, 1), hs(1, 2), hs(2, 0), hs(2, 1);
