@@ -153,11 +153,8 @@ cv::Mat confidence_image(const Image<float>& conf) {
   }
   cv::Mat colour;
   cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
-  const cv::Mat bar = plot::colour_bar(colour.cols, 0.0, 1.0, "combined confidence, 0..1 (no unit)",
-                                       cv::COLORMAP_INFERNO);
-  cv::Mat out;
-  cv::vconcat(colour, bar, out);
-  return out;
+  return plot::with_colour_bar(colour, 0.0, 1.0, "combined confidence, 0..1 (no unit)",
+                               cv::COLORMAP_INFERNO);
 }
 
 cv::Mat free_space_image(const GreyImage& base, const Detection& det) {
