@@ -23,6 +23,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 include(cmake/Warnings.cmake)
+include(cmake/Sanitizers.cmake)
 
 add_subdirectory(golden)
 add_subdirectory(sw)

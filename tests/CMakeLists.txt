@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# Catch2 tests, registered with CTest and labelled golden / sw / system / slow.
+# Catch2 tests, registered with CTest and labelled golden / sw / system / fuzz / slow.
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -30,6 +30,9 @@ target_compile_definitions(test_system PRIVATE
   SM_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 catch_discover_tests(test_system PROPERTIES LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+# The bad-input regression guard (label fuzz; sc and sw).
+add_subdirectory(fuzz)
 
 # Long sweeps: label slow, left out of scripts/test (run them with scripts/test -L slow).
 if(SM_TEST_SLOW)
