@@ -138,13 +138,16 @@ int Runner::run(const Case& c) {
   const std::string output = read_text(log);
   const std::vector<std::string> p = problems(c, code, output, dir);
   if (!p.empty()) {
-    std::string text = "[" + label_ + "] " + c.what + "\n  $ mkdir -p " + quote(dir.string()) +
-                       " && cd " + quote(dir.string()) + " && " + cmd + "\n  exit " +
-                       std::to_string(code) + ":";
-    for (const std::string& s : p) text += " " + s + ";";
+    const std::string repro = "mkdir -p " + quote(dir.string()) + " && cd " + quote(dir.string()) +
+                              " && " + cmd;
+    std::string verdict = "exit " + std::to_string(code) + ":";
+    for (const std::string& s : p) verdict += " " + s + ";";
     const std::vector<std::string> l = lines_of(output);
-    failures_.push_back(text + "\n" + head(output, 8) + "  first line: " +
-                        (l.empty() ? std::string("(none)") : l.front()));
+    const std::string first = l.empty() ? std::string("(none)") : l.front();
+    failures_.push_back("[" + label_ + "] " + c.what + "\n  $ " + repro + "\n  " + verdict + "\n" +
+                        head(output, 8));
+    findings_.push_back("[" + label_ + "] " + c.what + " | " + verdict + " | first line: " + first +
+                        " | $ " + cmd);
   }
   fs::remove_all(dir);
   return code;
@@ -181,7 +184,7 @@ void report(const Runner& r, const fs::path& inputs) {
   const char* findings = std::getenv("SM_FUZZ_FINDINGS");
   if (findings && *findings && !r.failures().empty()) {
     std::ofstream os(findings, std::ios::app);
-    for (const std::string& f : r.failures()) os << f << "\n\n";
+    for (const std::string& f : r.findings()) os << f << "\n";
   }
   for (const std::string& f : r.failures()) FAIL_CHECK(f);
   CHECK(r.failures().empty());

@@ -46,6 +46,8 @@ class Runner {
   void require_ok(const std::vector<std::string>& args);
   int cases() const { return cases_; }
   const std::vector<std::string>& failures() const { return failures_; }
+  /// The same, one line each: what, exit code and problems, first output line, command line.
+  const std::vector<std::string>& findings() const { return findings_; }
   /// A summary line (label, cases, failures, seed, seconds) for the test log.
   std::string summary() const;
 
@@ -54,11 +56,12 @@ class Runner {
   std::string label_;
   int cases_ = 0;
   double seconds_ = 0;
-  std::vector<std::string> failures_;
+  std::vector<std::string> failures_, findings_;
 };
 
 /// Checks the runner's failures with Catch2 (one FAIL_CHECK per failing case, each with its
-/// reproducible command line) and appends them to $SM_FUZZ_FINDINGS when that is set. Removes
+/// reproducible command line) and appends them, one line each, to $SM_FUZZ_FINDINGS when that
+/// is set. Removes
 /// `inputs` (the files the command lines read) when every case passed, else keeps it to
 /// reproduce them.
 void report(const Runner& r, const fs::path& inputs);

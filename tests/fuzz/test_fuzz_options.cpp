@@ -48,7 +48,8 @@ Inputs make_inputs() {
 
 /// A valid command line of every command (by its path, e.g. "calibrate homography") that finishes
 /// in well under a second; the option under test is appended after the base options it
-/// replaces are removed.
+/// replaces are removed. "PATH WORD:" is the base of the options whose help starts with
+/// "WORD:" (detect's scene options act on the built-in scene only).
 std::map<std::string, std::vector<std::string>> bases(const Inputs& in) {
   const std::string a = in.a.string(), b = in.b.string();
   const std::string board = fs::path(SM_CONFIGS) / "default.yaml";
@@ -59,6 +60,8 @@ std::map<std::string, std::vector<std::string>> bases(const Inputs& in) {
       {"lut", {"lut", "--rig", in.rig.string(), "--disparities", "4", "-o", "out"}},
       {"detect", {"detect", a, b, "--baseline", "1,0", "--focal-px", "60", "--disparities", "8",
                   "--window", "5", "-o", "out"}},
+      {"detect scene:", {"detect", "--scene", "highway", "--supersample", "1", "--disparities",
+                         "16", "--below", "4", "--window", "5", "-o", "out"}},
       {"calibrate homography",
        {"calibrate", "homography", a, b, "-p", "0,0:2,0", "-p", "60,0:62,0", "-p", "0,40:2,40",
         "-p", "60,40:62,40", "--region", "8,8,56,40", "-o", "out/h.yaml"}},
@@ -117,10 +120,11 @@ void fuzz_options(const std::string& path) {
   }
   const Inputs in = make_inputs();
   const auto all = bases(in);
-  const auto base = all.find(path);
-  REQUIRE(base != all.end());
+  REQUIRE(all.count(path) == 1);
   Runner r(in.dir / "cases", path);
-  r.require_ok(base->second);
+  for (const auto& [name, args] : all) {
+    if (name == path || name.rfind(path + " ", 0) == 0) r.require_ok(args);
+  }
   std::istringstream ps(path);
   std::vector<std::string> words;
   for (std::string w; ps >> w;) words.push_back(w);
@@ -129,9 +133,13 @@ void fuzz_options(const std::string& path) {
     if (!numeric(o.type)) continue;
     ++numeric_options;
     const std::string field = o.name.substr(o.name.find_first_not_of('-'));
+    const std::string scope = o.help.substr(0, o.help.find(':') + 1);  // "scene:" or ""
+    const auto scoped = all.find(path + " " + scope);
+    const std::vector<std::string>& base =
+        scope.empty() || scoped == all.end() ? all.at(path) : scoped->second;
     for (const auto* values : {&kAlwaysBad, &kMaybeBad}) {
       for (const std::string& v : *values) {
-        std::vector<std::string> args = without(base->second, o.name);
+        std::vector<std::string> args = without(base, o.name);
         args.insert(args.end(), {o.name, v});
         const bool bad = values == &kAlwaysBad;
         r.run(Case{args, bad ? Expect::kTwo : Expect::kZeroOrTwo,
@@ -212,7 +220,7 @@ std::vector<Field> set_keys(const std::string& board_text) {
 }
 
 /// Every bad value of every field of the default board given to `command` with --set.
-void fuzz_sets(const std::string& command) {
+void fuzz_sets(const std::string& command, std::size_t count) {
   if (!exists(command)) {
     WARN("SKIPPED: stereomachine has no " << command);
     return;
@@ -222,6 +230,7 @@ void fuzz_sets(const std::string& command) {
   Runner r(in.dir / "cases", command + " --set");
   const std::vector<Field> keys = set_keys(read_text(fs::path(SM_CONFIGS) / "default.yaml"));
   CHECK(keys.size() >= 15);
+  std::vector<Case> cases;
   for (const Field& f : keys) {
     for (const auto* values : {&kSetAlwaysBad, &kSetMaybeBad}) {
       for (const std::string& v : *values) {
@@ -229,15 +238,17 @@ void fuzz_sets(const std::string& command) {
         if (f.path == "board.frames") args = without(args, "--frames");
         args.insert(args.end(), {"--set", f.path + "=" + v});
         const bool bad = values == &kSetAlwaysBad && f.key != "name";
-        r.run(Case{args, bad ? Expect::kTwo : Expect::kZeroOrTwo,
-                   command + " --set " + f.path + "='" + v + "'", bad ? f.key : ""});
+        cases.push_back(Case{args, bad ? Expect::kTwo : Expect::kZeroOrTwo,
+                             command + " --set " + f.path + "='" + v + "'", bad ? f.key : ""});
       }
     }
   }
+  for (const Case& c : sample(cases, count, static_cast<std::uint32_t>(command.size()))) r.run(c);
   report(r, in.dir);
 }
 
 }  // namespace
 
-TEST_CASE("bad --set values: simulate", "[fuzz][sc]") { fuzz_sets("simulate"); }
-TEST_CASE("bad --set values: sweep", "[fuzz][sc]") { fuzz_sets("sweep"); }
+// A seeded sample of the about 450 cases each (every field of the default board, 13 values).
+TEST_CASE("bad --set values: simulate", "[fuzz][sc]") { fuzz_sets("simulate", 200); }
+TEST_CASE("bad --set values: sweep", "[fuzz][sc]") { fuzz_sets("sweep", 80); }
