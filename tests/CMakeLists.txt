@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# Catch2 tests, registered with CTest and labelled golden / sw / system / fuzz / slow.
+# Catch2 tests, registered with CTest and labelled golden / sw / system / slow.
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -31,7 +31,7 @@ target_compile_definitions(test_system PRIVATE
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 catch_discover_tests(test_system PROPERTIES LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")
 
-# The bad-input regression guard (label fuzz; sc and sw).
+# The bad-input regression guard (labels sc and sw, names `fuzz.*`).
 add_subdirectory(fuzz)
 
 # Long sweeps: label slow, left out of scripts/test (run them with scripts/test -L slow).

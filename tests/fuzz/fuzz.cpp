@@ -114,6 +114,14 @@ std::uint32_t seed() {
   return env && *env ? static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10)) : 20261222u;
 }
 
+std::size_t scaled(std::size_t n) {
+  const char* env = std::getenv("SM_FUZZ_SCALE");
+  const double scale = env && *env ? std::strtod(env, nullptr) : 1.0;
+  REQUIRE(scale > 0);
+  REQUIRE(scale <= 1);
+  return std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(n) * scale + 0.5));
+}
+
 std::string command_line(const std::vector<std::string>& args) {
   std::string cmd = quote(SM_CLI);
   for (const std::string& a : args) cmd += " " + quote(a);
@@ -169,8 +177,9 @@ void Runner::require_ok(const std::vector<std::string>& args) {
 
 std::string Runner::summary() const {
   std::ostringstream os;
-  os << "fuzz " << label_ << ": " << cases_ << " cases, " << failures_.size()
-     << " failing, seed " << seed() << ", " << static_cast<int>(seconds_ + 0.5) << " s";
+  os << "fuzz " << label_ << ": " << cases_ << " cases (scale " << scaled(1000) / 1000.0 << "), "
+     << failures_.size() << " failing, seed " << seed() << ", "
+     << static_cast<int>(seconds_ + 0.5) << " s";
   return os.str();
 }
 

@@ -21,6 +21,10 @@ namespace fs = std::filesystem;
 /// it to explore other samples.
 std::uint32_t seed();
 
+/// `n` scaled by $SM_FUZZ_SCALE (0 < scale <= 1, default 1; at least 1): the share of the cases
+/// that a slower build (the sanitizer build of scripts/test) runs.
+std::size_t scaled(std::size_t n);
+
 /// What a case may end with.
 enum class Expect {
   kZeroOrTwo,  ///< a value that may be legal (0, -1, a deleted key ...): accepted or refused

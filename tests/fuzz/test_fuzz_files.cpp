@@ -68,7 +68,7 @@ void run_mutants(Runner& r, const fs::path& dir, const std::string& stem, const 
                  std::size_t count,
                  const std::function<std::vector<std::string>(const fs::path&,
                                                                const std::string&)>& args_of) {
-  const std::vector<Mutant> picked = sample(mutants(text), count, salt_of(stem));
+  const std::vector<Mutant> picked = sample(mutants(text), scaled(count), salt_of(stem));
   for (std::size_t i = 0; i < picked.size(); ++i) {
     const Mutant& m = picked[i];
     const fs::path file = dir / (stem + "_mutant" + std::to_string(i) + ".yaml");
@@ -96,7 +96,7 @@ TEST_CASE("mutated board files: simulate exits 0 or 2 and writes nothing on 2", 
     r.require_ok(simulate_args(board, ""));
     run_mutants(r, dir, stem, read_text(board), kPerBoardFile, simulate_args);
   }
-  CHECK(r.cases() >= 300);
+  CHECK(r.cases() >= scaled(300));
   report(r, dir);
 }
 
@@ -113,7 +113,7 @@ TEST_CASE("mutated rig files: lut exits 0 or 2 and writes nothing on 2", "[fuzz]
     r.require_ok(lut_args(dir / (stem + ".yaml"), ""));
     run_mutants(r, dir, stem, small, kPerRigFile, lut_args);
   }
-  CHECK(r.cases() >= 150);
+  CHECK(r.cases() >= scaled(150));
   report(r, dir);
 }
 

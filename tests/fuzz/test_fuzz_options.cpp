@@ -129,6 +129,7 @@ void fuzz_options(const std::string& path) {
   std::vector<std::string> words;
   for (std::string w; ps >> w;) words.push_back(w);
   int numeric_options = 0;
+  std::vector<Case> cases;
   for (const HelpOption& o : options(words)) {
     if (!numeric(o.type)) continue;
     ++numeric_options;
@@ -142,12 +143,13 @@ void fuzz_options(const std::string& path) {
         std::vector<std::string> args = without(base, o.name);
         args.insert(args.end(), {o.name, v});
         const bool bad = values == &kAlwaysBad;
-        r.run(Case{args, bad ? Expect::kTwo : Expect::kZeroOrTwo,
-                   path + " " + o.name + " '" + v + "'", bad ? field : ""});
+        cases.push_back(Case{args, bad ? Expect::kTwo : Expect::kZeroOrTwo,
+                             path + " " + o.name + " '" + v + "'", bad ? field : ""});
       }
     }
   }
   CHECK(numeric_options > 0);
+  for (const Case& c : sample(cases, scaled(cases.size()), 1)) r.run(c);
   report(r, in.dir);
 }
 
@@ -243,7 +245,8 @@ void fuzz_sets(const std::string& command, std::size_t count) {
       }
     }
   }
-  for (const Case& c : sample(cases, count, static_cast<std::uint32_t>(command.size()))) r.run(c);
+  const auto salt = static_cast<std::uint32_t>(command.size());
+  for (const Case& c : sample(cases, scaled(count), salt)) r.run(c);
   report(r, in.dir);
 }
 
