@@ -48,7 +48,7 @@ class Runner {
   int run(const Case& c);
   /// Runs `args` and requires exit 0 (the unmutated base command lines of the harness itself).
   void require_ok(const std::vector<std::string>& args);
-  int cases() const { return cases_; }
+  std::size_t cases() const { return cases_; }
   const std::vector<std::string>& failures() const { return failures_; }
   /// The same, one line each: what, exit code and problems, first output line, command line.
   const std::vector<std::string>& findings() const { return findings_; }
@@ -58,7 +58,7 @@ class Runner {
  private:
   fs::path root_;
   std::string label_;
-  int cases_ = 0;
+  std::size_t cases_ = 0;
   double seconds_ = 0;
   std::vector<std::string> failures_, findings_;
 };
