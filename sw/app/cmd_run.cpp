@@ -11,10 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "sm/golden/limits.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/eval.hpp"
 #include "sm/sw/io.hpp"
 #include "sm/sw/lut.hpp"
+#include "sm/sw/output.hpp"
 #include "sm/sw/post.hpp"
 #include "sm/sw/render.hpp"
 
@@ -63,45 +65,65 @@ struct RunOptions {
   std::string prefix = "run";
 };
 
-int cmd_run(const RunOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const auto t_start = Clock::now();
-  // ---- gather and check every input before anything is written
+/// \brief The checked inputs of a run: images (base first), baselines, ground truth.
+struct RunInputs {
   std::vector<sm::RgbImage> cams;
   std::vector<sm::lut::Baseline> baselines;
-  sm::Image<std::uint16_t> gt;
-  double gt_scale = o.gt_scale;
+  sm::Image<std::uint16_t> gt;  ///< empty: none
+  double gt_scale = 1.0;
   json inputs = json::array();
+};
+
+/// The built-in scene (no images), or the images, baselines and ground truth given, each read
+/// and checked (sizes included).
+RunInputs gather_inputs(const RunOptions& o) {
+  RunInputs in;
   if (o.images.empty()) {
     if (!o.baselines.empty()) throw InputError("--baseline given without images");
     const sm::render::Rig rig = sm::render::default_rig();
     sm::render::Rendered r = sm::render::render(sm::render::default_scene(), rig);
-    cams = std::move(r.images);
-    baselines = rig.cameras;
-    gt = std::move(r.gt16);
-    gt_scale = sm::limits::kSubpix;
-    inputs.push_back({{"file", "built-in scene"}, {"baseline", {0, 0}}});
-    for (const auto& b : baselines) inputs.push_back({{"file", "built-in scene"}, {"baseline", {b.bx, b.by}}});
+    in.cams = std::move(r.images);
+    in.baselines = rig.cameras;
+    in.gt = std::move(r.gt16);
+    in.gt_scale = sm::limits::kSubpix;
+    in.inputs.push_back({{"file", "built-in scene"}, {"baseline", {0, 0}}});
+    for (const auto& b : in.baselines) {
+      in.inputs.push_back({{"file", "built-in scene"}, {"baseline", {b.bx, b.by}}});
+    }
   } else {
-    sm::cli::CameraInputs in = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
-    cams = std::move(in.cams);
-    baselines = std::move(in.baselines);
+    sm::cli::CameraInputs ci = sm::cli::load_cameras(o.images, o.baselines, o.downscale);
+    in.cams = std::move(ci.cams);
+    in.baselines = std::move(ci.baselines);
     for (std::size_t i = 0; i < o.images.size(); ++i) {
       json f{{"file", o.images[i]}};
-      f["baseline"] = i == 0 ? json{0, 0} : json{baselines[i - 1].bx, baselines[i - 1].by};
-      inputs.push_back(f);
+      f["baseline"] =
+          i == 0 ? json{0, 0} : json{in.baselines[i - 1].bx, in.baselines[i - 1].by};
+      in.inputs.push_back(f);
     }
     if (!o.ground_truth.empty()) {
-      gt = downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
-      gt_scale = o.gt_scale * o.downscale;
+      in.gt = downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
+      in.gt_scale = o.gt_scale * o.downscale;
     }
   }
-
-  if (!gt.empty() && !gt.same_size(cams[0])) {
-    throw InputError("ground truth is " + std::to_string(gt.width()) + "x" +
-                     std::to_string(gt.height()) + " but the base camera is " +
-                     std::to_string(cams[0].width()) + "x" + std::to_string(cams[0].height()));
+  if (!in.gt.empty() && !in.gt.same_size(in.cams[0])) {
+    throw InputError("ground truth is " + std::to_string(in.gt.width()) + "x" +
+                     std::to_string(in.gt.height()) + " but the base camera is " +
+                     std::to_string(in.cams[0].width()) + "x" +
+                     std::to_string(in.cams[0].height()));
   }
+  return in;
+}
+
+int cmd_run(const RunOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  // ---- gather and check every input before anything is written
+  RunInputs in = gather_inputs(o);
+  std::vector<sm::RgbImage>& cams = in.cams;
+  const std::vector<sm::lut::Baseline>& baselines = in.baselines;
+  const sm::Image<std::uint16_t>& gt = in.gt;
+  const double gt_scale = in.gt_scale;
+  const json& inputs = in.inputs;
   sm::PipelineParams p = o.params;
   p.num_cameras = static_cast<int>(cams.size());
   p.width = cams[0].width();
@@ -151,22 +173,23 @@ int cmd_run(const RunOptions& o) {
     report["scores"] = scores_json(scores);
   }
 
-  // ---- write (each file atomically)
+  // ---- write: every file staged, all committed together
   const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
   const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
   const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
   const fs::path f_rep = dir / (o.prefix + "_report.json");
   report["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
                        {"report", f_rep.string()}};
-  sm::io::write_png(f_disp.string(), sm::io::to_mat(disp));
-  sm::io::write_png(f_col.string(),
-                    sm::io::colorize_disparity(disp, sm::limits::kSubpix *
-                                                         (o.min_disparity + p.disparities - 1)));
+  sm::io::OutputTransaction out;
+  out.add_png(f_disp.string(), sm::io::to_mat(disp));
+  out.add_png(f_col.string(),
+              sm::io::colorize_disparity(disp, sm::limits::kSubpix *
+                                                   (o.min_disparity + p.disparities - 1)));
   if (o.images.empty()) {
-    sm::io::write_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(cams[0]));
+    out.add_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(cams[0]));
   }
-  sm::io::write_text_atomic(f_rep.string(), report.dump(2) + "\n");
+  out.add(f_rep.string(), report.dump(2) + "\n");
+  out.commit();
 
   std::printf("stereomachine run: %d cameras, %dx%d, %d disparities, window %d\n", p.num_cameras,
               p.width, p.height, p.disparities, p.window);
@@ -190,34 +213,56 @@ const sm::cli::Registrar kRun(
       auto o = std::make_shared<RunOptions>();
       RunOptions& ro = *o;
       ro.params.disparities = 32;
-    sub.add_option("images", ro.images, "camera images, base first (2..6)");
-    sub.add_option("-b,--baseline", ro.baselines,
-                    "baseline bx,by of each non-base image in order, in unit baselines: a point at x "
-                    "in the base appears at x - bx*d (repeat the option)");
-    sub.add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
-        ->capture_default_str();
-    sub.add_option("--min-disparity", ro.min_disparity, "disparity of plane 0, px")
-        ->capture_default_str();
-    sub.add_option("-w,--window", ro.params.window, "odd SSAD window side, 1..13")
-        ->capture_default_str();
-    sub.add_option("--log-size", ro.params.log_size, "odd LoG kernel side, 3..15")
-        ->capture_default_str();
-    sub.add_option("--log-sigma", ro.params.log_sigma, "LoG sigma, px, 0.5..4")
-        ->capture_default_str();
-    sub.add_option("--compress-scale", ro.params.compress_scale,
-                    "LoG response per 4-bit code step near zero")
-        ->capture_default_str();
-    sub.add_flag("--subpixel", ro.subpixel, "parabola sub-pixel interpolation");
-    sub.add_option("--uniqueness", ro.uniqueness,
-                    "percent; invalid where (C2 - C1) * 100 < uniqueness * C1 (0 = off)")
-        ->capture_default_str();
-    sub.add_option("--downscale", ro.downscale, "integer area downscale of the inputs, 1..8")
-        ->capture_default_str();
-    sub.add_option("--ground-truth", ro.ground_truth, "ground-truth disparity image, 0 = unknown");
-    sub.add_option("--gt-scale", ro.gt_scale, "ground-truth value per pixel of disparity")
-        ->capture_default_str();
-    sub.add_option("-o,--out", ro.out_dir, "output directory")->capture_default_str();
-    sub.add_option("--prefix", ro.prefix, "output file prefix")->capture_default_str();
+      namespace L = sm::limits;
+      using sm::cli::in_range;
+      using sm::cli::non_empty;
+      sub.add_option("images", ro.images, "camera images, base first (2..6), 8-bit grey or RGB")
+          ->check(non_empty());
+      sub.add_option("-b,--baseline", ro.baselines,
+                     "baseline bx,by of each non-base image in order, in unit baselines: a point at "
+                     "x in the base appears at x - bx*d (repeat the option); bx, by in [-16, 16], "
+                     "length >= 1/16")
+          ->check(non_empty());
+      sub.add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
+          ->check(in_range(L::kMinDisparities, L::kMaxDisparities))
+          ->capture_default_str();
+      sub.add_option("--min-disparity", ro.min_disparity, "disparity of plane 0, px, 0..1024")
+          ->check(in_range(0, 1024))
+          ->capture_default_str();
+      sub.add_option("-w,--window", ro.params.window, "odd SSAD window side, 1..13")
+          ->check(in_range(L::kMinWindow, L::kMaxWindow))
+          ->capture_default_str();
+      sub.add_option("--log-size", ro.params.log_size, "odd LoG kernel side, 3..15")
+          ->check(in_range(L::kMinLogSize, L::kMaxLogSize))
+          ->capture_default_str();
+      sub.add_option("--log-sigma", ro.params.log_sigma, "LoG sigma, px, 0.5..4")
+          ->check(in_range(L::kMinLogSigma, L::kMaxLogSigma))
+          ->capture_default_str();
+      sub.add_option("--compress-scale", ro.params.compress_scale,
+                     "LoG response per 4-bit code step near zero, 1..32767")
+          ->check(in_range(1, L::kMaxCompressScale))
+          ->capture_default_str();
+      sub.add_flag("--subpixel", ro.subpixel, "parabola sub-pixel interpolation");
+      sub.add_option("--uniqueness", ro.uniqueness,
+                     "percent, 0..1000; invalid where (C2 - C1) * 100 < uniqueness * C1 (0 = off)")
+          ->check(in_range(0, 1000))
+          ->capture_default_str();
+      sub.add_option("--downscale", ro.downscale, "integer area downscale of the inputs, 1..8")
+          ->check(in_range(1, 8))
+          ->capture_default_str();
+      sub.add_option("--ground-truth", ro.ground_truth,
+                     "ground-truth disparity image (one 8- or 16-bit channel), 0 = unknown")
+          ->check(non_empty());
+      sub.add_option("--gt-scale", ro.gt_scale,
+                     "ground-truth value per pixel of disparity, 0.001..1000")
+          ->check(in_range(0.001, 1000))
+          ->capture_default_str();
+      sub.add_option("-o,--out", ro.out_dir, "output directory")
+          ->check(non_empty())
+          ->capture_default_str();
+      sub.add_option("--prefix", ro.prefix, "output file prefix")
+          ->check(non_empty())
+          ->capture_default_str();
       return [o] { return cmd_run(*o); };
     });
 

@@ -23,11 +23,24 @@ bool step_raster(int& x, int& y, int w, int h) { return step_line(x, w) && step_
 
 }  // namespace
 
+int matching_rows(const Board& b, const Slot& s) {
+  const int r = b.params.window / 2;
+  return std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
+}
+
+std::uint64_t match_frame_cycles(int width, int rows, int groups) {
+  return std::uint64_t(width) * std::uint64_t(rows) * std::uint64_t(groups);
+}
+
+std::uint64_t ssad_frame_cycles(int width, int rows, int groups, int r) {
+  const std::uint64_t flush = std::uint64_t(r) * std::uint64_t(width + rows);
+  return (std::uint64_t(width) * std::uint64_t(rows) + flush) * std::uint64_t(groups);
+}
+
 std::string Unit::waiting_for() const {
   if (out_ != nullptr) {
     if (const BeatBuffer* f = out_->first_full()) {
-      return "stalled: its output FIFO '" + f->name() + "' is full (" +
-             std::to_string(f->level()) + "/" + std::to_string(f->capacity()) + ")";
+      return "stalled: its output FIFO '" + f->name() + "' " + f->full_text();
     }
   }
   for (const auto& [port, in] : ins_) {
@@ -99,9 +112,11 @@ void DigitizerModel::tick(std::uint64_t now) {
     if (reg_.full()) {
       throw chan::ChannelError("overflow: camera pixel (" + std::to_string(x) + ", " +
                                std::to_string(y) + ") of frame " + std::to_string(frame_) +
-                               " lost: digitizer '" + name() + "' output register is full and FIFO '" +
-                               out.buffers().front()->name() + "' is full (" +
-                               std::to_string(out.buffers().front()->level()) + " beats)");
+                               " lost: digitizer '" + name() + "' output register is full: FIFO '" +
+                               out.buffers().front()->name() + "' (depth " +
+                               std::to_string(out.buffers().front()->capacity()) +
+                               " beats) did not take its beats (it holds " +
+                               std::to_string(out.buffers().front()->level()) + ")");
     }
     push = true;
     ++k_;
@@ -326,10 +341,7 @@ std::string GcModel::waiting_for() const {
 
 // ------------------------------------------------------------------------------------------ sad
 SadModel::SadModel(const std::string& name, const Board& b, const Slot& s)
-    : Unit(name, Kind::Sad) {
-  const int r = b.params.window / 2;
-  const int rows = std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
-  beats_ = std::uint64_t(b.width) * std::uint64_t(rows) * std::uint64_t(groups(s));
+    : Unit(name, Kind::Sad), beats_(match_frame_cycles(b.width, matching_rows(b, s), groups(s))) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
@@ -358,10 +370,7 @@ SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int
   out_ = &out;
 }
 
-std::uint64_t SsadModel::frame_cycles() const {
-  return (std::uint64_t(W_) * std::uint64_t(H_) + std::uint64_t(r_) * std::uint64_t(W_ + H_)) *
-         std::uint64_t(G_);
-}
+std::uint64_t SsadModel::frame_cycles() const { return ssad_frame_cycles(W_, H_, G_, r_); }
 
 void SsadModel::tick(std::uint64_t) {
   const bool out_fire = reg_.cnt > 0 && out.Ready();
@@ -415,10 +424,11 @@ void SsadModel::tick(std::uint64_t) {
 // ------------------------------------------------------------------------------------- min-find
 MinFindModel::MinFindModel(const std::string& name, const Board& b, const Slot& s,
                            const FrameData& data)
-    : Unit(name, Kind::MinFind), data_(data), d0_(s.d0), d1_(s.d1) {
-  const int r = b.params.window / 2;
-  const int rows = std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
-  beats_ = std::uint64_t(b.width) * std::uint64_t(rows) * std::uint64_t(groups(s));
+    : Unit(name, Kind::MinFind),
+      data_(data),
+      d0_(s.d0),
+      d1_(s.d1),
+      beats_(match_frame_cycles(b.width, matching_rows(b, s), groups(s))) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
@@ -581,7 +591,7 @@ DspLinkModel::DspLinkModel(const std::string& name, const Board& b, const Slot& 
 }
 
 void DspLinkModel::tick(std::uint64_t now) {
-  bool allowed = stall_after_ < 0 || std::int64_t(beats_) < stall_after_;
+  bool allowed = !stall_after_ || std::int64_t(beats_) < *stall_after_;
   bool serializing = false;
   if (beats_per_cycle_ > 0) {
     tokens_ = std::min(1.0, tokens_ + beats_per_cycle_);
@@ -625,7 +635,7 @@ void DspLinkModel::tick(std::uint64_t now) {
 }
 
 std::string DspLinkModel::waiting_for() const {
-  if (stall_after_ >= 0 && std::int64_t(beats_) >= stall_after_) {
+  if (stall_after_ && std::int64_t(beats_) >= *stall_after_) {
     return "stalled: the host stopped reading after " + std::to_string(beats_) + " beats (stall_after)";
   }
   return Unit::waiting_for();
