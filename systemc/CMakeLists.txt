@@ -26,10 +26,11 @@ target_compile_definitions(sm_fst PRIVATE FST_CONFIG_INCLUDE="fst_config.h")
 target_include_directories(sm_fst SYSTEM PUBLIC ${SM_FST_DIR})
 target_compile_options(sm_fst PRIVATE -w)
 if(SM_SANITIZE)
-  # fstapi.c loads and stores 32-bit words through byte pointers that are not 4-byte aligned
-  # (lines 858, 1366 and 1431 of the copy Verilator 5.006 ships; fine on x86 and arm64): UBSan's
-  # alignment check would stop every `simulate --trace`. Third-party code: only that check is
-  # left out, and only for this library; address and every other UB check stay on.
+  # On x86 fstapi.c defines FST_DO_MISALIGNED_OPS and then loads and stores 32-bit words through
+  # byte pointers that are not 4-byte aligned (lines 858, 1366 and 1431 of the copy Verilator
+  # 5.006 ships), which x86 allows but C calls undefined: UBSan's alignment check would stop every
+  # `simulate --trace`. Third-party code: only that check is left out, and only for this
+  # library; the address checks and every other UB check stay on.
   target_compile_options(sm_fst PRIVATE -fno-sanitize=alignment)
 endif()
 target_link_libraries(sm_fst PUBLIC ZLIB::ZLIB)
