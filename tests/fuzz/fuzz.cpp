@@ -216,31 +216,43 @@ std::vector<std::string> subcommands(const std::vector<std::string>& path) {
   return out;
 }
 
+/// One option line of CLI11's help (`  -d,--disparities INT:[1, 256]=32  planes ...`); `next` is
+/// the line after it, which holds the description when the names and type fill the column.
+HelpOption parse_option(const std::string& l, const std::string& next) {
+  static const std::regex form(R"(^  (\S+)(?: ([A-Z]+)(?::\[([^,\]]+), ([^\]]+)\])?\S*)?(.*)$)");
+  HelpOption o;
+  std::smatch m;
+  if (!std::regex_match(l, m, form)) return o;
+  const std::string names = m[1].str();
+  const std::size_t long_at = names.find("--");
+  o.name = long_at == std::string::npos ? names.substr(0, names.find(',')) : names.substr(long_at);
+  o.type = m[2].str();
+  if (m[3].matched) {
+    o.lo = std::strtod(m[3].str().c_str(), nullptr);
+    o.hi = std::strtod(m[4].str().c_str(), nullptr);
+  }
+  const std::size_t text = l.size() > 30 && l[29] == ' ' ? 30 : std::string::npos;
+  const bool wrapped = text == std::string::npos && next.rfind(std::string(30, ' '), 0) == 0;
+  o.help = wrapped ? next.substr(30) : text == std::string::npos ? "" : l.substr(text);
+  return o;
+}
+
 std::vector<HelpOption> options(const std::vector<std::string>& path) {
   std::vector<std::string> args = path;
   args.push_back("--help");
   const fs::path log = fs::temp_directory_path() / ("sm_fuzz_help_" + std::to_string(getpid()));
   shell_status(command_line(args) + " > " + quote(log.string()) + " 2>&1");
+  const std::vector<std::string> lines = lines_of(read_text(log));
+  fs::remove(log);
   std::vector<HelpOption> out;
   bool in = false;
-  for (const std::string& l : lines_of(read_text(log))) {
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& l = lines[i];
     if (!l.empty() && l[0] != ' ') in = l == "Options:";
     if (!in || l.rfind("  -", 0) != 0) continue;
-    std::istringstream is(l);
-    std::string names, type;
-    is >> names >> type;
-    type = type.substr(0, type.find('='));  // `INT=32`: the type, then the default
-    HelpOption o;
-    const std::size_t long_at = names.find("--");
-    o.name = long_at == std::string::npos ? names.substr(0, names.find(',')) : names.substr(long_at);
-    const bool is_type = !type.empty() && std::all_of(type.begin(), type.end(), [](char ch) {
-      return (ch >= 'A' && ch <= 'Z') || ch == ':';
-    });
-    o.type = is_type ? type : "";
-    o.help = l.substr(std::min(l.size(), std::size_t{30}));
-    if (o.name != "--help") out.push_back(o);
+    HelpOption o = parse_option(l, i + 1 < lines.size() ? lines[i + 1] : "");
+    if (!o.name.empty() && o.name != "--help") out.push_back(o);
   }
-  fs::remove(log);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -78,6 +79,7 @@ struct HelpOption {
   std::string name;  ///< the long form (`--window`), or the short one if there is none
   std::string type;  ///< CLI11's type name: INT, UINT, FLOAT, NUMBER, TEXT, ... ("" for a flag)
   std::string help;  ///< the description
+  std::optional<double> lo, hi;  ///< the range CLI11 shows (`INT:[1, 256]`), when it shows one
 };
 
 /// The sub-commands listed by `stereomachine [PATH...] --help` (empty when it has none).

@@ -6,6 +6,8 @@
 // or a sanitizer report (fuzz.hpp). A command without a base command line here fails the test, so
 // a new command or option is covered as soon as it exists.
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -21,17 +23,19 @@ namespace {
 
 /// Values no numeric option accepts: refused with exit 2 and an error naming the option.
 const std::vector<std::string> kAlwaysBad{"", "nan", "inf", "-inf", "abc"};
-/// Values an option may accept or refuse, depending on its range.
+/// Values an option may accept or refuse, depending on its range (refused when its --help gives a
+/// range they are outside of).
 const std::vector<std::string> kMaybeBad{"0", "-1", "0.5", "4294967297", "1e300", "-1e300"};
 
 /// Values of a board field given with `--set`: the same, in YAML's spelling as well.
 const std::vector<std::string> kSetAlwaysBad{"", "''", "~", ".nan", "nan", ".inf", "-.inf", "abc"};
 const std::vector<std::string> kSetMaybeBad{"0", "-1", "0.5", "4294967297", "1e300"};
 
-/// The inputs the base command lines read: two 64x48 textured images 2 px apart and the 3-camera
-/// line rig shrunk to 80x60 (generated here; nothing of the project's data is copied).
+/// The inputs the base command lines read: two 64x48 textured images 2 px apart, two 128x96 ones
+/// (detect draws a colour bar of at least 100 px) and the 3-camera line rig shrunk to 80x60
+/// (generated here; nothing of the project's data is copied).
 struct Inputs {
-  fs::path dir, a, b, rig;
+  fs::path dir, a, b, wide_a, wide_b, rig;
 };
 
 Inputs make_inputs() {
@@ -42,6 +46,10 @@ Inputs make_inputs() {
   in.rig = in.dir / "line3.yaml";
   write_texture(in.a, 64, 48, 0, 1);
   write_texture(in.b, 64, 48, 2, 1);
+  in.wide_a = in.dir / "wide_a.png";
+  in.wide_b = in.dir / "wide_b.png";
+  write_texture(in.wide_a, 128, 96, 0, 2);
+  write_texture(in.wide_b, 128, 96, 2, 2);
   write_text(in.rig, shrink_rig(read_text(fs::path(SM_CONFIGS) / "rigs" / "line3.yaml"), 8));
   return in;
 }
@@ -58,8 +66,8 @@ std::map<std::string, std::vector<std::string>> bases(const Inputs& in) {
       {"run", {"run", a, b, "--baseline", "1,0", "--disparities", "8", "--window", "5", "-o", "out"}},
       {"render", {"render", "--width", "64", "--height", "48", "-o", "out"}},
       {"lut", {"lut", "--rig", in.rig.string(), "--disparities", "4", "-o", "out"}},
-      {"detect", {"detect", a, b, "--baseline", "1,0", "--focal-px", "60", "--disparities", "8",
-                  "--window", "5", "-o", "out"}},
+      {"detect", {"detect", in.wide_a.string(), in.wide_b.string(), "--baseline", "1,0", "--focal-px", "60", "--disparities", "8",
+                  "--below", "2", "--window", "5", "-o", "out"}},
       {"detect scene:", {"detect", "--scene", "highway", "--supersample", "1", "--disparities",
                          "16", "--below", "4", "--window", "5", "-o", "out"}},
       {"calibrate homography",
@@ -107,6 +115,16 @@ std::vector<std::string> without(std::vector<std::string> base, const std::strin
   return base;
 }
 
+/// Whether `v` is outside what option `o` documents: its range (`INT:[1, 256]`), or, for an
+/// integer option, a fraction, a negative UINT or beyond every integer type.
+bool outside(const HelpOption& o, const std::string& v) {
+  const double x = std::strtod(v.c_str(), nullptr);
+  const bool integer = o.type == "INT" || o.type == "UINT";
+  if (o.lo && o.hi && (x < *o.lo || x > *o.hi)) return true;
+  if (integer && (x != std::floor(x) || std::fabs(x) >= 9.3e18)) return true;
+  return o.type == "UINT" && x < 0;
+}
+
 bool exists(const std::string& path) {
   const auto all = command_paths();
   return std::any_of(all.begin(), all.end(), [&](const auto& p) { return joined(p) == path; });
@@ -142,7 +160,7 @@ void fuzz_options(const std::string& path) {
       for (const std::string& v : *values) {
         std::vector<std::string> args = without(base, o.name);
         args.insert(args.end(), {o.name, v});
-        const bool bad = values == &kAlwaysBad;
+        const bool bad = values == &kAlwaysBad || outside(o, v);
         cases.push_back(Case{args, bad ? Expect::kTwo : Expect::kZeroOrTwo,
                              path + " " + o.name + " '" + v + "'", bad ? field : ""});
       }
