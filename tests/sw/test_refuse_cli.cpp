@@ -227,7 +227,8 @@ TEST_CASE("a command that fails writes none of its outputs and no temporaries",
 
 TEST_CASE("running out of memory is a clear error, exit 2, nothing written", "[cli][refuse][sw]") {
 #if defined(__SANITIZE_ADDRESS__)
-  SKIP("AddressSanitizer reserves more address space than the limit allows");
+  WARN("SKIPPED: AddressSanitizer reserves more address space than the limit allows");
+  return;  // Catch2 2.13 has no SKIP
 #endif
   const fs::path dir = sm::test::fresh_dir("sm_refuse_oom_");
   const fs::path out = dir / "out";
