@@ -34,7 +34,8 @@ inline CLI::Option* add_engine_options(CLI::App& sub, std::string& engine, unsig
                  "systemc-fused: cycles per SystemC activation, 1.." +
                      std::to_string(kMaxQuantum) + " (temporal decoupling; every cycle is still "
                      "evaluated)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::in_range(1, kMaxQuantum));
 }
 
 /// Runs `sim` on `engine` (checked by check_engine): waveforms to `trace` if not empty, a
@@ -130,11 +131,10 @@ inline void check_memory(const Board& b) {
                           "x" + std::to_string(b.height) + ", " + std::to_string(b.cameras) +
                           " cameras, " + std::to_string(b.params.disparities) +
                           " disparities: the rectified table alone is (1 + (cameras - 1) x "
-                          "disparities) x W x H x 4 bytes) but only " + gib(have) +
-                          " is available");
+                          "disparities) x W x H x 4 bytes) but only " +
+                          gib(have) + " is available");
   }
 }
-
 
 inline BoardInput inputs(const Board& b, const std::vector<std::string>& images,
                          const std::vector<std::string>& baselines) {

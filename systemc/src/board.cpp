@@ -14,6 +14,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "sm/board/kinds.hpp"
 #include "sm/sw/render.hpp"
 
 namespace sm::board {
@@ -22,11 +23,6 @@ namespace {
 RtlFactory& rtl_factory() {
   static RtlFactory f;
   return f;
-}
-
-int stripe_rows(const Board& b, const Slot& s) {
-  const int r = b.params.window / 2;
-  return std::min(b.height, s.y1 + r) - std::max(0, s.y0 - r);
 }
 
 }  // namespace
@@ -86,7 +82,7 @@ std::uint64_t memory_estimate(const Board& b) {
   bytes += subs.size() * P * (sizeof(MinFindStream) + sizeof(MfExt));
   if (P * D <= (std::uint64_t{1} << 22)) bytes += P * D * 6;  // SAD and SSAD volumes (small)
   bytes += 3 * P * (sizeof(MinFindOut) + 1);  // host link: two frames being assembled, the last
-  bytes += P * (2 + 3);                       // disparity and colour pictures
+  bytes += P * (2 + 3);  // disparity and colour pictures
   return bytes;
 }
 
@@ -126,62 +122,35 @@ BeatBuffer* BoardSim::make_buffer(const std::string& name, unsigned depth, std::
   return buffers_.back().get();
 }
 
+Unit* BoardSim::build_unit(const Slot& s) {
+  const Board& b = board_;
+  std::unique_ptr<Unit> u;
+  if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);
+  if (s.impl == "rtl") {
+    if (!rtl_factory()) {
+      throw std::invalid_argument("slots." + s.name + ".impl = 'rtl': this build has no "
+                                  "Verilated models (configure with the front and match RTL "
+                                  "folders in SM_RTL_UNITS)");
+    }
+    const auto [y0, y1] = matching_span(b, s);
+    u = rtl_factory()(b, s, *data_, y1 - y0, y0);
+  } else {
+    u = kind_info(s.kind).build(BuildContext{b, s, *data_, &gate_});
+  }
+  if (auto* d = dynamic_cast<DigitizerModel*>(u.get())) dig_ = d;
+  if (auto* d = dynamic_cast<DspLinkModel*>(u.get())) sink_ = d;
+  units_.push_back(std::move(u));
+  return units_.back().get();
+}
+
 BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
                    const std::vector<GreyImage>& grey)
     : board_(board) {
   data_ = std::make_unique<FrameData>(config, grey);
   const Board& b = board_;
   std::map<std::string, Unit*> by_name;
-  // merge inputs, from the routes
-  std::vector<MergeModel::Input> merge_inputs;
-  for (const Route& r : b.routes) {
-    for (const auto& [ts, tp] : r.to) {
-      if (b.slot(ts).kind == Kind::Merge) {
-        const Slot& m = b.slot(r.from_slot);
-        merge_inputs.push_back(MergeModel::Input{tp, m.d0, m.d1, m.y0, m.y1});
-      }
-    }
-  }
   for (const Slot& s : b.slots) {
-    std::unique_ptr<Unit> u;
-    const int r = b.params.window / 2;
-    if (s.impl == "rtl") {
-      if (!rtl_factory()) {
-        throw std::invalid_argument("slots." + s.name + ".impl = 'rtl': this build has no "
-                                    "Verilated models (configure with the front and match RTL "
-                                    "folders in SM_RTL_UNITS)");
-      }
-      u = rtl_factory()(b, s, *data_, stripe_rows(b, s), std::max(0, s.y0 - r));
-      if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);
-    } else {
-      switch (s.kind) {
-        case Kind::Digitizer: {
-          auto d = std::make_unique<DigitizerModel>(s.name, b, *data_, &gate_);
-          dig_ = d.get();
-          u = std::move(d);
-          break;
-        }
-        case Kind::Front: u = std::make_unique<FrontModel>(s.name, b, *data_); break;
-        case Kind::Gc: u = std::make_unique<GcModel>(s.name, b, s, &gate_); break;
-        case Kind::Sad: u = std::make_unique<SadModel>(s.name, b, s); break;
-        case Kind::Ssad:
-          u = std::make_unique<SsadModel>(s.name, b, s, stripe_rows(b, s), std::max(0, s.y0 - r));
-          break;
-        case Kind::MinFind:
-          data_->want_subrange(s.d0, s.d1);
-          u = std::make_unique<MinFindModel>(s.name, b, s, *data_);
-          break;
-        case Kind::Merge: u = std::make_unique<MergeModel>(s.name, b, merge_inputs); break;
-        case Kind::DspLink: {
-          auto d = std::make_unique<DspLinkModel>(s.name, b, s, *data_);
-          sink_ = d.get();
-          u = std::move(d);
-          break;
-        }
-      }
-    }
-    by_name[s.name] = u.get();
-    units_.push_back(std::move(u));
+    by_name[s.name] = build_unit(s);
   }
   // channels: one FIFO per (route, destination), the crossbar latency on top of its register
   const bool split = b.split();
@@ -276,8 +245,6 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
   return buf;
 }
 
-int groups_of(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
-
 /// The gc slot of the chain that ends in min-finder `mf` (same sub-range and stripe).
 const Slot* chain_gc(const Board& b, const Slot& mf) {
   for (const Slot& s : b.slots) {
@@ -297,18 +264,19 @@ const Bound& Bounds::lowest() const {
 
 Bounds board_bounds(const Board& b) {
   Bounds out;
-  const double clk = b.clock_mhz * 1e6, W = b.width, H = b.height, r = b.params.window / 2;
+  const double clk = b.clock_mhz * 1e6, W = b.width, H = b.height, r = window_radius(b);
   out.limits.push_back({"camera", b.pixel_clock_mhz * 1e6 / double(b.camera_frame_clocks()),
                         fmt("%g MHz pixel clock / ((%g + %g) x (%g + %g))", b.pixel_clock_mhz, W,
                             b.h_blank, H, b.v_blank)});
-  out.limits.push_back({"front", clk / (W * H), fmt("%g MHz / (%g x %g) beats", b.clock_mhz, W, H)});
+  out.limits.push_back(
+      {"front", clk / (W * H), fmt("%g MHz / (%g x %g) beats", b.clock_mhz, W, H)});
   Bound table{"table", 1e300, ""};
   double merge_rows = 0;
   std::vector<std::pair<int, int>> stripes;
   out.peak_fps = 1e300;
   for (const Slot& s : b.slots) {
     if (s.kind != Kind::MinFind) continue;
-    const double rows = stripe_rows(b, s), G = groups_of(s);
+    const double rows = matching_rows(b, s), G = lane_groups(s);
     const double slots = G * (W * rows + r * (W + rows));
     out.chains.push_back(
         {s.name, clk / slots,
@@ -320,9 +288,10 @@ Bounds board_bounds(const Board& b) {
       const int ii = (reads + gc->table_ports - 1) / gc->table_ports;
       const double fps = clk / (W * rows * G * ii);
       if (ii > 1 && fps < table.fps) {
-        table = {"table", fps, fmt("%g MHz / (%g x %g rows x %g groups", b.clock_mhz, W, rows, G) +
-                                   fmt(" x ceil(%g reads / %g ports) = %g cycles per beat)", reads,
-                                       gc->table_ports, ii)};
+        table = {"table", fps,
+                 fmt("%g MHz / (%g x %g rows x %g groups", b.clock_mhz, W, rows, G) +
+                     fmt(" x ceil(%g reads / %g ports) = %g cycles per beat)", reads,
+                         gc->table_ports, ii)};
       }
     }
     if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
@@ -330,8 +299,9 @@ Bounds board_bounds(const Board& b) {
       merge_rows += rows;
     }
   }
-  const Bound& match = *std::min_element(out.chains.begin(), out.chains.end(),
-                                         [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
+  const Bound& match =
+      *std::min_element(out.chains.begin(), out.chains.end(),
+                        [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
   out.limits.push_back({"matching", match.fps, match.name + ": " + match.formula});
   if (table.fps < 1e300) out.limits.push_back(table);
   bool merge = false;
@@ -339,15 +309,16 @@ Bounds board_bounds(const Board& b) {
   if (merge) {
     out.limits.push_back({"merge", clk / (W * merge_rows),
                           fmt("%g MHz / (%g x %g beats: the rows of %g stripe(s), overlaps "
-                              "included)", b.clock_mhz, W, merge_rows, double(stripes.size()))});
+                              "included)",
+                              b.clock_mhz, W, merge_rows, double(stripes.size()))});
   }
   for (const Slot& s : b.slots) {
     if (s.kind != Kind::DspLink || s.link_mbytes_s <= 0) continue;
     const double bytes = (beat_bits(Stream::MinFind, b.cameras, 1, false) + 7) / 8;
     const double beats_s = std::min(s.link_mbytes_s * 1e6 / bytes, clk);
-    out.limits.push_back({"link", beats_s / (W * H),
-                          fmt("%g MB/s / (%g bytes per result x %g x %g)", s.link_mbytes_s, bytes, W,
-                              H)});
+    out.limits.push_back(
+        {"link", beats_s / (W * H),
+         fmt("%g MB/s / (%g bytes per result x %g x %g)", s.link_mbytes_s, bytes, W, H)});
   }
   return out;
 }
@@ -437,31 +408,15 @@ std::string BoardSim::explain(const Unit& top, std::uint64_t cycles) const {
   os << "'" << top.name() << "' (" << kind_name(top.kind()) << ") is busy " << std::fixed;
   os.precision(1);
   os << 100 * busy << " % of the cycles";
-  if (top.kind() == Kind::Digitizer) {
-    os << ": the board is camera-limited (frame period " << top.frame_cycles()
-       << " cycles including blanking)";
-  } else if (top.kind() == Kind::Merge || top.kind() == Kind::Front) {
-    os << "; it handles at most one beat per cycle (bound 'front' / 'merge')";
-  } else if (top.kind() == Kind::DspLink) {
-    os << ": the host link is the limit";
-  } else if (top.kind() == Kind::Gc || top.kind() == Kind::Sad || top.kind() == Kind::Ssad ||
-             top.kind() == Kind::MinFind) {
-    const Slot& s = b.slot(top.name());
-    const int G = groups_of(s);
-    os << "; its chain's matching bound counts ceil(D / lanes) = " << G << " groups";
-    if (G * s.lanes != s.d1 - s.d0) {
-      os << " (lanes do not divide the " << s.d1 - s.d0 << " disparities)";
-    }
-    os << " and the SSAD's r (W + rows) = " << (b.params.window / 2) * (b.width + stripe_rows(b, s))
-       << " flush slots per group";
-    if (s.y1 - s.y0 < b.height) os << "; its stripe re-reads the window overlap rows";
-  }
+  os << kind_info(top.kind()).explain(b, b.slot(top.name()), top);
   return os.str();
 }
 
 namespace {
 
-nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json();
+}
 
 }  // namespace
 
@@ -548,13 +503,14 @@ std::string Report::to_table() const {
                 "%.3g MHz, %d matching chain(s)\n",
                 cameras, width, height, disparities, window, clock_mhz, pixel_clock_mhz, chains);
   os << line;
-  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", frames, frames_dropped,
-                static_cast<unsigned long long>(cycles));
+  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", frames,
+                frames_dropped, static_cast<unsigned long long>(cycles));
   os << line;
   if (fps) {
     std::snprintf(line, sizeof line,
                   "  cycles/frame %.0f   frame rate %.2f frames/s   %.1f Mpds/s (steady state, "
-                  "first to last frame)\n", *cycles_per_frame, *fps, *mpds);
+                  "first to last frame)\n",
+                  *cycles_per_frame, *fps, *mpds);
   } else {
     std::snprintf(line, sizeof line,
                   "  frame rate: not measured -- a rate needs at least 2 frames (the time of one "
@@ -576,14 +532,17 @@ std::string Report::to_table() const {
   }
   std::snprintf(line, sizeof line,
                 "    peak (lanes x clock) %.2f frames/s: no group rounding, flush slots or overlap "
-                "rows\n", bounds.peak_fps);
+                "rows\n",
+                bounds.peak_fps);
   os << line;
   if (ratio) {
     std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit = %.4f\n",
                   limit.c_str(), bound_fps, *ratio);
   } else {
-    std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit: not measured "
-                  "(1 frame)\n", limit.c_str(), bound_fps);
+    std::snprintf(line, sizeof line,
+                  "  limit: %s %.2f frames/s; simulated / limit: not measured "
+                  "(1 frame)\n",
+                  limit.c_str(), bound_fps);
   }
   os << line;
   std::snprintf(line, sizeof line, "  latency %.0f cycles (%.1f us) camera start to last result, "
