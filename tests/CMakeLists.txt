@@ -32,6 +32,9 @@ target_compile_definitions(test_system PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}
   SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
 catch_discover_tests(test_system PROPERTIES LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")
 
+# The bad-input regression guard (labels sc and sw, names `fuzz.*`).
+add_subdirectory(fuzz)
+
 # Long sweeps: label slow, left out of scripts/test (run them with scripts/test -L slow).
 if(SM_TEST_SLOW)
   add_executable(test_slow ${SM_TEST_SLOW})
