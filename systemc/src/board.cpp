@@ -476,7 +476,8 @@ nlohmann::json Report::to_json() const {
                     {"stall", m.act.stall},
                     {"idle", m.act.idle},
                     {"frame_cycles", m.frame_cycles},
-                    {"bound_fps", m.bound_fps}});
+                    // no own work per frame (the DSP link): no bound of its own, not 0 frames/s
+                    {"bound_fps", m.frame_cycles > 0 ? nlohmann::json(m.bound_fps) : nlohmann::json()}});
   }
   j["modules"] = mods;
   json fs = json::array();
@@ -563,10 +564,14 @@ std::string Report::to_table() const {
   os << "\n  module       kind       impl    busy %  stall %  idle %  own cycles/frame  own bound f/s\n";
   for (const ModuleReport& m : modules) {
     const double t = double(m.act.busy + m.act.stall + m.act.idle);
-    std::snprintf(line, sizeof line, "  %-12s %-10s %-6s %7.1f  %7.1f  %6.1f  %16llu  %13.1f%s\n",
+    char own[64] = "               -              -";  // no own work per frame: no bound
+    if (m.frame_cycles > 0) {
+      std::snprintf(own, sizeof own, "%16llu  %13.1f",
+                    static_cast<unsigned long long>(m.frame_cycles), m.bound_fps);
+    }
+    std::snprintf(line, sizeof line, "  %-12s %-10s %-6s %7.1f  %7.1f  %6.1f  %s%s\n",
                   m.name.c_str(), m.kind.c_str(), m.impl.c_str(), 100 * m.act.busy / t,
-                  100 * m.act.stall / t, 100 * m.act.idle / t,
-                  static_cast<unsigned long long>(m.frame_cycles), m.bound_fps,
+                  100 * m.act.stall / t, 100 * m.act.idle / t, own,
                   m.name == bottleneck ? "  <- bottleneck" : "");
     os << line;
   }

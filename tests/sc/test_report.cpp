@@ -62,6 +62,12 @@ TEST_CASE("bounds: each limit by its formula on a small board", "[sc][report]") 
   CHECK(j["bounds"]["matching"].get<double>() == Approx(bound(r, "matching").fps));
   CHECK(j["limit"] == "matching");
   CHECK(r.to_table().find("peak (lanes x clock)") != std::string::npos);
+  // a module without work of its own per frame (the unlimited DSP link) has no bound: null, "-"
+  for (const auto& m : j["modules"]) {
+    if (m["kind"] == "dsp_link") CHECK(m["bound_fps"].is_null());
+    if (m["kind"] == "ssad") CHECK(m["bound_fps"].get<double>() > 0);
+  }
+  CHECK(r.to_table().find(" 0.0\n") == std::string::npos);
 }
 
 TEST_CASE("bounds: the host link is the limit, bytes per result stated", "[sc][report]") {
