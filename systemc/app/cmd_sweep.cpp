@@ -227,10 +227,6 @@ struct SweepFiles {
 
 int cmd_sweep(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
-  if (o.frames && *o.frames < 2) {
-    throw InputError("--frames = " + std::to_string(*o.frames) +
-                     " is below 2: a sweep measures frame rates, which need at least 2 frames");
-  }
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   std::string xlabel;
   const std::vector<Point> points = sweep_points(o, xlabel);

@@ -62,13 +62,10 @@ inline Report run_engine(BoardSim& sim, const std::string& engine, unsigned quan
   return r;
 }
 
+/// The --engine name and whether --quantum applies (its range is the option's own check).
 inline void check_engine(const std::string& engine, unsigned quantum, bool quantum_given) {
   if (engine != "systemc" && engine != "systemc-fused" && engine != "direct") {
     throw cli::InputError("--engine = '" + engine + "' is not 'systemc-fused', 'systemc' or 'direct'");
-  }
-  if (quantum < 1 || quantum > kMaxQuantum) {
-    throw cli::InputError("--quantum = " + std::to_string(quantum) + " is not in 1.." +
-                          std::to_string(kMaxQuantum));
   }
   if (engine != "systemc-fused" && quantum_given) {
     throw cli::InputError("--quantum = " + std::to_string(quantum) + " applies to --engine "
@@ -105,7 +102,6 @@ inline Board load(const std::string& path,
   if (!kv.empty()) text = apply_overrides(text, kv);
   Board b = parse_board(text, path);
   if (frames) {
-    if (*frames < 1) throw cli::InputError("--frames = " + std::to_string(*frames) + " is below 1");
     b.frames = *frames;
     validate(b);
   }

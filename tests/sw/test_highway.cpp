@@ -14,12 +14,16 @@
 #include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
 #include "sm/sw/highway.hpp"
 
 namespace fs = std::filesystem;
 using sm::highway::ObstacleKind;
 using sm::highway::ObstacleSpec;
 using sm::highway::RigShape;
+
+using sm::test::CliResult;
+using sm::test::run_cli;
 
 namespace {
 
@@ -33,23 +37,6 @@ sm::highway::SceneSpec small_scene() {
   s.rig.noise_sigma = 0;
   s.pitch_jitter_deg = 0;
   return s;
-}
-
-struct CliResult {
-  int code = -1;
-  std::string output;
-};
-
-CliResult run_cli(const std::string& args) {
-  const fs::path log =
-      fs::temp_directory_path() / ("sm_detect_test_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(SM_CLI) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream is(log);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  fs::remove(log);
-  return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
 }
 
 }  // namespace
