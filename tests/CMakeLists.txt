@@ -44,3 +44,13 @@ if(SM_TEST_SLOW)
     SM_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data")
   catch_discover_tests(test_slow PROPERTIES LABELS slow SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()
+
+# Layout of the C++ sources (.clang-format); the second test proves the check can fail.
+add_test(NAME lint_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME lint_format_catches_unformatted
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format tests/data/lint/unformatted.cpp
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(lint_format lint_format_catches_unformatted PROPERTIES LABELS lint)
+set_tests_properties(lint_format_catches_unformatted PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 of 1 C\\+\\+ files are not formatted")

@@ -10,8 +10,8 @@
 
 namespace sm::compact {
 
-CompactTable::CompactTable(int width, int height, int num_cameras, int disparities,
-                           int grid_shift, int segment_shift)
+CompactTable::CompactTable(int width, int height, int num_cameras, int disparities, int grid_shift,
+                           int segment_shift)
     : width_(width),
       height_(height),
       cameras_(num_cameras),
@@ -34,8 +34,8 @@ std::size_t CompactTable::index(int camera, int segment, int i, int j) const {
   const std::size_t plane = static_cast<std::size_t>(grid_w()) * static_cast<std::size_t>(grid_h());
   std::size_t base = 0;
   if (camera > 0) {
-    base = plane + static_cast<std::size_t>(camera - 1) * static_cast<std::size_t>(segments_of(1)) *
-                       plane;
+    base = plane +
+           static_cast<std::size_t>(camera - 1) * static_cast<std::size_t>(segments_of(1)) * plane;
   }
   return base + static_cast<std::size_t>(segment) * plane +
          static_cast<std::size_t>(j) * static_cast<std::size_t>(grid_w()) +
@@ -63,8 +63,7 @@ void CompactTable::validate() const {
                                         std::to_string(-kPosLimit) + ", " +
                                         std::to_string(kPosLimit) + "]");
           }
-          if (n.sx < -kStepLimit || n.sx > kStepLimit || n.sy < -kStepLimit ||
-              n.sy > kStepLimit) {
+          if (n.sx < -kStepLimit || n.sx > kStepLimit || n.sy < -kStepLimit || n.sy > kStepLimit) {
             throw std::invalid_argument(where + " step = (" + std::to_string(n.sx) + ", " +
                                         std::to_string(n.sy) + ")/2^16 px is out of range [" +
                                         std::to_string(-kStepLimit) + ", " +
@@ -124,7 +123,8 @@ std::int16_t to_entry(std::int64_t p, int size) {
   constexpr int shift = kFracBits - limits::kSubpixBits;
   const std::int64_t r = (p + (std::int64_t{1} << (shift - 1))) >> shift;
   const std::int64_t m = std::int64_t{limits::kGcMargin} * limits::kSubpix;
-  const std::int64_t hi = std::min<std::int64_t>(32767, std::int64_t{size - 1} * limits::kSubpix + m);
+  const std::int64_t hi =
+      std::min<std::int64_t>(32767, std::int64_t{size - 1} * limits::kSubpix + m);
   return static_cast<std::int16_t>(std::clamp<std::int64_t>(r, -m, hi));
 }
 

@@ -11,8 +11,8 @@ namespace sm {
 void CompressTable::validate() const {
   for (int k = 1; k < limits::kNumThresholds; ++k) {
     if (threshold[static_cast<std::size_t>(k)] <= threshold[static_cast<std::size_t>(k - 1)]) {
-      throw std::invalid_argument("compress threshold[" + std::to_string(k) + "] = " +
-                                  std::to_string(threshold[static_cast<std::size_t>(k)]) +
+      throw std::invalid_argument("compress threshold[" + std::to_string(k) +
+                                  "] = " + std::to_string(threshold[static_cast<std::size_t>(k)]) +
                                   " must exceed threshold[" + std::to_string(k - 1) + "] = " +
                                   std::to_string(threshold[static_cast<std::size_t>(k - 1)]));
     }

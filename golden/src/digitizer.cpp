@@ -25,9 +25,8 @@ void check_cameras(const std::vector<Image<T>>& cameras) {
     if (!cameras[c].same_size(w, h)) {
       throw std::invalid_argument("camera " + std::to_string(c) + " is " +
                                   std::to_string(cameras[c].width()) + "x" +
-                                  std::to_string(cameras[c].height()) +
-                                  " but the base camera is " + std::to_string(w) + "x" +
-                                  std::to_string(h));
+                                  std::to_string(cameras[c].height()) + " but the base camera is " +
+                                  std::to_string(w) + "x" + std::to_string(h));
     }
   }
 }

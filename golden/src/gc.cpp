@@ -47,12 +47,12 @@ void GcTable::validate() const {
         const GcEntry* e = row(c, d, y);
         for (int x = 0; x < width_; ++x) {
           if (e[x].x16 < xlo || e[x].x16 > xhi || e[x].y16 < ylo || e[x].y16 > yhi) {
-            throw std::invalid_argument(
-                "table entry camera " + std::to_string(c) + " disparity " + std::to_string(d) +
-                " pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") = (" +
-                std::to_string(e[x].x16) + ", " + std::to_string(e[x].y16) +
-                ")/16 px points outside the image by more than the " +
-                std::to_string(limits::kGcMargin) + " px margin");
+            throw std::invalid_argument("table entry camera " + std::to_string(c) + " disparity " +
+                                        std::to_string(d) + " pixel (" + std::to_string(x) + ", " +
+                                        std::to_string(y) + ") = (" + std::to_string(e[x].x16) +
+                                        ", " + std::to_string(e[x].y16) +
+                                        ")/16 px points outside the image by more than the " +
+                                        std::to_string(limits::kGcMargin) + " px margin");
           }
         }
       }

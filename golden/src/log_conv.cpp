@@ -64,7 +64,8 @@ Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
   const int r = kernel.size / 2;
   // Replicated border: a padded copy with coordinates clamped into the image.
   const int pw = w + 2 * r;
-  std::vector<std::uint8_t> padded(static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2 * r));
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(pw) *
+                                   static_cast<std::size_t>(h + 2 * r));
   for (int py = 0; py < h + 2 * r; ++py) {
     const std::uint8_t* src = in.row(std::clamp(py - r, 0, h - 1));
     std::uint8_t* dst = padded.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(pw);

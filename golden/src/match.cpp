@@ -101,7 +101,8 @@ class RowSampler {
     padded_.resize(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 1));
     for (int y = 0; y <= h_; ++y) {
       const std::uint8_t* src = codes.row(std::min(y, h_ - 1));
-      std::uint8_t* dst = padded_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(pw_);
+      std::uint8_t* dst =
+          padded_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(pw_);
       std::copy(src, src + w_, dst);
       dst[w_] = src[w_ - 1];
     }
@@ -135,7 +136,8 @@ class RowSampler {
     const int fx = x0 & (limits::kSubpix - 1);
     const int fy = ys & (limits::kSubpix - 1);
     const std::uint8_t* __restrict q0 =
-        padded_.data() + static_cast<std::size_t>(ys >> limits::kSubpixBits) * static_cast<std::size_t>(pw_) +
+        padded_.data() +
+        static_cast<std::size_t>(ys >> limits::kSubpixBits) * static_cast<std::size_t>(pw_) +
         (x0 >> limits::kSubpixBits);
     const std::uint8_t* __restrict q1 = q0 + pw_;
     for (int x = lo; x < hi; ++x) {
@@ -182,7 +184,8 @@ void box_sum(int window, const std::uint32_t* cs, std::uint32_t* v, std::size_t 
     case 9: box_sum_k<9>(cs, v, n); break;
     case 11: box_sum_k<11>(cs, v, n); break;
     case 13: box_sum_k<13>(cs, v, n); break;
-    default: throw std::invalid_argument("window = " + std::to_string(window) + " is not odd 1..13");
+    default:
+      throw std::invalid_argument("window = " + std::to_string(window) + " is not odd 1..13");
   }
 }
 
@@ -244,8 +247,7 @@ namespace {
 
 /// One code image per configured camera, each of the configured size.
 void check_codes(const PipelineParams& p, const std::vector<GreyImage>& codes) {
-  detail::check_range("code images", static_cast<int>(codes.size()), p.num_cameras,
-                      p.num_cameras);
+  detail::check_range("code images", static_cast<int>(codes.size()), p.num_cameras, p.num_cameras);
   for (int c = 0; c < p.num_cameras; ++c) {
     if (!codes[static_cast<std::size_t>(c)].same_size(p.width, p.height)) {
       throw std::invalid_argument("code image of camera " + std::to_string(c) +

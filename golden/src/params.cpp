@@ -45,18 +45,17 @@ void PipelineConfig::validate() const {
   if (table.width() != params.width || table.height() != params.height) {
     throw std::invalid_argument("table size " + std::to_string(table.width()) + "x" +
                                 std::to_string(table.height()) + " does not match the image size " +
-                                std::to_string(params.width) + "x" +
-                                std::to_string(params.height));
+                                std::to_string(params.width) + "x" + std::to_string(params.height));
   }
   if (table.num_cameras() != params.num_cameras) {
-    throw std::invalid_argument("table cameras = " + std::to_string(table.num_cameras()) +
-                                " does not match num_cameras = " +
-                                std::to_string(params.num_cameras));
+    throw std::invalid_argument(
+        "table cameras = " + std::to_string(table.num_cameras()) +
+        " does not match num_cameras = " + std::to_string(params.num_cameras));
   }
   if (table.disparities() != params.disparities) {
-    throw std::invalid_argument("table disparities = " + std::to_string(table.disparities()) +
-                                " does not match disparities = " +
-                                std::to_string(params.disparities));
+    throw std::invalid_argument(
+        "table disparities = " + std::to_string(table.disparities()) +
+        " does not match disparities = " + std::to_string(params.disparities));
   }
   table.validate();
 }

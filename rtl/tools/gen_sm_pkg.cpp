@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   put_struct(os, b::kRespBeat);
   put_struct(os, b::kCodeBeat);
   put_struct(os, b::kMfBeat);
-  os << "  /// Header {sof, eol, eop} in the top bits of the matching streams' flat beats (GC, SAD, "
+  os << "  /// Header {sof, eol, eop} in the top bits of the matching streams' flat beats (GC, "
+        "SAD, "
         "SSAD).\n"
         "  localparam int MatchHdrBits = "
      << b::kMatchHdrBits

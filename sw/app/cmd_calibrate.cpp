@@ -59,7 +59,8 @@ int cmd_chessboard(const ChessOptions& o) {
   std::istringstream bs(o.board);
   std::string rest;
   if (!(bs >> cols >> x >> rows) || x != 'x' || (bs >> rest)) {
-    throw InputError("--board = '" + o.board + "' is not of the form COLSxROWS (inner corners, e.g. 9x6)");
+    throw InputError("--board = '" + o.board +
+                     "' is not of the form COLSxROWS (inner corners, e.g. 9x6)");
   }
   std::vector<std::vector<std::string>> views;
   if (!o.list.empty()) {
@@ -80,17 +81,17 @@ int cmd_chessboard(const ChessOptions& o) {
   }
   std::vector<std::string> names = o.names;
   if (names.empty()) {
-    for (int c = 0; c < o.cameras; ++c) names.push_back(c == 0 ? "base" : "camera" + std::to_string(c));
+    for (int c = 0; c < o.cameras; ++c)
+      names.push_back(c == 0 ? "base" : "camera" + std::to_string(c));
   }
   if (static_cast<int>(names.size()) != o.cameras) {
     throw InputError("--names: " + std::to_string(names.size()) + " names for " +
                      std::to_string(o.cameras) + " cameras");
   }
   sm::calib::BoardOptions board{cols, rows, o.square};
-  sm::calib::Calibration cal =
-      sm::calib::calibrate_chessboard(views, names, board, [](const std::string& line) {
-        std::fprintf(stderr, "calibrate: %s\n", line.c_str());
-      });
+  sm::calib::Calibration cal = sm::calib::calibrate_chessboard(
+      views, names, board,
+      [](const std::string& line) { std::fprintf(stderr, "calibrate: %s\n", line.c_str()); });
   cal.rig.name = o.name.empty() ? "chessboard calibration" : o.name;
   const std::string warning = sm::rig::x_axis_warning(cal.rig, sm::rig::rectify(cal.rig));
   if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
@@ -100,8 +101,8 @@ int cmd_chessboard(const ChessOptions& o) {
           << " inner corners, square " << o.square << " (t in these units), " << views.size()
           << " views.\n";
   for (int c = 0; c < o.cameras; ++c) {
-    comment << "camera " << c << " '" << names[static_cast<std::size_t>(c)] << "': calibrateCamera RMS "
-            << r.camera_rms[static_cast<std::size_t>(c)] << " px over "
+    comment << "camera " << c << " '" << names[static_cast<std::size_t>(c)]
+            << "': calibrateCamera RMS " << r.camera_rms[static_cast<std::size_t>(c)] << " px over "
             << r.camera_views[static_cast<std::size_t>(c)] << " views\n";
   }
   for (int c = 1; c < o.cameras; ++c) {
@@ -160,7 +161,8 @@ int cmd_homography(const HomOptions& o) {
       }
     }
     if (v.size() != 4) {
-      throw InputError("--region = '" + o.region + "' is not of the form x0,y0,x1,y1 (base pixels)");
+      throw InputError("--region = '" + o.region +
+                       "' is not of the form x0,y0,x1,y1 (base pixels)");
     }
     const cv::Mat a = sm::io::read_image8(o.base, "base");
     const cv::Mat b = sm::io::read_image8(o.other, "other");
@@ -172,19 +174,21 @@ int cmd_homography(const HomOptions& o) {
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << YAML::BeginMap << YAML::Key << "H" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int r = 0; r < 3; ++r) e << YAML::Flow << YAML::BeginSeq << h(r, 0) << h(r, 1) << h(r, 2) << YAML::EndSeq;
+  for (int r = 0; r < 3; ++r)
+    e << YAML::Flow << YAML::BeginSeq << h(r, 0) << h(r, 1) << h(r, 2) << YAML::EndSeq;
   e << YAML::EndSeq;
   e << YAML::Key << "points" << YAML::Value << static_cast<int>(src.size());
   e << YAML::Key << "dlt_rms_px" << YAML::Value << rms;
-  e << YAML::Key << "refined_rms_px" << YAML::Value << sm::homography::reprojection_rms(h, src, dst);
+  e << YAML::Key << "refined_rms_px" << YAML::Value
+    << sm::homography::reprojection_rms(h, src, dst);
   if (refine) {
     e << YAML::Key << "ssd_rms_before" << YAML::Value << ref.rms_before;
     e << YAML::Key << "ssd_rms_after" << YAML::Value << ref.rms_after;
     e << YAML::Key << "iterations" << YAML::Value << ref.iterations;
   }
   e << YAML::EndMap;
-  sm::io::write_text_atomic(o.out, std::string("# base -> other homography (x = column, y = row)\n") +
-                                       e.c_str() + "\n");
+  sm::io::write_text_atomic(
+      o.out, std::string("# base -> other homography (x = column, y = row)\n") + e.c_str() + "\n");
   std::printf("stereomachine calibrate homography: %zu point pairs, DLT reprojection RMS %.4f px\n",
               src.size(), rms);
   if (refine) {

@@ -117,7 +117,8 @@ std::unique_ptr<sm::lut::Mapping> load_homographies(const std::string& path, con
   } catch (const YAML::Exception& e) {
     throw InputError("homography file '" + path + "' is not valid YAML: " + e.what());
   }
-  if (!root.IsMap() || !root["scheme"]) throw InputError(path + ": scheme is missing (planes or ground)");
+  if (!root.IsMap() || !root["scheme"])
+    throw InputError(path + ": scheme is missing (planes or ground)");
   sm::yaml::check_keys(root, {"scheme", "width", "height", "z1", "z2", "cameras"}, path + ": ");
   scheme = root["scheme"].Scalar();
   const int w = yaml_int(root["width"], path + ": width");
@@ -191,15 +192,15 @@ void check_entries(const sm::lut::TableStats& st, const std::vector<std::string>
     return std::to_string(n) + " of " + std::to_string(st.entries);
   };
   if (st.non_finite > 0) {
-    throw InputError("table entries behind a camera = " + of(st.non_finite) + " (first: " +
-                     where(st.first_non_finite, names) +
+    throw InputError("table entries behind a camera = " + of(st.non_finite) +
+                     " (first: " + where(st.first_non_finite, names) +
                      "): those disparities put the point behind that camera (check its R and t, "
                      "the homographies, --min-disparity and --disparities)");
   }
   if (st.saturated > 0 && !allow_outside) {
     throw InputError("table entries beyond the " + std::to_string(sm::limits::kGcMargin) +
-                     " px margin = " + of(st.saturated) + " (first: " +
-                     where(st.first_saturated, names) +
+                     " px margin = " + of(st.saturated) +
+                     " (first: " + where(st.first_saturated, names) +
                      "): they would be clamped into the margin; give --allow-outside to write "
                      "such tables anyway");
   }
@@ -226,7 +227,8 @@ Source load_source(const LutOptions& o) {
     const sm::rig::Rig rig = sm::rig::load(o.rig).select(o.cameras);
     auto m = std::make_unique<sm::rig::RigMapping>(rig, o.disparities, o.min_disparity);
     const auto& r = m->rectification();
-    if (r.ambiguous_x) std::fprintf(stderr, "warning: %s\n", sm::rig::x_axis_warning(rig, r).c_str());
+    if (r.ambiguous_x)
+      std::fprintf(stderr, "warning: %s\n", sm::rig::x_axis_warning(rig, r).c_str());
     json base = json::array();
     for (const auto& b : r.baseline) base.push_back({b.x(), b.y(), b.z()});
     src.source = {{"rig", o.rig},
@@ -280,8 +282,10 @@ json cameras_json(const sm::compact_report::Choice& choice, const std::vector<st
 json candidates_json(const sm::compact_report::Choice& choice) {
   json cand = json::array();
   for (const auto& c : choice.candidates) {
-    cand.push_back({{"grid_px", 1 << c.grid_shift}, {"segment_disparities", 1 << c.segment_shift},
-                    {"bytes", c.bytes}, {"max_error16", c.max16},
+    cand.push_back({{"grid_px", 1 << c.grid_shift},
+                    {"segment_disparities", 1 << c.segment_shift},
+                    {"bytes", c.bytes},
+                    {"max_error16", c.max16},
                     {"measured_on", c.measured ? "all rows" : "every 8th row"}});
   }
   return cand;
@@ -302,12 +306,12 @@ void print_camera_error(int c, const std::vector<std::string>& names,
                 static_cast<unsigned long long>(e.entries), e.max_entry_diff16);
   }
   if (e.not_representable() > 0) {
-    std::printf("      not representable (not measured): %llu of %llu entries (behind the camera "
-                "%llu, beyond the %d px margin %llu)\n",
-                static_cast<unsigned long long>(e.not_representable()),
-                static_cast<unsigned long long>(e.entries),
-                static_cast<unsigned long long>(e.non_finite), sm::limits::kGcMargin,
-                static_cast<unsigned long long>(e.beyond_margin));
+    std::printf(
+        "      not representable (not measured): %llu of %llu entries (behind the camera "
+        "%llu, beyond the %d px margin %llu)\n",
+        static_cast<unsigned long long>(e.not_representable()),
+        static_cast<unsigned long long>(e.entries), static_cast<unsigned long long>(e.non_finite),
+        sm::limits::kGcMargin, static_cast<unsigned long long>(e.beyond_margin));
   }
 }
 
@@ -322,7 +326,8 @@ Writes parse_writes(const std::vector<std::string>& write) {
     if (w == "table") want.table = true;
     else if (w == "hex") want.hex = true;
     else if (w == "compact") want.compact = true;
-    else if (w != "none") throw InputError("--write = '" + w + "' is not table, hex, compact or none");
+    else if (w != "none")
+      throw InputError("--write = '" + w + "' is not table, hex, compact or none");
   }
   return want;
 }
@@ -392,28 +397,31 @@ void print_summary(const LutOptions& o, const Source& src, const sm::GcTable& ta
   const std::uint64_t full_bytes = full_table_bytes(table);
   const std::uint64_t compact_bytes = choice.table.bytes();
   const double ratio = static_cast<double>(full_bytes) / static_cast<double>(compact_bytes);
-  std::printf("stereomachine lut: %s, %d cameras, %dx%d, %d disparities from %d\n", src.title.c_str(),
-              table.num_cameras(), w, h, table.disparities(), o.min_disparity);
+  std::printf("stereomachine lut: %s, %d cameras, %dx%d, %d disparities from %d\n",
+              src.title.c_str(), table.num_cameras(), w, h, table.disparities(), o.min_disparity);
   if (o.report) {
     std::printf("  full table    %12llu bytes  (1 + %d x %d planes of %dx%d, 4 bytes per entry)\n",
                 static_cast<unsigned long long>(full_bytes), table.num_cameras() - 1,
                 table.disparities(), w, h);
-    std::printf("  compact form  %12llu bytes  (grid %d px, segments of %d disparities)  ratio %.1fx\n",
-                static_cast<unsigned long long>(compact_bytes), 1 << choice.table.grid_shift(),
-                1 << choice.table.segment_shift(), ratio);
+    std::printf(
+        "  compact form  %12llu bytes  (grid %d px, segments of %d disparities)  ratio %.1fx\n",
+        static_cast<unsigned long long>(compact_bytes), 1 << choice.table.grid_shift(),
+        1 << choice.table.segment_shift(), ratio);
     std::printf("  compact error against the exact mapping, 1/16 px (tolerance %.3f: %s):\n",
                 o.tolerance, choice.tolerance_met ? "met" : "NOT met");
     std::printf("    camera            worst    mean   at (x, y, plane)   entries != full table\n");
-    for (int c = 0; c < table.num_cameras(); ++c) print_camera_error(c, src.names, choice.evaluation);
+    for (int c = 0; c < table.num_cameras(); ++c)
+      print_camera_error(c, src.names, choice.evaluation);
   }
   if (stats.entries > 0) {
-    std::printf("  table entries outside the image %llu of %llu (the sample clamps them), beyond "
-                "the %d px margin %llu%s, behind a camera %llu\n",
-                static_cast<unsigned long long>(stats.outside),
-                static_cast<unsigned long long>(stats.entries), sm::limits::kGcMargin,
-                static_cast<unsigned long long>(stats.saturated),
-                stats.saturated > 0 ? " (clamped into it: --allow-outside)" : "",
-                static_cast<unsigned long long>(stats.non_finite));
+    std::printf(
+        "  table entries outside the image %llu of %llu (the sample clamps them), beyond "
+        "the %d px margin %llu%s, behind a camera %llu\n",
+        static_cast<unsigned long long>(stats.outside),
+        static_cast<unsigned long long>(stats.entries), sm::limits::kGcMargin,
+        static_cast<unsigned long long>(stats.saturated),
+        stats.saturated > 0 ? " (clamped into it: --allow-outside)" : "",
+        static_cast<unsigned long long>(stats.non_finite));
   }
 }
 
@@ -470,8 +478,10 @@ int cmd_lut(const LutOptions& o) {
                 {"cameras", cams},
                 {"candidates", cand}}},
               {"table_entries",
-               {{"entries", stats.entries}, {"saturated", stats.saturated},
-                {"behind_camera", stats.non_finite}, {"outside_image", stats.outside},
+               {{"entries", stats.entries},
+                {"saturated", stats.saturated},
+                {"behind_camera", stats.non_finite},
+                {"outside_image", stats.outside},
                 {"allow_outside", o.allow_outside}}},
               {"timings_ms", {{"table", ms(t0, t1)}, {"compact", ms(t1, t2)}}}};
 
@@ -527,11 +537,13 @@ const sm::cli::Registrar kLut(
           ->check(in_range(0.001, 256))
           ->capture_default_str();
       auto raw = std::make_shared<std::array<int, 3>>();  // grid, segment, column as given
-      CLI::Option* grid = sub.add_option("--grid-shift", (*raw)[0], "compact grid spacing 2^G px, G in 2..6 "
-                                         "(not given: search 3..6)")
-                              ->check(in_range(sm::compact::kMinGridShift,
-                                               sm::compact::kMaxGridShift));
-      CLI::Option* seg = sub.add_option("--segment-shift", (*raw)[1], "compact segments of 2^T disparities, T "
+      CLI::Option* grid =
+          sub.add_option("--grid-shift", (*raw)[0],
+                         "compact grid spacing 2^G px, G in 2..6 "
+                         "(not given: search 3..6)")
+              ->check(in_range(sm::compact::kMinGridShift, sm::compact::kMaxGridShift));
+      CLI::Option* seg = sub.add_option("--segment-shift", (*raw)[1],
+                                        "compact segments of 2^T disparities, T "
                                         "in 0..8 (not given: search)")
                              ->check(in_range(0, sm::compact::kMaxSegmentShift));
       sub.add_option("--write", o->write, "files: table, hex, compact, none (comma separated)")
@@ -542,9 +554,10 @@ const sm::cli::Registrar kLut(
                    "print sizes and errors; write PREFIX_error.png and PREFIX_fig4.png");
       sub.add_flag("--allow-outside", o->allow_outside,
                    "write tables with entries beyond the 256 px margin (clamped into it)");
-      CLI::Option* column = sub.add_option("--plot-column", (*raw)[2], "base column of the Figure-4 plot, "
+      CLI::Option* column = sub.add_option("--plot-column", (*raw)[2],
+                                           "base column of the Figure-4 plot, "
                                            "0..W-1 (not given: W/2)")
-                                  ->check(in_range(0, sm::limits::kMaxWidth - 1));
+                                ->check(in_range(0, sm::limits::kMaxWidth - 1));
       sub.add_option("--plot-camera", o->plot_camera, "camera of the Figure-4 plot, 1..N-1")
           ->check(in_range(1, sm::limits::kMaxCameras - 1))
           ->capture_default_str();

@@ -44,16 +44,17 @@ int cmd_render(const std::string& out_dir, int width, int height) {
                    {"max_disparity_px", r.max_disparity}};
   out.add((dir / "scene.json").string(), scene.dump(2) + "\n");
   out.commit();
-  std::printf("wrote %zu camera images, gt_disparity16.png (1/16 px, 0 = unknown) and scene.json "
-              "to %s (max disparity %.1f px)\n",
-              r.images.size(), dir.c_str(), r.max_disparity);
-  std::printf("try: stereomachine run %s/cam0.png %s/cam1.png %s/cam2.png --baseline 1,0 "
-              "--baseline -1,0 --disparities 32 --ground-truth %s/gt_disparity16.png "
-              "--gt-scale 16\n",
-              dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str());
+  std::printf(
+      "wrote %zu camera images, gt_disparity16.png (1/16 px, 0 = unknown) and scene.json "
+      "to %s (max disparity %.1f px)\n",
+      r.images.size(), dir.c_str(), r.max_disparity);
+  std::printf(
+      "try: stereomachine run %s/cam0.png %s/cam1.png %s/cam2.png --baseline 1,0 "
+      "--baseline -1,0 --disparities 32 --ground-truth %s/gt_disparity16.png "
+      "--gt-scale 16\n",
+      dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str());
   return 0;
 }
-
 
 struct RenderOptions {
   std::string out = "out/scene";

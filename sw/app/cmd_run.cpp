@@ -26,9 +26,6 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 using sm::cli::InputError;
 
-
-
-
 /// Ground truth downscaled by an integer factor: the sample nearest the block centre, value / f.
 sm::Image<std::uint16_t> downscale_gt(const sm::Image<std::uint16_t>& gt, int f) {
   if (f == 1) return gt;
@@ -47,9 +44,8 @@ json params_json(const sm::PipelineParams& p) {
 }
 
 json scores_json(const sm::eval::Scores& s) {
-  return json{{"known_pixels", s.known}, {"bad1", s.bad1},       {"bad2", s.bad2},
-              {"density", s.density},    {"mae_px", s.mae},
-              {"border_px", sm::eval::kBorderPx}};
+  return json{{"known_pixels", s.known}, {"bad1", s.bad1},  {"bad2", s.bad2},
+              {"density", s.density},    {"mae_px", s.mae}, {"border_px", sm::eval::kBorderPx}};
 }
 
 struct RunOptions {
@@ -97,8 +93,7 @@ RunInputs gather_inputs(const RunOptions& o) {
     in.baselines = std::move(ci.baselines);
     for (std::size_t i = 0; i < o.images.size(); ++i) {
       json f{{"file", o.images[i]}};
-      f["baseline"] =
-          i == 0 ? json{0, 0} : json{in.baselines[i - 1].bx, in.baselines[i - 1].by};
+      f["baseline"] = i == 0 ? json{0, 0} : json{in.baselines[i - 1].bx, in.baselines[i - 1].by};
       in.inputs.push_back(f);
     }
     if (!o.ground_truth.empty()) {
@@ -128,13 +123,13 @@ RunFiles write_outputs(const RunOptions& o, const sm::PipelineParams& p, const s
   const fs::path f_disp = dir / (o.prefix + "_disparity16.png");
   const fs::path f_col = dir / (o.prefix + "_disparity_color.png");
   const fs::path f_rep = dir / (o.prefix + "_report.json");
-  report["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
-                       {"report", f_rep.string()}};
+  report["outputs"] = {
+      {"disparity16", f_disp.string()}, {"color", f_col.string()}, {"report", f_rep.string()}};
   sm::io::OutputTransaction out;
   out.add_png(f_disp.string(), sm::io::to_mat(disp));
   out.add_png(f_col.string(),
-              sm::io::colorize_disparity(disp, sm::limits::kSubpix *
-                                                   (o.min_disparity + p.disparities - 1)));
+              sm::io::colorize_disparity(
+                  disp, sm::limits::kSubpix * (o.min_disparity + p.disparities - 1)));
   if (o.images.empty()) {
     out.add_png((dir / (o.prefix + "_base.png")).string(), sm::io::to_mat(base));
   }
@@ -217,7 +212,6 @@ int cmd_run(const RunOptions& o) {
   return 0;
 }
 
-
 const sm::cli::Registrar kRun(
     "run",
     "Run the golden pipeline on N camera images (base first) or, with no images, on the built-in "
@@ -232,10 +226,11 @@ const sm::cli::Registrar kRun(
       using sm::cli::non_empty;
       sub.add_option("images", ro.images, "camera images, base first (2..6), 8-bit grey or RGB")
           ->check(non_empty());
-      sub.add_option("-b,--baseline", ro.baselines,
-                     "baseline bx,by of each non-base image in order, in unit baselines: a point at "
-                     "x in the base appears at x - bx*d (repeat the option); bx, by in [-16, 16], "
-                     "length >= 1/16")
+      sub.add_option(
+             "-b,--baseline", ro.baselines,
+             "baseline bx,by of each non-base image in order, in unit baselines: a point at "
+             "x in the base appears at x - bx*d (repeat the option); bx, by in [-16, 16], "
+             "length >= 1/16")
           ->check(non_empty());
       sub.add_option("-d,--disparities", ro.params.disparities, "disparity planes searched, 1..256")
           ->check(in_range(L::kMinDisparities, L::kMaxDisparities))

@@ -47,8 +47,8 @@ inline std::optional<double> parse_number(const std::string& text) {
 
 /// Why v is refused for a field of range [lo, hi] ("" when it is fine): not finite, or outside.
 inline std::string range_problem(double v, double lo, double hi) {
-  if (!std::isfinite(v)) return "is not a finite number (range [" + text::num(lo) + ", " +
-                                text::num(hi) + "])";
+  if (!std::isfinite(v))
+    return "is not a finite number (range [" + text::num(lo) + ", " + text::num(hi) + "])";
   if (v < lo || v > hi) return "is out of range [" + text::num(lo) + ", " + text::num(hi) + "]";
   return "";
 }
@@ -58,8 +58,9 @@ inline std::string range_problem(double v, double lo, double hi) {
 inline CLI::Validator in_range(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
-        if (text.empty()) return "= '' is empty (expected a number in [" + text::num(lo) + ", " +
-                                 text::num(hi) + "])";
+        if (text.empty())
+          return "= '' is empty (expected a number in [" + text::num(lo) + ", " + text::num(hi) +
+                 "])";
         const std::optional<double> v = parse_number(text);
         if (!v) return "";  // not a number at all: the conversion error names it
         const std::string why = range_problem(*v, lo, hi);
@@ -108,7 +109,8 @@ inline lut::Baseline parse_baseline(const std::string& text, std::size_t index) 
     if (!why.empty()) throw InputError(field + " = " + text + ": " + text::num(v) + " " + why);
   }
   if (!(std::hypot(b.bx, b.by) >= 1.0 / 16)) {
-    throw InputError(field + " = " + text + " is shorter than 1/16 unit baseline (a camera at "
+    throw InputError(field + " = " + text +
+                     " is shorter than 1/16 unit baseline (a camera at "
                      "the base camera's place measures nothing)");
   }
   return b;

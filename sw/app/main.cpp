@@ -16,8 +16,9 @@
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  CLI::App app{"stereomachine: golden model, cycle model and host tools of a multi-baseline "
-               "stereo machine"};
+  CLI::App app{
+      "stereomachine: golden model, cycle model and host tools of a multi-baseline "
+      "stereo machine"};
   app.require_subcommand(1);
   auto& commands = sm::cli::registry();
   std::sort(commands.begin(), commands.end(),
@@ -55,9 +56,10 @@ int main(int argc, char** argv) {
                  e.err.c_str());
     return sm::cli::kExitBadInput;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "error: out of memory: the images, cameras and disparities asked for need "
-                         "more memory than this machine gives (try fewer disparities or cameras, "
-                         "or smaller images)\n");
+    std::fprintf(stderr,
+                 "error: out of memory: the images, cameras and disparities asked for need "
+                 "more memory than this machine gives (try fewer disparities or cameras, "
+                 "or smaller images)\n");
     return sm::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());

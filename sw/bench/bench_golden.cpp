@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   std::printf("%-22s %10s %12s %12s\n", "", "disparities", "ms/frame", "Mpds/s");
   std::printf("%-22s %10d %12.2f %12.1f\n", "golden (full table)", nd, t_golden * 1e3, golden);
   std::printf("%-22s %10d %12.2f %12.1f\n", "OpenCV StereoBM 13x13", nd16, t_bm * 1e3, opencv);
-  std::printf("ratio golden / StereoBM: %.2f   target golden >= 200 Mpds/s: %s\n",
-              golden / opencv, golden >= 200 ? "met" : "NOT met");
+  std::printf("ratio golden / StereoBM: %.2f   target golden >= 200 Mpds/s: %s\n", golden / opencv,
+              golden >= 200 ? "met" : "NOT met");
   return 0;
 }

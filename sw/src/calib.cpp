@@ -42,8 +42,8 @@ cv::Mat read_grey(const std::string& file, const std::string& role) {
 /// area and ran past a minute at 3000 x 3000); the corners found there, (x + 0.5) f - 0.5, are then
 /// refined by cornerSubPix on the full image with a window grown by f. An image too small for the
 /// detector (OpenCV refuses it) throws std::invalid_argument naming it.
-bool find_corners(const cv::Mat& grey, const BoardOptions& b, const std::string& file,
-                  Corners& out, int& factor) {
+bool find_corners(const cv::Mat& grey, const BoardOptions& b, const std::string& file, Corners& out,
+                  int& factor) {
   const cv::Size size(b.cols, b.rows);
   factor = (std::max(grey.cols, grey.rows) + kSearchSide - 1) / kSearchSide;
   const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
@@ -54,27 +54,27 @@ bool find_corners(const cv::Mat& grey, const BoardOptions& b, const std::string&
                  cv::INTER_AREA);
     }
     if (!cv::findChessboardCorners(search, size, out, flags)) return false;
-    for (auto& p : out) p = (p + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(factor) -
-                            cv::Point2f(0.5f, 0.5f);
+    for (auto& p : out)
+      p = (p + cv::Point2f(0.5f, 0.5f)) * static_cast<float>(factor) - cv::Point2f(0.5f, 0.5f);
     const int half = 5 * factor;
     cv::cornerSubPix(grey, out, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
   } catch (const cv::Exception& e) {
-    throw std::invalid_argument("image '" + file + "' (" + std::to_string(grey.cols) + "x" +
-                                std::to_string(grey.rows) + ") is refused by OpenCV's chessboard "
-                                "detector (too small for a " + std::to_string(b.cols) + "x" +
-                                std::to_string(b.rows) + " board?): " + e.err);
+    throw std::invalid_argument(
+        "image '" + file + "' (" + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) +
+        ") is refused by OpenCV's chessboard "
+        "detector (too small for a " +
+        std::to_string(b.cols) + "x" + std::to_string(b.rows) + " board?): " + e.err);
   }
   return true;
 }
 
 /// Reads every image (all of one size) and finds the board in each, reporting each image to
 /// progress; corners[v][c] stays empty where the board is not found.
-std::vector<std::vector<Corners>> find_all_corners(const std::vector<std::vector<std::string>>& views,
-                                                   const std::vector<std::string>& names,
-                                                   const BoardOptions& board, cv::Size& size,
-                                                   CalibrationReport& report,
-                                                   const Progress& progress) {
+std::vector<std::vector<Corners>> find_all_corners(
+    const std::vector<std::vector<std::string>>& views, const std::vector<std::string>& names,
+    const BoardOptions& board, cv::Size& size, CalibrationReport& report,
+    const Progress& progress) {
   const std::size_t n = names.size();
   std::vector<std::vector<Corners>> corners(views.size(), std::vector<Corners>(n));
   for (std::size_t v = 0; v < views.size(); ++v) {
@@ -93,8 +93,7 @@ std::vector<std::vector<Corners>> find_all_corners(const std::vector<std::vector
       if (grey.size() != size) {
         throw std::invalid_argument("image '" + file + "' is " + std::to_string(grey.cols) + "x" +
                                     std::to_string(grey.rows) + " but the first image is " +
-                                    std::to_string(size.width) + "x" +
-                                    std::to_string(size.height));
+                                    std::to_string(size.width) + "x" + std::to_string(size.height));
       }
       int factor = 1;
       const bool found = find_corners(grey, board, file, corners[v][c], factor);
@@ -196,7 +195,8 @@ std::vector<cv::Point3f> board_points(const BoardOptions& board) {
 /// c >= 1 the rms of the residual perpendicular to its rectified baseline, px.
 std::vector<double> rectified_y_rms(const rig::Rig& rig,
                                     const std::vector<std::vector<Corners>>& corners,
-                                    const std::vector<cv::Mat>& k, const std::vector<cv::Mat>& dist) {
+                                    const std::vector<cv::Mat>& k,
+                                    const std::vector<cv::Mat>& dist) {
   const int n = static_cast<int>(rig.cameras.size());
   std::vector<double> rms;
   const rig::Rectification rect = rig::rectify(rig);
@@ -213,7 +213,9 @@ std::vector<double> rectified_y_rms(const rig::Rig& rig,
       cv::eigen2cv(rect.camera_rotation(rig, 0), rot0);
       cv::eigen2cv(rect.camera_rotation(rig, c), rotc);
       cv::undistortPoints(corners[v][0], r0, k[0], dist[0], rot0, kr);
-      cv::undistortPoints(corners[v][static_cast<std::size_t>(c)], rc, k[static_cast<std::size_t>(c)], dist[static_cast<std::size_t>(c)], rotc, kr);
+      cv::undistortPoints(corners[v][static_cast<std::size_t>(c)], rc,
+                          k[static_cast<std::size_t>(c)], dist[static_cast<std::size_t>(c)], rotc,
+                          kr);
       for (std::size_t i = 0; i < r0.size(); ++i) {
         // Residual perpendicular to the rectified baseline (bx, by).
         const Eigen::Vector2d dir = b.head<2>().normalized();
@@ -231,8 +233,8 @@ std::vector<double> rectified_y_rms(const rig::Rig& rig,
 }  // namespace
 
 Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& views,
-                                 const std::vector<std::string>& names,
-                                 const BoardOptions& board, const Progress& progress) {
+                                 const std::vector<std::string>& names, const BoardOptions& board,
+                                 const Progress& progress) {
   const int n = static_cast<int>(names.size());
   check_chessboard_inputs(views, n, board);
   const std::vector<cv::Point3f> object = board_points(board);
@@ -252,8 +254,9 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
       }
     }
     if (img.size() < 3) {
-      throw std::invalid_argument("camera '" + names[static_cast<std::size_t>(c)] + "': the board was found in " +
-                                  std::to_string(img.size()) + " views, at least 3 are needed");
+      throw std::invalid_argument("camera '" + names[static_cast<std::size_t>(c)] +
+                                  "': the board was found in " + std::to_string(img.size()) +
+                                  " views, at least 3 are needed");
     }
     std::vector<cv::Mat> rv, tv;
     const double rms = cv::calibrateCamera(obj, img, size, k[static_cast<std::size_t>(c)],
@@ -271,7 +274,9 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
     cam.K(0, 1) = 0.0;  // calibrateCamera fits no skew; keep the model exact
     const cv::Mat d = dist[static_cast<std::size_t>(c)];
     for (int i = 0; i < 5; ++i) cam.distortion[static_cast<std::size_t>(i)] = d.at<double>(i);
-    for (const auto& view : views) cam.images.push_back(std::filesystem::path(view[static_cast<std::size_t>(c)]).filename().string());
+    for (const auto& view : views)
+      cam.images.push_back(
+          std::filesystem::path(view[static_cast<std::size_t>(c)]).filename().string());
   }
   for (int c = 1; c < n; ++c) {
     std::vector<std::vector<cv::Point3f>> obj;
@@ -284,14 +289,15 @@ Calibration calibrate_chessboard(const std::vector<std::vector<std::string>>& vi
       }
     }
     if (i0.size() < 3) {
-      throw std::invalid_argument("cameras '" + names[0] + "' and '" + names[static_cast<std::size_t>(c)] +
+      throw std::invalid_argument("cameras '" + names[0] + "' and '" +
+                                  names[static_cast<std::size_t>(c)] +
                                   "': the board was found in both in " + std::to_string(i0.size()) +
                                   " views, at least 3 are needed");
     }
     cv::Mat r, t, e, f;
     const double rms = cv::stereoCalibrate(
-        obj, i0, ic, k[0], dist[0], k[static_cast<std::size_t>(c)], dist[static_cast<std::size_t>(c)], size, r, t, e, f,
-        cv::CALIB_FIX_INTRINSIC,
+        obj, i0, ic, k[0], dist[0], k[static_cast<std::size_t>(c)],
+        dist[static_cast<std::size_t>(c)], size, r, t, e, f, cv::CALIB_FIX_INTRINSIC,
         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6));
     out.report.stereo_rms.push_back(rms);
     out.report.stereo_views.push_back(static_cast<int>(i0.size()));

@@ -64,7 +64,8 @@ compact::CompactTable fit(const lut::Mapping& m, int grid_shift, int segment_shi
             step = (p.back() - p.front()) / (k1 - k0);
             Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();
             for (int k = k0; k <= k1; ++k) {
-              const Eigen::Vector2d dev = p[static_cast<std::size_t>(k - k0)] - (p.front() + (k - k0) * step);
+              const Eigen::Vector2d dev =
+                  p[static_cast<std::size_t>(k - k0)] - (p.front() + (k - k0) * step);
               lo = lo.cwiseMin(dev);
               hi = hi.cwiseMax(dev);
             }
@@ -94,7 +95,8 @@ std::vector<Evaluation> evaluate(const lut::Mapping& m,
   if (row_step < 1 || row_offset < 0) throw std::invalid_argument("evaluate: bad row subset");
   const int w = m.width(), h = m.height(), cams = m.num_cameras(), disp = m.disparities();
   std::vector<Evaluation> out(tables.size());
-  std::vector<std::vector<double>> sums(tables.size(), std::vector<double>(static_cast<std::size_t>(cams), 0.0));
+  std::vector<std::vector<double>> sums(tables.size(),
+                                        std::vector<double>(static_cast<std::size_t>(cams), 0.0));
   for (auto& e : out) {
     e.cameras.assign(static_cast<std::size_t>(cams), CameraError{});
     e.worst16 = Image<float>(w, h, 0.0f);
@@ -112,7 +114,8 @@ std::vector<Evaluation> evaluate(const lut::Mapping& m,
     for (int y = std::min(row_offset, h - 1); y < h; y += row_step) {
       for (int k = 0; k < planes; ++k) {
         for (int x = 0; x < w; ++x) {
-          const std::size_t idx = static_cast<std::size_t>(k) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+          const std::size_t idx = static_cast<std::size_t>(k) * static_cast<std::size_t>(w) +
+                                  static_cast<std::size_t>(x);
           const Eigen::Vector2d p = m.position(c, k, x, y);
           exact[idx] = p;
           full[idx] = GcEntry{lut::to_entry16(p.x(), w), lut::to_entry16(p.y(), h)};
@@ -130,11 +133,13 @@ std::vector<Evaluation> evaluate(const lut::Mapping& m,
             const compact::Sample smp = compact::interpolate(t, c, s, x, y);
             std::int64_t px = smp.x, py = smp.y;
             for (int k = k0; k < k1; ++k, px += smp.sx, py += smp.sy) {
-              const std::size_t idx = static_cast<std::size_t>(k) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+              const std::size_t idx = static_cast<std::size_t>(k) * static_cast<std::size_t>(w) +
+                                      static_cast<std::size_t>(x);
               const Eigen::Vector2d& ex = exact[idx];
               ++ce.entries;
               const GcEntry e{compact::to_entry(px, w), compact::to_entry(py, h)};
-              const int diff = std::max(std::abs(e.x16 - full[idx].x16), std::abs(e.y16 - full[idx].y16));
+              const int diff =
+                  std::max(std::abs(e.x16 - full[idx].x16), std::abs(e.y16 - full[idx].y16));
               if (diff != 0) ++ce.entries_differing;
               ce.max_entry_diff16 = std::max(ce.max_entry_diff16, diff);
               if (!ex.allFinite()) {
@@ -230,7 +235,8 @@ cv::Mat error_picture(const Image<float>& worst16) {
   cv::Mat grey(worst16.height(), worst16.width(), CV_8UC1);
   for (int y = 0; y < worst16.height(); ++y) {
     for (int x = 0; x < worst16.width(); ++x) {
-      grey.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::lround(worst16.at(x, y) * scale));
+      grey.at<std::uint8_t>(y, x) =
+          static_cast<std::uint8_t>(std::lround(worst16.at(x, y) * scale));
     }
   }
   cv::Mat colour;
@@ -242,12 +248,13 @@ cv::Mat error_picture(const Image<float>& worst16) {
 
 cv::Mat column_plot(const GcTable& t, int camera, int column) {
   if (camera < 1 || camera >= t.num_cameras()) {
-    throw std::invalid_argument("plot camera = " + std::to_string(camera) + " is out of range [1, " +
-                                std::to_string(t.num_cameras() - 1) + "]");
+    throw std::invalid_argument("plot camera = " + std::to_string(camera) +
+                                " is out of range [1, " + std::to_string(t.num_cameras() - 1) +
+                                "]");
   }
   if (column < 0 || column >= t.width()) {
-    throw std::invalid_argument("plot column = " + std::to_string(column) + " is out of range [0, " +
-                                std::to_string(t.width() - 1) + "]");
+    throw std::invalid_argument("plot column = " + std::to_string(column) +
+                                " is out of range [0, " + std::to_string(t.width() - 1) + "]");
   }
   const int d = t.disparities(), h = t.height();
   // The axis that moves most from the first to the last plane along the column.

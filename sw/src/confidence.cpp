@@ -28,14 +28,10 @@ cv::Mat as_mat(Image<float>& img) { return cv::Mat(img.height(), img.width(), CV
 
 std::string to_string(Measure m) {
   switch (m) {
-    case Measure::kTexture:
-      return "texture";
-    case Measure::kSharpness:
-      return "sharpness";
-    case Measure::kPeakRatio:
-      return "peak_ratio";
-    case Measure::kCombined:
-      return "combined";
+    case Measure::kTexture: return "texture";
+    case Measure::kSharpness: return "sharpness";
+    case Measure::kPeakRatio: return "peak_ratio";
+    case Measure::kCombined: return "combined";
   }
   return "?";
 }
@@ -215,14 +211,10 @@ Image<float> combined(const Image<MinFindOut>& mf, const Image<float>& texture_m
 
 const Image<float>& Maps::get(Measure m) const {
   switch (m) {
-    case Measure::kTexture:
-      return texture;
-    case Measure::kSharpness:
-      return sharpness;
-    case Measure::kPeakRatio:
-      return peak_ratio;
-    case Measure::kCombined:
-      return combined;
+    case Measure::kTexture: return texture;
+    case Measure::kSharpness: return sharpness;
+    case Measure::kPeakRatio: return peak_ratio;
+    case Measure::kCombined: return combined;
   }
   return combined;
 }

@@ -39,12 +39,13 @@ Matrix3d normaliser(const Points& p, const char* which) {
   mean /= static_cast<double>(p.size());
   if (!(mean > 0)) {
     throw std::invalid_argument(std::string(which) + " points all coincide at (" + num(c.x()) +
-                                ", " + num(c.y()) + "): a homography needs 4 points, no 3 on a line");
+                                ", " + num(c.y()) +
+                                "): a homography needs 4 points, no 3 on a line");
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   if (es.eigenvalues()(0) <= 1e-12 * es.eigenvalues()(1)) {
-    throw std::invalid_argument(std::string(which) +
-                                " points are collinear: a homography needs 4 points, no 3 on a line");
+    throw std::invalid_argument(
+        std::string(which) + " points are collinear: a homography needs 4 points, no 3 on a line");
   }
   const double s = std::sqrt(2.0) / mean;
   Matrix3d t;
@@ -117,8 +118,8 @@ cv::Mat to_grey64(const cv::Mat& m, double sigma, const char* which) {
   } else if (m.channels() == 1) {
     g = m;
   } else {
-    throw std::invalid_argument(std::string(which) + " image has " +
-                                std::to_string(m.channels()) + " channels (1 or 3 expected)");
+    throw std::invalid_argument(std::string(which) + " image has " + std::to_string(m.channels()) +
+                                " channels (1 or 3 expected)");
   }
   cv::Mat f;
   g.convertTo(f, CV_64F);
@@ -390,7 +391,8 @@ PlanesMapping::PlanesMapping(const PlanesScheme& s) : s_(s) {
     throw std::invalid_argument("z1 = " + num(s.z1) + " must be finite and > 0");
   }
   if (!(s.z2 > 0) || s.z2 == s.z1) {
-    throw std::invalid_argument("z2 = " + num(s.z2) + " must be > 0 (or infinity) and differ from z1");
+    throw std::invalid_argument("z2 = " + num(s.z2) +
+                                " must be > 0 (or infinity) and differ from z1");
   }
   for (std::size_t c = 0; c < s.h1.size(); ++c) {
     const std::string cam = "camera " + std::to_string(c + 1);
@@ -429,9 +431,8 @@ Eigen::Vector2d PlanesMapping::position(int camera, int plane, double x, double 
 GroundMapping::GroundMapping(const GroundScheme& s) : s_(s) {
   check_counts(s.width, s.height, s.disparities, s.min_disparity, s.ground.size());
   if (s.infinity.size() != s.ground.size()) {
-    throw std::invalid_argument("ground: " + std::to_string(s.ground.size()) +
-                                " ground but " + std::to_string(s.infinity.size()) +
-                                " infinity homographies");
+    throw std::invalid_argument("ground: " + std::to_string(s.ground.size()) + " ground but " +
+                                std::to_string(s.infinity.size()) + " infinity homographies");
   }
   std::vector<Matrix3d> e;
   for (std::size_t c = 0; c < s.ground.size(); ++c) {

@@ -66,8 +66,10 @@ void check_jpeg_complete(const std::string& bytes, const std::string& what) {
   const auto sos = bytes.rfind("\xFF\xDA");
   const auto eoi = bytes.rfind("\xFF\xD9");
   if (sos == std::string::npos || eoi == std::string::npos || eoi < sos) {
-    throw std::runtime_error(what + " is a truncated JPEG (no end-of-image marker after its last "
-                             "scan; " + std::to_string(bytes.size()) + " bytes)");
+    throw std::runtime_error(what +
+                             " is a truncated JPEG (no end-of-image marker after its last "
+                             "scan; " +
+                             std::to_string(bytes.size()) + " bytes)");
   }
 }
 
@@ -98,7 +100,8 @@ class StderrCapture {
     }
     std::fclose(file_);
     file_ = nullptr;
-    while (text_.size() >= 2 && text_.compare(text_.size() - 2, 2, "; ") == 0) text_.resize(text_.size() - 2);
+    while (text_.size() >= 2 && text_.compare(text_.size() - 2, 2, "; ") == 0)
+      text_.resize(text_.size() - 2);
     return text_;
   }
 
@@ -132,8 +135,7 @@ cv::Mat decode(const std::string& path, const std::string& what, int flags) {
   std::string refused;
   StderrCapture capture;
   try {
-    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
-                      const_cast<char*>(bytes.data()));
+    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
     m = cv::imdecode(raw, flags);
   } catch (const cv::Exception& e) {
     refused = e.err;

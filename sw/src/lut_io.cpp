@@ -25,7 +25,8 @@ void put16(std::string& s, std::uint16_t v) {
 std::uint32_t get32(const std::string& s, std::size_t at) {
   std::uint32_t v = 0;
   for (int i = 0; i < 4; ++i) {
-    v |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)])) << (8 * i);
+    v |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)]))
+         << (8 * i);
   }
   return v;
 }
@@ -120,22 +121,23 @@ std::string table_bytes(const GcTable& t) {
 GcTable parse_table(const std::string& b, const std::string& name) {
   check_header(b, kTableMagic, kTableHeaderBytes, name, "geometry-compensation table");
   const int w = header_int(b, 12, "width", name), h = header_int(b, 16, "height", name);
-  const int cams = header_int(b, 20, "cameras", name), disp = header_int(b, 24, "disparities", name);
+  const int cams = header_int(b, 20, "cameras", name),
+            disp = header_int(b, 24, "disparities", name);
   GcTable t;
   try {
     t = GcTable(w, h, cams, disp);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(with_name(name, e));
   }
-  const std::uint64_t planes = 1 + static_cast<std::uint64_t>(cams - 1) * static_cast<std::uint64_t>(disp);
+  const std::uint64_t planes =
+      1 + static_cast<std::uint64_t>(cams - 1) * static_cast<std::uint64_t>(disp);
   const std::uint64_t expect = kTableHeaderBytes + planes * static_cast<std::uint64_t>(w) *
                                                        static_cast<std::uint64_t>(h) * 4;
   if (b.size() != expect) {
-    throw std::invalid_argument(name + ": file is " + std::to_string(b.size()) +
-                                " bytes, expected " + std::to_string(expect) + " for " +
-                                std::to_string(w) + "x" + std::to_string(h) + ", " +
-                                std::to_string(cams) + " cameras, " + std::to_string(disp) +
-                                " disparities");
+    throw std::invalid_argument(
+        name + ": file is " + std::to_string(b.size()) + " bytes, expected " +
+        std::to_string(expect) + " for " + std::to_string(w) + "x" + std::to_string(h) + ", " +
+        std::to_string(cams) + " cameras, " + std::to_string(disp) + " disparities");
   }
   std::size_t at = kTableHeaderBytes;
   for (int c = 0; c < cams; ++c) {
@@ -179,7 +181,8 @@ void parse_table_hex(const std::string& text, int camera, GcTable& t, const std:
   std::istringstream is(text);
   std::string line;
   std::size_t n = 0;
-  const std::size_t per_plane = static_cast<std::size_t>(t.width()) * static_cast<std::size_t>(t.height());
+  const std::size_t per_plane =
+      static_cast<std::size_t>(t.width()) * static_cast<std::size_t>(t.height());
   const std::size_t total = per_plane * static_cast<std::size_t>(t.planes_of(camera));
   while (std::getline(is, line)) {
     if (line.empty()) continue;
@@ -200,8 +203,9 @@ void parse_table_hex(const std::string& text, int camera, GcTable& t, const std:
     const int k = static_cast<int>(n / per_plane);
     const int y = static_cast<int>((n % per_plane) / static_cast<std::size_t>(t.width()));
     const int x = static_cast<int>(n % static_cast<std::size_t>(t.width()));
-    t.at(camera, k, x, y) = GcEntry{static_cast<std::int16_t>(static_cast<std::uint16_t>(w & 0xFFFF)),
-                                    static_cast<std::int16_t>(static_cast<std::uint16_t>(w >> 16))};
+    t.at(camera, k, x, y) =
+        GcEntry{static_cast<std::int16_t>(static_cast<std::uint16_t>(w & 0xFFFF)),
+                static_cast<std::int16_t>(static_cast<std::uint16_t>(w >> 16))};
     ++n;
   }
   if (n != total) {
@@ -242,11 +246,10 @@ compact::CompactTable parse_compact(const std::string& b, const std::string& nam
   check_header(b, kCompactMagic, kCompactHeaderBytes, name, "compact table");
   compact::CompactTable t;
   try {
-    t = compact::CompactTable(header_int(b, 12, "width", name), header_int(b, 16, "height", name),
-                              header_int(b, 20, "cameras", name),
-                              header_int(b, 24, "disparities", name),
-                              header_int(b, 28, "grid_shift", name),
-                              header_int(b, 32, "segment_shift", name));
+    t = compact::CompactTable(
+        header_int(b, 12, "width", name), header_int(b, 16, "height", name),
+        header_int(b, 20, "cameras", name), header_int(b, 24, "disparities", name),
+        header_int(b, 28, "grid_shift", name), header_int(b, 32, "segment_shift", name));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(with_name(name, e));
   }

@@ -18,14 +18,10 @@ using text::size_of;
 
 std::string to_string(DetectionClass c) {
   switch (c) {
-    case DetectionClass::kObstacle:
-      return "obstacle";
-    case DetectionClass::kDuplicate:
-      return "duplicate";
-    case DetectionClass::kStructure:
-      return "structure";
-    case DetectionClass::kFalse:
-      return "false";
+    case DetectionClass::kObstacle: return "obstacle";
+    case DetectionClass::kDuplicate: return "duplicate";
+    case DetectionClass::kStructure: return "structure";
+    case DetectionClass::kFalse: return "false";
   }
   return "?";
 }
@@ -38,14 +34,10 @@ constexpr DetectionClass kClasses[] = {DetectionClass::kObstacle, DetectionClass
 /// Pixel colour of a class in the overlay (BGR); obstacles keep Williamson's red.
 cv::Vec3b class_colour(DetectionClass c) {
   switch (c) {
-    case DetectionClass::kObstacle:
-      return {0, 0, 255};
-    case DetectionClass::kStructure:
-      return {0, 230, 255};
-    case DetectionClass::kDuplicate:
-      return {255, 255, 0};
-    case DetectionClass::kFalse:
-      return {255, 0, 255};
+    case DetectionClass::kObstacle: return {0, 0, 255};
+    case DetectionClass::kStructure: return {0, 230, 255};
+    case DetectionClass::kDuplicate: return {255, 255, 0};
+    case DetectionClass::kFalse: return {255, 0, 255};
   }
   return {255, 255, 255};
 }

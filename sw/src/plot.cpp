@@ -70,28 +70,20 @@ void colour(const Rgb& c) {
 
 PLINT line_style(Line l) {
   switch (l) {
-    case Line::dashed:
-      return 3;
-    case Line::dotted:
-      return 2;
-    default:
-      return 1;
+    case Line::dashed: return 3;
+    case Line::dotted: return 2;
+    default: return 1;
   }
 }
 
 /// PLplot glyph (Hershey symbol code) for a marker.
 const char* glyph(Marker m) {
   switch (m) {
-    case Marker::circle:
-      return "#(840)";
-    case Marker::square:
-      return "#(841)";
-    case Marker::cross:
-      return "\u00d7";  // multiplication sign
-    case Marker::triangle:
-      return "#(842)";
-    default:
-      return "";
+    case Marker::circle: return "#(840)";
+    case Marker::square: return "#(841)";
+    case Marker::cross: return "\u00d7";  // multiplication sign
+    case Marker::triangle: return "#(842)";
+    default: return "";
   }
 }
 

@@ -220,14 +220,14 @@ void Scene::validate() const {
       const Marking& m = planes[i].markings[j];
       const std::string mw = what + " marking " + std::to_string(j);
       if (!(m.x0 < m.x1) || !(m.z0 < m.z1)) {
-        throw std::invalid_argument(mw + " needs x0 < x1 and z0 < z1 (x0 = " +
-                                    std::to_string(m.x0) + ", x1 = " + std::to_string(m.x1) +
-                                    ", z0 = " + std::to_string(m.z0) +
-                                    ", z1 = " + std::to_string(m.z1) + ")");
+        throw std::invalid_argument(
+            mw + " needs x0 < x1 and z0 < z1 (x0 = " + std::to_string(m.x0) +
+            ", x1 = " + std::to_string(m.x1) + ", z0 = " + std::to_string(m.z0) +
+            ", z1 = " + std::to_string(m.z1) + ")");
       }
       if (m.dash < 0 || m.gap < 0) {
-        throw std::invalid_argument(mw + " dash = " + std::to_string(m.dash) + ", gap = " +
-                                    std::to_string(m.gap) + " must be >= 0");
+        throw std::invalid_argument(mw + " dash = " + std::to_string(m.dash) +
+                                    ", gap = " + std::to_string(m.gap) + " must be >= 0");
       }
     }
   }
@@ -236,9 +236,9 @@ void Scene::validate() const {
     const std::string what = "box " + std::to_string(i);
     for (int a = 0; a < 3; ++a) {
       if (!(b.lo[a] < b.hi[a])) {
-        throw std::invalid_argument(what + " lo[" + std::to_string(a) + "] = " +
-                                    std::to_string(b.lo[a]) + " is not below hi = " +
-                                    std::to_string(b.hi[a]));
+        throw std::invalid_argument(what + " lo[" + std::to_string(a) +
+                                    "] = " + std::to_string(b.lo[a]) +
+                                    " is not below hi = " + std::to_string(b.hi[a]));
       }
     }
     if (b.repeat_count < 1 || b.repeat_count > 100000) {
@@ -269,8 +269,8 @@ void Scene::validate() const {
 
 void Rig::validate() const {
   if (width < 1 || width > limits::kMaxWidth || height < 1 || height > limits::kMaxHeight) {
-    throw std::invalid_argument("rig size " + std::to_string(width) + "x" +
-                                std::to_string(height) + " is out of range [1, 2048]");
+    throw std::invalid_argument("rig size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " is out of range [1, 2048]");
   }
   if (!(focal_px > 0)) throw std::invalid_argument("rig focal_px must be > 0");
   if (!(baseline_m > 0)) throw std::invalid_argument("rig baseline_m must be > 0");
@@ -285,8 +285,8 @@ void Rig::validate() const {
   if (noise_sigma < 0) throw std::invalid_argument("noise_sigma must be >= 0");
   const double ortho = (orientation.transpose() * orientation - Eigen::Matrix3d::Identity()).norm();
   if (!(ortho < 1e-6) || !(orientation.determinant() > 0)) {
-    throw std::invalid_argument("rig orientation is not a rotation (|R^T R - I| = " +
-                                std::to_string(ortho) + ")");
+    throw std::invalid_argument(
+        "rig orientation is not a rotation (|R^T R - I| = " + std::to_string(ortho) + ")");
   }
   if (!position.allFinite()) throw std::invalid_argument("rig position is not finite");
 }
@@ -348,8 +348,8 @@ Rendered render(const Scene& scene, const Rig& rig) {
       // The camera-frame ray has z = 1 and the rotation keeps lengths: t is the depth z.
       const double d = rig.focal_px * rig.baseline_m / hit.t;
       out.max_disparity = std::max(out.max_disparity, d);
-      out.gt16.at(x, y) = static_cast<std::uint16_t>(
-          std::clamp(std::lround(d * limits::kSubpix), 1L, 65534L));
+      out.gt16.at(x, y) =
+          static_cast<std::uint16_t>(std::clamp(std::lround(d * limits::kSubpix), 1L, 65534L));
     }
   }
   return out;

@@ -174,9 +174,9 @@ void Rig::validate() const {
     const Matrix3d& k = cam.K;
     if (!(k(0, 0) > 0) || !(k(1, 1) > 0) || k(0, 1) != 0 || k(1, 0) != 0 || k(2, 0) != 0 ||
         k(2, 1) != 0 || k(2, 2) != 1) {
-      throw std::invalid_argument(who + "K must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0 (got fx = " +
-                                  num(k(0, 0)) + ", fy = " + num(k(1, 1)) + ", skew = " +
-                                  num(k(0, 1)) + ")");
+      throw std::invalid_argument(
+          who + "K must be [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0 (got fx = " + num(k(0, 0)) +
+          ", fy = " + num(k(1, 1)) + ", skew = " + num(k(0, 1)) + ")");
     }
     const double orth = (cam.R * cam.R.transpose() - Matrix3d::Identity()).norm();
     if (!(orth < 1e-6) || !(std::abs(cam.R.determinant() - 1) < 1e-6)) {
@@ -196,7 +196,8 @@ void Rig::validate() const {
     if (!(b >= kMinRelativeBaseline * scale)) {
       throw std::invalid_argument(
           "camera " + std::to_string(c) + " '" + cam.name + "' baseline |C - C_base| = " + num(b) +
-          " is below " + num(kMinRelativeBaseline * scale) + " (1e-6 x max(1 unit of t, the "
+          " is below " + num(kMinRelativeBaseline * scale) +
+          " (1e-6 x max(1 unit of t, the "
           "centres' distance from the origin)): the cameras coincide (the same images for both?)");
     }
   }
@@ -302,8 +303,8 @@ std::string to_yaml(const Rig& rig, const std::string& comment) {
     out << YAML::EndSeq;
     out << YAML::Key << "R" << YAML::Value;
     emit_matrix(out, cam.R);
-    out << YAML::Key << "t" << YAML::Value << YAML::Flow << YAML::BeginSeq << cam.t.x()
-        << cam.t.y() << cam.t.z() << YAML::EndSeq;
+    out << YAML::Key << "t" << YAML::Value << YAML::Flow << YAML::BeginSeq << cam.t.x() << cam.t.y()
+        << cam.t.z() << YAML::EndSeq;
     if (!cam.images.empty()) {
       out << YAML::Key << "images" << YAML::Value << YAML::Flow << YAML::BeginSeq;
       for (const auto& f : cam.images) out << f;
@@ -328,7 +329,8 @@ std::string x_axis_warning(const Rig& rig, const Rectification& r) {
   std::snprintf(angle, sizeof angle, "%.1f", r.x_angle_deg);
   return "camera 1 '" + rig.cameras[1].name + "' baseline runs at " + angle +
          " degrees to the base camera's rows, within 5 degrees of the diagonal: the rectified x "
-         "axis follows the base's " + (r.x_angle_deg <= 45.0 ? "+x" : "+y") +
+         "axis follows the base's " +
+         (r.x_angle_deg <= 45.0 ? "+x" : "+y") +
          " axis, and a rotation of a few degrees would switch it";
 }
 
@@ -386,7 +388,9 @@ Rectification rectify(const Rig& rig) {
 }
 
 RigMapping::RigMapping(Rig rig, int disparities, int min_disparity)
-    : rig_(std::move(rig)), rect_(rectify(rig_)), disparities_(disparities),
+    : rig_(std::move(rig)),
+      rect_(rectify(rig_)),
+      disparities_(disparities),
       min_disparity_(min_disparity) {
   if (disparities < 1 || disparities > 256) {
     throw std::invalid_argument("disparities = " + std::to_string(disparities) +
@@ -436,12 +440,13 @@ void RigMapping::check_distortion(int camera) const {
     const double r = r_max * i / steps, r2 = r * r;
     // d/dr of r (1 + k1 r^2 + k2 r^4 + k3 r^6)
     if (!(1 + r2 * (3 * k1 + r2 * (5 * k2 + r2 * 7 * k3)) > 0)) {
-      throw std::invalid_argument(
-          "camera '" + cam.name + "' distortion (k1 = " + num(k1) + ", k2 = " + num(k2) +
-          ", k3 = " + num(k3) + ") folds over inside the used image area: the radius r (1 + k1 "
-          "r^2 + k2 r^4 + k3 r^6) stops growing at r = " + num(std::round(r * 1e4) / 1e4) +
-          " (normalised) but table points inside the image reach r = " +
-          num(std::round(r_max * 1e4) / 1e4));
+      throw std::invalid_argument("camera '" + cam.name + "' distortion (k1 = " + num(k1) +
+                                  ", k2 = " + num(k2) + ", k3 = " + num(k3) +
+                                  ") folds over inside the used image area: the radius r (1 + k1 "
+                                  "r^2 + k2 r^4 + k3 r^6) stops growing at r = " +
+                                  num(std::round(r * 1e4) / 1e4) +
+                                  " (normalised) but table points inside the image reach r = " +
+                                  num(std::round(r_max * 1e4) / 1e4));
     }
   }
 }

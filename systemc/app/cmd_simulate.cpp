@@ -112,21 +112,23 @@ int cmd_simulate(const SimOptions& o) {
   dopt.min_disparity = b.min_disparity;
   const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(sim->sink().last_frame(), dopt);
   out.add_png(f_disp.string(), sm::io::to_mat(disp));
-  out.add_png(f_col.string(), sm::io::colorize_disparity(
-                                  disp, sm::limits::kSubpix *
-                                            (b.min_disparity + b.params.disparities - 1)));
+  out.add_png(f_col.string(),
+              sm::io::colorize_disparity(
+                  disp, sm::limits::kSubpix * (b.min_disparity + b.params.disparities - 1)));
   nlohmann::json j = r.to_json();
   j["tool"] = "stereomachine simulate";
   j["input"] = in.description;
-  j["outputs"] = {{"disparity16", f_disp.string()}, {"color", f_col.string()},
-                  {"report", f_rep.string()}};
+  j["outputs"] = {
+      {"disparity16", f_disp.string()}, {"color", f_col.string()}, {"report", f_rep.string()}};
   if (!o.trace.empty()) j["outputs"]["trace"] = o.trace;
   out.add(f_rep.string(), j.dump(2) + "\n");
   out.commit();
   std::printf("stereomachine simulate: %s\n%s", in.description.c_str(), r.to_table().c_str());
   if (!o.trace.empty()) {
-    std::printf("  waveforms: %s (every cycle: FIFO levels, push/pop strobes, module states 0 "
-                "idle / 1 busy / 2 stalled; docs/board.md)\n", o.trace.c_str());
+    std::printf(
+        "  waveforms: %s (every cycle: FIFO levels, push/pop strobes, module states 0 "
+        "idle / 1 busy / 2 stalled; docs/board.md)\n",
+        o.trace.c_str());
   }
   std::printf("  wrote %s, %s, %s\n", f_disp.c_str(), f_col.c_str(), f_rep.c_str());
   return r.bit_exact ? 0 : 1;

@@ -208,8 +208,8 @@ struct SweepFiles {
       return;
     }
     if (!ok) {
-      r["error"] = "not bit-exact: " + std::to_string(r["mismatches"].get<std::uint64_t>()) +
-                   " mismatches";
+      r["error"] =
+          "not bit-exact: " + std::to_string(r["mismatches"].get<std::uint64_t>()) + " mismatches";
     }
     sp.fps = r["fps"].get<double>();
     sp.mpds = r["mpds_per_s"].get<double>();
@@ -256,17 +256,20 @@ int cmd_sweep(const SweepOptions& o) {
                 << " point(s) failed: see the status column\n";
   }
   const fs::path dir(o.out_dir);
-  const json summary{{"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel},
-                     {"failed", files.failed},        {"points", all}};
+  const json summary{{"tool", "stereomachine sweep"},
+                     {"board", board_name},
+                     {"x", xlabel},
+                     {"failed", files.failed},
+                     {"points", all}};
   sm::io::OutputTransaction out;  // all files or none
   out.add((dir / "sweep.txt").string(), files.table.str());
   out.add((dir / "sweep.csv").string(), files.csv.str());
   out.add((dir / "sweep.json").string(), summary.dump(2) + "\n");
   out.add_png((dir / "sweep.png").string(), sm::board::sweep_plot(board_name, xlabel, plot));
   out.commit();
-  std::printf("%s  wrote %s, %s, %s, %s\n", files.table.str().c_str(),
-              (dir / "sweep.txt").c_str(), (dir / "sweep.csv").c_str(),
-              (dir / "sweep.json").c_str(), (dir / "sweep.png").c_str());
+  std::printf("%s  wrote %s, %s, %s, %s\n", files.table.str().c_str(), (dir / "sweep.txt").c_str(),
+              (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str(),
+              (dir / "sweep.png").c_str());
   return files.failed > 0 ? 1 : 0;
 }
 

@@ -30,10 +30,12 @@ inline CLI::Option* add_engine_options(CLI::App& sub, std::string& engine, unsig
                  "activation), systemc (one SC_METHOD per module, a SystemC edge per cycle: the "
                  "reference) or direct (plain C++ loop); all give the same cycles")
       ->capture_default_str();
-  return sub.add_option("--quantum", quantum,
-                 "systemc-fused: cycles per SystemC activation, 1.." +
-                     std::to_string(kMaxQuantum) + " (temporal decoupling; every cycle is still "
-                     "evaluated)")
+  return sub
+      .add_option("--quantum", quantum,
+                  "systemc-fused: cycles per SystemC activation, 1.." +
+                      std::to_string(kMaxQuantum) +
+                      " (temporal decoupling; every cycle is still "
+                      "evaluated)")
       ->capture_default_str()
       ->check(cli::in_range(1, kMaxQuantum));
 }
@@ -65,11 +67,14 @@ inline Report run_engine(BoardSim& sim, const std::string& engine, unsigned quan
 /// The --engine name and whether --quantum applies (its range is the option's own check).
 inline void check_engine(const std::string& engine, unsigned quantum, bool quantum_given) {
   if (engine != "systemc" && engine != "systemc-fused" && engine != "direct") {
-    throw cli::InputError("--engine = '" + engine + "' is not 'systemc-fused', 'systemc' or 'direct'");
+    throw cli::InputError("--engine = '" + engine +
+                          "' is not 'systemc-fused', 'systemc' or 'direct'");
   }
   if (engine != "systemc-fused" && quantum_given) {
-    throw cli::InputError("--quantum = " + std::to_string(quantum) + " applies to --engine "
-                          "systemc-fused only (engine is '" + engine + "')");
+    throw cli::InputError("--quantum = " + std::to_string(quantum) +
+                          " applies to --engine "
+                          "systemc-fused only (engine is '" +
+                          engine + "')");
   }
 }
 
@@ -148,7 +153,8 @@ inline BoardInput inputs(const Board& b, const std::vector<std::string>& images,
   }
   BoardInput in;
   for (std::size_t i = 0; i < images.size(); ++i) {
-    in.cams.push_back(io::read_rgb(images[i], i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i)));
+    in.cams.push_back(
+        io::read_rgb(images[i], i == 0 ? "camera 0 (base)" : "camera " + std::to_string(i)));
     if (i > 0) in.baselines.push_back(sm::cli::parse_baseline(baselines[i - 1], i - 1));
   }
   in.description = images[0] + " + " + std::to_string(images.size() - 1) + " more";

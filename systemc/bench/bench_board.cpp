@@ -79,9 +79,15 @@ std::unique_ptr<BoardSim> make(const Board& b) {
          "    - {from: ssad0.out, to: mf0.in}\n    - {from: mf0.out, to: link.in}\n"
          "slots:\n  - {name: dig, module: digitizer}\n  - {name: front, module: front}\n"
          "  - {name: gc0, module: gc, lanes: 8}\n"
-         "  - {name: sad0, module: sad, impl: " + impl + "}\n"
-         "  - {name: ssad0, module: ssad, impl: " + impl + "}\n"
-         "  - {name: mf0, module: min_find, impl: " + impl + "}\n"
+         "  - {name: sad0, module: sad, impl: " +
+         impl +
+         "}\n"
+         "  - {name: ssad0, module: ssad, impl: " +
+         impl +
+         "}\n"
+         "  - {name: mf0, module: min_find, impl: " +
+         impl +
+         "}\n"
          "  - {name: link, module: dsp_link}\n";
 }
 
@@ -126,14 +132,15 @@ int main(int argc, char** argv) {
         v.best = std::max(v.best, r.cycles_per_s);
       }
     }
-    std::printf("  board '%s', %d frames, %llu cycles (%s on every engine), bit-exact %s; best of "
-                "%d runs each:\n",
-                b.name.c_str(), b.frames, static_cast<unsigned long long>(cycles),
-                same_cycles ? "the same" : "NOT the same", exact ? "yes" : "NO", kRepeats);
+    std::printf(
+        "  board '%s', %d frames, %llu cycles (%s on every engine), bit-exact %s; best of "
+        "%d runs each:\n",
+        b.name.c_str(), b.frames, static_cast<unsigned long long>(cycles),
+        same_cycles ? "the same" : "NOT the same", exact ? "yes" : "NO", kRepeats);
     for (const auto& v : vs) {
       std::printf("  %-52s %8.2f M cycles/s  (%.2fx the per-module engine, %.2fx the plain loop)\n",
-                  ("board '" + b.name + "', " + v.label).c_str(), v.best / 1e6, v.best / vs.front().best,
-                  v.best / vs.back().best);
+                  ("board '" + b.name + "', " + v.label).c_str(), v.best / 1e6,
+                  v.best / vs.front().best, v.best / vs.back().best);
     }
   }
 #ifdef SM_BOARD_HAVE_MATCH_RTL
@@ -163,7 +170,8 @@ int main(int argc, char** argv) {
           put(S + 8, 1, g == G - 1);
           put(S, 8, data.base_sample(x, y));
           for (int l = 0; l < P; ++l) {
-            for (int c = 1; c < N; ++c) put(8 * (l * (N - 1) + c - 1), 8, data.sample(c, g * P + l, x, y));
+            for (int c = 1; c < N; ++c)
+              put(8 * (l * (N - 1) + c - 1), 8, data.sample(c, g * P + l, x, y));
           }
           gcw.push_back(w);
         }

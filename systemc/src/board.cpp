@@ -61,8 +61,9 @@ PipelineConfig make_config(const Board& b, const BoardInput& in) {
                                   std::to_string(b.width) + "x" + std::to_string(b.height));
     }
   }
-  return PipelineConfig::make(b.params, lut::rectified_table(b.width, b.height, in.baselines,
-                                                             b.params.disparities, b.min_disparity));
+  return PipelineConfig::make(
+      b.params,
+      lut::rectified_table(b.width, b.height, in.baselines, b.params.disparities, b.min_disparity));
 }
 
 // ------------------------------------------------------------------------------------ memory
@@ -82,7 +83,7 @@ std::uint64_t memory_estimate(const Board& b) {
   bytes += subs.size() * P * (sizeof(MinFindStream) + sizeof(MfExt));
   if (P * D <= (std::uint64_t{1} << 22)) bytes += P * D * 6;  // SAD and SSAD volumes (small)
   bytes += 3 * P * (sizeof(MinFindOut) + 1);  // host link: two frames being assembled, the last
-  bytes += P * (2 + 3);  // disparity and colour pictures
+  bytes += P * (2 + 3);                       // disparity and colour pictures
   return bytes;
 }
 
@@ -128,7 +129,8 @@ Unit* BoardSim::build_unit(const Slot& s) {
   if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);
   if (s.impl == "rtl") {
     if (!rtl_factory()) {
-      throw std::invalid_argument("slots." + s.name + ".impl = 'rtl': this build has no "
+      throw std::invalid_argument("slots." + s.name +
+                                  ".impl = 'rtl': this build has no "
                                   "Verilated models (configure with the front and match RTL "
                                   "folders in SM_RTL_UNITS)");
     }
@@ -158,8 +160,8 @@ BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
     Unit* src = by_name.at(r.from_slot);
     const Slot& fs = b.slot(r.from_slot);
     const Stream st = output_ports(fs.kind).front().second;
-    const int bits = beat_bits(st, b.cameras, fs.lanes > 0 ? fs.lanes : 1,
-                               split && fs.kind == Kind::MinFind);
+    const int bits =
+        beat_bits(st, b.cameras, fs.lanes > 0 ? fs.lanes : 1, split && fs.kind == Kind::MinFind);
     for (const auto& [ts, tp] : r.to) {
       const Slot& dsl = b.slot(ts);
       int depth = dsl.fifo_depth > 0 ? dsl.fifo_depth : b.fifo_depth;
@@ -188,8 +190,8 @@ BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
   for (auto& c : buffers_) kernel_.add(c.get());
   kernel_.add(&gate_);
   const std::uint64_t period = dig_->frame_cycles();
-  watchdog_limit_ = b.watchdog_cycles > 0 ? b.watchdog_cycles
-                                          : std::max<std::uint64_t>(1000000, 4 * period);
+  watchdog_limit_ =
+      b.watchdog_cycles > 0 ? b.watchdog_cycles : std::max<std::uint64_t>(1000000, 4 * period);
 }
 
 BoardSim::~BoardSim() = default;
@@ -231,8 +233,7 @@ Report BoardSim::run_direct(const std::function<void(std::uint64_t, int)>& progr
     const std::uint64_t now = kernel_.now();
     if (progress && (now & 65535) == 0) progress(now, sink_->frames_done());
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report("direct", wall);
 }
 
@@ -388,8 +389,8 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
     f.beats = c.pushes();
     f.full_cycles = c.full_cycles();
     f.bits = buffer_bits_[i];
-    f.link_utilisation = r.cycles > 0 ? double(f.beats) * f.bits / (double(r.cycles) * b.link_width)
-                                      : 0;
+    f.link_utilisation =
+        r.cycles > 0 ? double(f.beats) * f.bits / (double(r.cycles) * b.link_width) : 0;
     r.fifos.push_back(f);
   }
   r.mismatches = sink_->mismatches();
@@ -469,15 +470,16 @@ nlohmann::json Report::to_json() const {
   if (mismatches > 0) j["first_mismatch"] = {first_x, first_y};
   json mods = json::array();
   for (const ModuleReport& m : modules) {
-    mods.push_back({{"name", m.name},
-                    {"kind", m.kind},
-                    {"impl", m.impl},
-                    {"busy", m.act.busy},
-                    {"stall", m.act.stall},
-                    {"idle", m.act.idle},
-                    {"frame_cycles", m.frame_cycles},
-                    // no own work per frame (the DSP link): no bound of its own, not 0 frames/s
-                    {"bound_fps", m.frame_cycles > 0 ? nlohmann::json(m.bound_fps) : nlohmann::json()}});
+    mods.push_back(
+        {{"name", m.name},
+         {"kind", m.kind},
+         {"impl", m.impl},
+         {"busy", m.act.busy},
+         {"stall", m.act.stall},
+         {"idle", m.act.idle},
+         {"frame_cycles", m.frame_cycles},
+         // no own work per frame (the DSP link): no bound of its own, not 0 frames/s
+         {"bound_fps", m.frame_cycles > 0 ? nlohmann::json(m.bound_fps) : nlohmann::json()}});
   }
   j["modules"] = mods;
   json fs = json::array();
@@ -546,9 +548,10 @@ std::string Report::to_table() const {
                   limit.c_str(), bound_fps);
   }
   os << line;
-  std::snprintf(line, sizeof line, "  latency %.0f cycles (%.1f us) camera start to last result, "
-                "%.0f to the first\n", latency_cycles, latency_cycles / clock_mhz,
-                latency_first_cycles);
+  std::snprintf(line, sizeof line,
+                "  latency %.0f cycles (%.1f us) camera start to last result, "
+                "%.0f to the first\n",
+                latency_cycles, latency_cycles / clock_mhz, latency_first_cycles);
   os << line;
   os << "  bottleneck: " << bottleneck << " -- " << explanation << "\n";
   if (bit_exact) {
@@ -561,7 +564,8 @@ std::string Report::to_table() const {
   std::snprintf(line, sizeof line, "  simulation: %.2f s wall, %.2f M cycles/s\n", wall_s,
                 cycles_per_s / 1e6);
   os << line;
-  os << "\n  module       kind       impl    busy %  stall %  idle %  own cycles/frame  own bound f/s\n";
+  os << "\n  module       kind       impl    busy %  stall %  idle %  own cycles/frame  own bound "
+        "f/s\n";
   for (const ModuleReport& m : modules) {
     const double t = double(m.act.busy + m.act.stall + m.act.idle);
     char own[64] = "               -              -";  // no own work per frame: no bound

@@ -229,8 +229,8 @@ Graph check_routes(const Board& b) {
       const Slot& tsl = b.slots[static_cast<std::size_t>(ti)];
       const auto want = port_stream(input_ports(tsl.kind), tp);
       if (!want) {
-        fail(where + ".to = '" + to + "': a " + kind_name(tsl.kind) + " has no input port '" +
-             tp + "' (route to a missing port)");
+        fail(where + ".to = '" + to + "': a " + kind_name(tsl.kind) + " has no input port '" + tp +
+             "' (route to a missing port)");
       }
       if (*want != *st) {
         fail(where + ": '" + from + "' carries " + stream_name(*st) + " beats but '" + to +
@@ -308,8 +308,8 @@ void resolve_matching(Slot& s, const Slot* u, int D, int H) {
            "' (" + std::to_string(u->lanes) + ")");
     }
     if (std::pair{s.d0, s.d1} != dis) {
-      fail(w + ".disparities = " + range_text(s.d0, s.d1) + " differs from its input '" +
-           u->name + "' (" + range_text(dis.first, dis.second) + ")");
+      fail(w + ".disparities = " + range_text(s.d0, s.d1) + " differs from its input '" + u->name +
+           "' (" + range_text(dis.first, dis.second) + ")");
     }
     if (std::pair{s.y0, s.y1} != str) {
       fail(w + ".stripe = " + range_text(s.y0, s.y1) + " differs from its input '" + u->name +
@@ -380,8 +380,8 @@ void check_link_width(const Board& b) {
     const int bits = beat_bits(st, b.cameras, lanes, split && fs.kind == Kind::MinFind);
     if (bits > b.link_width) {
       fail("crossbar.link_width = " + std::to_string(b.link_width) +
-           " bits is too narrow for the " + stream_name(st) + " stream of '" + r.from_slot +
-           "." + r.from_port + "' (" + std::to_string(bits) + " bits per beat)");
+           " bits is too narrow for the " + stream_name(st) + " stream of '" + r.from_slot + "." +
+           r.from_port + "' (" + std::to_string(bits) + " bits per beat)");
     }
   }
 }
@@ -411,9 +411,8 @@ struct Check {
 
 /// validate()'s checks, in order (the first error found is the one reported).
 const Check kChecks[] = {
-    {"scalars: clock, cameras, pipeline, FIFO and crossbar fields", [](Board& b, Graph&) {
-       check_scalars(b);
-     }},
+    {"scalars: clock, cameras, pipeline, FIFO and crossbar fields",
+     [](Board& b, Graph&) { check_scalars(b); }},
     {"slots: names, impl, the parameters of each kind, how many of each kind",
      [](Board& b, Graph&) { check_slots(b); }},
     {"routes: ports exist, streams agree, one driver per input, every port connected",

@@ -56,9 +56,9 @@ void refuse_duplicates(const YAML::Node& n, const std::string& where) {
       const int at = kv.first.Mark().line + 1;
       const auto [it, fresh] = line.emplace(k, at);
       if (!fresh) {
-        const std::string lines = it->second == at ? "line " + std::to_string(at)
-                                                   : "lines " + std::to_string(it->second) +
-                                                         " and " + std::to_string(at);
+        const std::string lines =
+            it->second == at ? "line " + std::to_string(at)
+                             : "lines " + std::to_string(it->second) + " and " + std::to_string(at);
         fail(path(where, k) + " = " + shown(kv.second) + " is given twice (" + lines +
              "): give each field once");
       }
@@ -129,7 +129,6 @@ std::string to_text(const YAML::Node& n, const std::string& field) {
   if (n.Scalar().empty()) fail(field + " = '' is empty");
   return n.Scalar();
 }
-
 
 /// An integer field within r, if given.
 std::optional<int> opt_int(const YAML::Node& map, const std::string& key, const std::string& where,
@@ -285,9 +284,9 @@ void parse_cameras(const YAML::Node& root, Board& b) {
 void parse_pipeline(const YAML::Node& root, Board& b) {
   const YAML::Node pl = root["pipeline"];
   if (pl.IsDefined()) {
-    allow_keys(pl, "pipeline",
-               {"disparities", "window", "log_size", "log_sigma", "compress_scale",
-                "min_disparity"});
+    allow_keys(
+        pl, "pipeline",
+        {"disparities", "window", "log_size", "log_sigma", "compress_scale", "min_disparity"});
     const Range any{std::numeric_limits<int>::min(), std::numeric_limits<int>::max()};
     PipelineParams& p = b.params;
     p.disparities = opt_int(pl, "disparities", "pipeline", any).value_or(p.disparities);
@@ -372,9 +371,9 @@ Board parse_board(const std::string& text, const std::string& source) {
   }
   if (!root.IsMap()) fail(source + ": the board file must be a YAML map");
   refuse_duplicates(root, "");
-  allow_keys(root, "board file",
-             {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots",
-              "matching"});
+  allow_keys(
+      root, "board file",
+      {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching"});
   Board b;
   b.source = source;
   b.name = opt_text(root, "name", "").value_or(source);

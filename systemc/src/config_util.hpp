@@ -59,5 +59,4 @@ inline void in_range(const std::string& field, double v, double lo, double hi) {
   }
 }
 
-
 }  // namespace sm::board::cfg

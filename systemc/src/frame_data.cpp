@@ -26,8 +26,8 @@ MinFindOut merge_subranges(const std::vector<const MfExt*>& p, const std::vector
   std::uint32_t c2 = p[k]->mf.second;
   for (std::size_t j = 0; j < K; ++j) {
     if (j == k) continue;
-    std::uint32_t v = p[j]->mf.best;  // min over the whole sub-range
-    if (j + 1 == k && at_first) v = p[j]->excl_last;   // its last d is the left neighbour
+    std::uint32_t v = p[j]->mf.best;                  // min over the whole sub-range
+    if (j + 1 == k && at_first) v = p[j]->excl_last;  // its last d is the left neighbour
     if (j == k + 1 && at_last) v = p[j]->excl_first;  // its first d is the right neighbour
     c2 = std::min(c2, v);
   }
@@ -70,7 +70,8 @@ void FrameData::prepare() {
     for (const Acc& a : acc) used = used || (d >= a.d0 && d < a.d1);
     if (!used) continue;
     std::vector<GreyImage> samples;
-    for (int c = 1; c < N; ++c) samples.push_back(gc_remap(codes_[static_cast<std::size_t>(c)], config_.table, c, d));
+    for (int c = 1; c < N; ++c)
+      samples.push_back(gc_remap(codes_[static_cast<std::size_t>(c)], config_.table, c, d));
     const Image<std::uint16_t> sp = sm::sad(base_, samples);
     const Image<std::uint32_t> sv = sm::ssad(sp, window);
     for (Acc& a : acc) {

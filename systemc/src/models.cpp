@@ -120,7 +120,8 @@ void DigitizerModel::tick(std::uint64_t now) {
       active_ = false;
       ++frame_;
     } else {
-      const std::uint64_t t = std::uint64_t(k_ / W_) * std::uint64_t(W_ + hb_) + std::uint64_t(k_ % W_);
+      const std::uint64_t t =
+          std::uint64_t(k_ / W_) * std::uint64_t(W_ + hb_) + std::uint64_t(k_ % W_);
       next_pixel_ = start_ + static_cast<std::uint64_t>(std::floor(double(t) * ratio_ + 1e-9));
     }
   }
@@ -355,8 +356,7 @@ SadModel::SadModel(const std::string& name, const Board& b, const Slot& s)
       beats_(match_frame_cycles(b.width, matching_rows(b, s), lane_groups(s))) {}
 
 // ----------------------------------------------------------------------------------------- ssad
-SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int rows,
-                     int y_offset)
+SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int rows, int y_offset)
     : Unit(name, Kind::Ssad),
       W_(b.width),
       H_(rows),
@@ -484,7 +484,8 @@ MergeModel::MergeModel(const std::string& name, const Board& b, std::vector<Inpu
               [&](std::size_t a, std::size_t c) { return inputs_[a].d0 < inputs_[c].d0; });
     for (std::size_t i : g.inputs) g.n.push_back(inputs_[i].d1 - inputs_[i].d0);
   }
-  std::sort(groups_.begin(), groups_.end(), [](const Group& a, const Group& c) { return a.y0 < c.y0; });
+  std::sort(groups_.begin(), groups_.end(),
+            [](const Group& a, const Group& c) { return a.y0 < c.y0; });
   for (std::size_t i = 0; i < inputs_.size(); ++i) ins_.push_back({inputs_[i].port, &in[i]});
   out_ = &out;
 }
@@ -604,8 +605,10 @@ void DspLinkModel::tick(std::uint64_t now) {
     ++beats_;
     auto it = open_.find(b.frame);
     if (it == open_.end()) {
-      it = open_.emplace(b.frame, Partial{Image<MinFindOut>(W_, H_),
-                                          std::vector<std::uint8_t>(std::size_t(W_) * std::size_t(H_), 0), 0})
+      it = open_
+               .emplace(b.frame,
+                        Partial{Image<MinFindOut>(W_, H_),
+                                std::vector<std::uint8_t>(std::size_t(W_) * std::size_t(H_), 0), 0})
                .first;
       first_.push_back(now);
     }
@@ -633,7 +636,8 @@ void DspLinkModel::tick(std::uint64_t now) {
 
 std::string DspLinkModel::waiting_for() const {
   if (stall_after_ && std::int64_t(beats_) >= *stall_after_) {
-    return "stalled: the host stopped reading after " + std::to_string(beats_) + " beats (stall_after)";
+    return "stalled: the host stopped reading after " + std::to_string(beats_) +
+           " beats (stall_after)";
   }
   return Unit::waiting_for();
 }

@@ -50,11 +50,11 @@ cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
   auto series = [&](const char* label, plot::Rgb c, plot::Line l, plot::Marker m, double w) {
     return plot::Series{ax.x, {}, label, c, l, m, w, false};
   };
-  plot::Series mpds = series("Mpds/s (right axis)", {0, 150, 0}, plot::Line::dotted,
-                             plot::Marker::square, 1.0);
+  plot::Series mpds =
+      series("Mpds/s (right axis)", {0, 150, 0}, plot::Line::dotted, plot::Marker::square, 1.0);
   mpds.right_axis = true;
-  plot::Series fps = series("simulated frames/s", {20, 70, 200}, plot::Line::solid,
-                            plot::Marker::circle, 3.0);
+  plot::Series fps =
+      series("simulated frames/s", {20, 70, 200}, plot::Line::solid, plot::Marker::circle, 3.0);
   plot::Series bound = series("bound frames/s (lowest limit)", {210, 0, 0}, plot::Line::dashed,
                               plot::Marker::none, 1.5);
   plot::Series failed =

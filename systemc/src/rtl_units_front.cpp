@@ -65,8 +65,7 @@ class RtlFront : public RtlWrapper<M> {
     if (valid) {
       const Beat& b = in.Peek();
       for (int c = 0; c < kFrontCams; ++c) {
-        const std::uint64_t g =
-            c < N_ ? data_.grey()[static_cast<std::size_t>(c)].at(b.x, b.y) : 0;
+        const std::uint64_t g = c < N_ ? data_.grey()[static_cast<std::size_t>(c)].at(b.x, b.y) : 0;
         sm::bits::put_field(m_->grey_data_i, beats::kGreyBeat, "grey", g, c * kGreyBeat);
         sm::bits::put_marks(m_->grey_data_i, beats::kGreyBeat, {b.sof != 0, b.eol != 0},
                             c * kGreyBeat);
@@ -129,9 +128,10 @@ class RtlFront : public RtlWrapper<M> {
 std::unique_ptr<Unit> make_front_unit(const Board& b, const Slot& s, const FrameData& data) {
   const std::string w = "slots." + s.name + ".impl = 'rtl': ";
   if (b.width > kFrontMaxW || b.height > kFrontMaxH || b.cameras > kFrontCams) {
-    throw std::invalid_argument(w + "the Verilated sm_front holds at most 64 x 64 px and 6 "
-                                "cameras (this board has " + std::to_string(b.width) + " x " +
-                                std::to_string(b.height) + ")");
+    throw std::invalid_argument(w +
+                                "the Verilated sm_front holds at most 64 x 64 px and 6 "
+                                "cameras (this board has " +
+                                std::to_string(b.width) + " x " + std::to_string(b.height) + ")");
   }
   const int size = data.config().kernel.size;
   if (size == FrontCfg<Vsm_front_s11>::kLogSize) {

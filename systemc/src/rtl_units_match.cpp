@@ -88,10 +88,16 @@ template <typename M, int P, typename Port>
 class RtlMatch : public RtlWrapper<M> {
  protected:
   using RtlWrapper<M>::name;
-  RtlMatch(const std::string& name, Kind kind, const Board& b, const Slot& s,
-           const FrameData& data, int rows, int y_offset)
-      : RtlWrapper<M>(name, kind), data_(data), W_(b.width), H_(rows), yoff_(y_offset), d0_(s.d0),
-        d1_(s.d1), N_(b.cameras) {
+  RtlMatch(const std::string& name, Kind kind, const Board& b, const Slot& s, const FrameData& data,
+           int rows, int y_offset)
+      : RtlWrapper<M>(name, kind),
+        data_(data),
+        W_(b.width),
+        H_(rows),
+        yoff_(y_offset),
+        d0_(s.d0),
+        d1_(s.d1),
+        N_(b.cameras) {
     G_ = (d1_ - d0_ + P - 1) / P;
     cache_.resize(std::size_t(data_.width()) * std::size_t(data_.height()) * std::size_t(G_));
     cached_.assign(cache_.size(), 0);
@@ -104,7 +110,6 @@ class RtlMatch : public RtlWrapper<M> {
   std::uint64_t frame_cycles() const override { return match_frame_cycles(W_, H_, G_); }
 
  protected:
-
   /// The packed payload of input beat b (markers clear), computed by fill(port, b) once per
   /// position.
   template <typename Fill>
@@ -226,7 +231,8 @@ class RtlSad : public RtlMatch<typename MatchModels<P>::Sad, P,
       const int d = this->d_of(b.g, l);
       if (d >= d1_) continue;
       const std::uint64_t got = get(p, kSad * l, kSad);
-      if (got != data_.sad(d, b.x, b.y)) this->mismatch("SAD", b.x, b.y, d, data_.sad(d, b.x, b.y), got);
+      if (got != data_.sad(d, b.x, b.y))
+        this->mismatch("SAD", b.x, b.y, d, data_.sad(d, b.x, b.y), got);
     }
     return b;
   }
@@ -285,7 +291,8 @@ class RtlSsad
       const int d = this->d_of(b.g, l);
       if (d >= d1_) continue;
       const std::uint64_t got = get(p, kSsad * l, kSsad);
-      if (got != data_.ssad(d, b.x, b.y)) this->mismatch("SSAD", b.x, b.y, d, data_.ssad(d, b.x, b.y), got);
+      if (got != data_.ssad(d, b.x, b.y))
+        this->mismatch("SSAD", b.x, b.y, d, data_.ssad(d, b.x, b.y), got);
     }
     return b;
   }
@@ -340,7 +347,8 @@ class RtlMinFind
     // the sub-range values the merge needs are not RTL outputs yet: from the golden model
     b.mf = data_.sub(d0_, d1_, b.x, b.y);
     if (this->full() && mf != b.mf.mf) {
-      this->mismatch("min-finder disp/best/left/right/second", b.x, b.y, mf.disp, b.mf.mf.disp, mf.disp);
+      this->mismatch("min-finder disp/best/left/right/second", b.x, b.y, mf.disp, b.mf.mf.disp,
+                     mf.disp);
     }
     b.mf.mf = mf;
     return b;
@@ -348,14 +356,12 @@ class RtlMinFind
 };
 
 template <int P>
-std::unique_ptr<Unit> make(const Board& b, const Slot& s, const FrameData& data, int rows, int yoff) {
+std::unique_ptr<Unit> make(const Board& b, const Slot& s, const FrameData& data, int rows,
+                           int yoff) {
   switch (s.kind) {
-    case Kind::Sad:
-      return std::make_unique<RtlSad<P>>(s.name, b, s, data, rows, yoff);
-    case Kind::Ssad:
-      return std::make_unique<RtlSsad<P>>(s.name, b, s, data, rows, yoff);
-    default:
-      return std::make_unique<RtlMinFind<P>>(s.name, b, s, data, rows, yoff);
+    case Kind::Sad: return std::make_unique<RtlSad<P>>(s.name, b, s, data, rows, yoff);
+    case Kind::Ssad: return std::make_unique<RtlSsad<P>>(s.name, b, s, data, rows, yoff);
+    default: return std::make_unique<RtlMinFind<P>>(s.name, b, s, data, rows, yoff);
   }
 }
 
@@ -380,9 +386,10 @@ std::unique_ptr<Unit> make_match_unit(const Board& b, const Slot& s, const Frame
     if (s.lanes == 1 && b.cameras == 2) return make<1>(b, s, data, rows, y_offset);
     if (s.lanes == 3 && b.cameras == 4) return make<3>(b, s, data, rows, y_offset);
     if (s.lanes == 8 && b.cameras == 6) return make<8>(b, s, data, rows, y_offset);
-    throw std::invalid_argument(w + "no SAD model for " + std::to_string(b.cameras) +
-                                " cameras and " + std::to_string(s.lanes) +
-                                " lanes (models: 2 cameras 1 lane, 4 cameras 3 lanes, 6 cameras 8 lanes)");
+    throw std::invalid_argument(
+        w + "no SAD model for " + std::to_string(b.cameras) + " cameras and " +
+        std::to_string(s.lanes) +
+        " lanes (models: 2 cameras 1 lane, 4 cameras 3 lanes, 6 cameras 8 lanes)");
   }
   if (s.lanes == 1) return make<1>(b, s, data, rows, y_offset);
   if (s.lanes == 3) return make<3>(b, s, data, rows, y_offset);

@@ -52,7 +52,8 @@ class RtlWrapper : public Unit {
 
  protected:
   RtlWrapper(const std::string& name, Kind kind)
-      : Unit(name, kind), ctx_(std::make_unique<VerilatedContext>()),
+      : Unit(name, kind),
+        ctx_(std::make_unique<VerilatedContext>()),
         m_(std::make_unique<M>(ctx_.get(), name.c_str())) {
     ins_ = {{"in", &in}};
     out_ = &out;

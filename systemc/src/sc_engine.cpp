@@ -32,7 +32,8 @@ void show_progress(BoardSim& sim) {
 class Committer : public sc_core::sc_prim_channel {
  public:
   Committer(BoardSim& sim, bool progress)
-      : sc_core::sc_prim_channel(sc_core::sc_gen_unique_name("commit")), sim_(sim),
+      : sc_core::sc_prim_channel(sc_core::sc_gen_unique_name("commit")),
+        sim_(sim),
         progress_(progress) {}
   sc_core::sc_event edge{"edge"};
   void request() { request_update(); }
@@ -173,7 +174,8 @@ Report run_systemc(BoardSim& sim, const ScOptions& opt) {
     Starter start("start", &commit);
     std::vector<std::unique_ptr<UnitWrap>> wraps;
     for (const auto& u : sim.units()) {
-      wraps.push_back(std::make_unique<UnitWrap>(WaveTrace::signal_name(u->name()).c_str(), u.get(), &sim, &commit));
+      wraps.push_back(std::make_unique<UnitWrap>(WaveTrace::signal_name(u->name()).c_str(), u.get(),
+                                                 &sim, &commit));
     }
     const auto t0 = std::chrono::steady_clock::now();
     sc_core::sc_start();

@@ -37,8 +37,8 @@ WaveTrace::WaveTrace(const std::string& path, const BoardSim& sim) : sim_(sim) {
   auto var = [&](const std::string& name, int width) {
     Sig s;
     s.width = width;
-    s.handle = fstWriterCreateVar(ctx_, FST_VT_VCD_WIRE, FST_VD_IMPLICIT, static_cast<std::uint32_t>(width),
-                                  name.c_str(), 0);
+    s.handle = fstWriterCreateVar(ctx_, FST_VT_VCD_WIRE, FST_VD_IMPLICIT,
+                                  static_cast<std::uint32_t>(width), name.c_str(), 0);
     sig_.push_back(s);
   };
   fstWriterSetScope(ctx_, FST_ST_VCD_MODULE, signal_name(sim.board().name).c_str(), nullptr);

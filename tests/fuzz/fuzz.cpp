@@ -26,8 +26,8 @@ namespace {
 constexpr int kTimeoutSeconds = 120;
 
 /// Output that no command may print, whatever its input.
-const std::vector<std::string> kForbidden{"internal error", "[ WARN", "[ERROR",
-                                          "Sanitizer", "runtime error:"};
+const std::vector<std::string> kForbidden{"internal error", "[ WARN", "[ERROR", "Sanitizer",
+                                          "runtime error:"};
 
 std::string quote(const std::string& arg) {
   if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
@@ -128,7 +128,8 @@ std::string command_line(const std::vector<std::string>& args) {
   return cmd;
 }
 
-Runner::Runner(fs::path root, std::string label) : root_(std::move(root)), label_(std::move(label)) {
+Runner::Runner(fs::path root, std::string label)
+    : root_(std::move(root)), label_(std::move(label)) {
   fs::create_directories(root_);
 }
 
@@ -146,8 +147,8 @@ int Runner::run(const Case& c) {
   const std::string output = read_text(log);
   const std::vector<std::string> p = problems(c, code, output, dir);
   if (!p.empty()) {
-    const std::string repro = "mkdir -p " + quote(dir.string()) + " && cd " + quote(dir.string()) +
-                              " && " + cmd;
+    const std::string repro =
+        "mkdir -p " + quote(dir.string()) + " && cd " + quote(dir.string()) + " && " + cmd;
     std::string verdict = "exit " + std::to_string(code) + ":";
     for (const std::string& s : p) verdict += " " + s + ";";
     const std::vector<std::string> l = lines_of(output);
@@ -169,8 +170,8 @@ void Runner::require_ok(const std::vector<std::string>& args) {
   fs::create_directories(dir);
   const int code = shell_status("cd " + quote(dir.string()) + " && " + cmd + " > " +
                                 quote(log.string()) + " 2>&1 < /dev/null");
-  INFO("the harness's own base command line must run: cd " << dir.string() << " && " << cmd
-                                                           << "\n" << read_text(log));
+  INFO("the harness's own base command line must run: cd " << dir.string() << " && " << cmd << "\n"
+                                                           << read_text(log));
   REQUIRE(code == 0);
   fs::remove_all(dir);
 }
@@ -178,8 +179,8 @@ void Runner::require_ok(const std::vector<std::string>& args) {
 std::string Runner::summary() const {
   std::ostringstream os;
   os << "fuzz " << label_ << ": " << cases_ << " cases (scale " << scaled(1000) / 1000.0 << "), "
-     << failures_.size() << " failing, seed " << seed() << ", "
-     << static_cast<int>(seconds_ + 0.5) << " s";
+     << failures_.size() << " failing, seed " << seed() << ", " << static_cast<int>(seconds_ + 0.5)
+     << " s";
   return os.str();
 }
 

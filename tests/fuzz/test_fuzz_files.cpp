@@ -36,7 +36,7 @@ std::vector<fs::path> yaml_files(const fs::path& dir) {
 }
 
 std::uint32_t salt_of(const std::string& s) {
-  return static_cast<std::uint32_t>(std::hash<std::string>{}(s) & 0xffffffffu);
+  return static_cast<std::uint32_t>(std::hash<std::string>{}(s)&0xffffffffu);
 }
 
 /// Whether overriding `key` on the command line would hide a mutation of `path` (one contains the
@@ -64,10 +64,10 @@ std::vector<std::string> simulate_args(const fs::path& board, const std::string&
 }
 
 /// Runs a sample of the mutants of `text` through `args_of(mutant file, mutated path)`.
-void run_mutants(Runner& r, const fs::path& dir, const std::string& stem, const std::string& text,
-                 std::size_t count,
-                 const std::function<std::vector<std::string>(const fs::path&,
-                                                               const std::string&)>& args_of) {
+void run_mutants(
+    Runner& r, const fs::path& dir, const std::string& stem, const std::string& text,
+    std::size_t count,
+    const std::function<std::vector<std::string>(const fs::path&, const std::string&)>& args_of) {
   const std::vector<Mutant> picked = sample(mutants(text), scaled(count), salt_of(stem));
   for (std::size_t i = 0; i < picked.size(); ++i) {
     const Mutant& m = picked[i];
@@ -133,9 +133,8 @@ TEST_CASE("the mutants of a board file cover every kind of mutation", "[fuzz][sw
   CHECK(has("crossbar.routes[0].to = front.nosuchport"));
   CHECK(has("delete slots[3]"));
   CHECK(has("duplicate slots[2].lanes"));
-  const auto dup = std::find_if(all.begin(), all.end(), [](const Mutant& m) {
-    return m.what == "duplicate cameras.width";
-  });
+  const auto dup = std::find_if(
+      all.begin(), all.end(), [](const Mutant& m) { return m.what == "duplicate cameras.width"; });
   REQUIRE(dup != all.end());
   CHECK(dup->expect == Expect::kTwo);
   CHECK(dup->text.find("  width: 384\n  width: 384\n") != std::string::npos);

@@ -63,13 +63,16 @@ std::map<std::string, std::vector<std::string>> bases(const Inputs& in) {
   const std::string board = fs::path(SM_CONFIGS) / "default.yaml";
   const std::string chess = fs::path(SM_OPENCV_DATA);
   return {
-      {"run", {"run", a, b, "--baseline", "1,0", "--disparities", "8", "--window", "5", "-o", "out"}},
+      {"run",
+       {"run", a, b, "--baseline", "1,0", "--disparities", "8", "--window", "5", "-o", "out"}},
       {"render", {"render", "--width", "64", "--height", "48", "-o", "out"}},
       {"lut", {"lut", "--rig", in.rig.string(), "--disparities", "4", "-o", "out"}},
-      {"detect", {"detect", in.wide_a.string(), in.wide_b.string(), "--baseline", "1,0", "--focal-px", "60", "--disparities", "8",
-                  "--below", "2", "--window", "5", "-o", "out"}},
-      {"detect scene:", {"detect", "--scene", "highway", "--supersample", "1", "--disparities",
-                         "16", "--below", "4", "--window", "5", "-o", "out"}},
+      {"detect",
+       {"detect", in.wide_a.string(), in.wide_b.string(), "--baseline", "1,0", "--focal-px", "60",
+        "--disparities", "8", "--below", "2", "--window", "5", "-o", "out"}},
+      {"detect scene:",
+       {"detect", "--scene", "highway", "--supersample", "1", "--disparities", "16", "--below", "4",
+        "--window", "5", "-o", "out"}},
       {"calibrate homography",
        {"calibrate", "homography", a, b, "-p", "0,0:2,0", "-p", "60,0:62,0", "-p", "0,40:2,40",
         "-p", "60,40:62,40", "--region", "8,8,56,40", "-o", "out/h.yaml"}},
@@ -77,10 +80,12 @@ std::map<std::string, std::vector<std::string>> bases(const Inputs& in) {
        {"calibrate", "chessboard", chess + "/left01.jpg", chess + "/right01.jpg",
         chess + "/left02.jpg", chess + "/right02.jpg", chess + "/left03.jpg",
         chess + "/right03.jpg", "--cameras", "2", "--board", "9x6", "-o", "out/rig.yaml"}},
-      {"simulate", {"simulate", "--board", board, "--frames", "2", "--set", "cameras.width=64",
-                    "--set", "cameras.height=48", "--no-progress", "-o", "out"}},
-      {"sweep", {"sweep", "--board", board, "--frames", "2", "--set", "cameras.width=64",
-                 "--set", "cameras.height=48", "-o", "out"}},
+      {"simulate",
+       {"simulate", "--board", board, "--frames", "2", "--set", "cameras.width=64", "--set",
+        "cameras.height=48", "--no-progress", "-o", "out"}},
+      {"sweep",
+       {"sweep", "--board", board, "--frames", "2", "--set", "cameras.width=64", "--set",
+        "cameras.height=48", "-o", "out"}},
   };
 }
 
@@ -177,7 +182,8 @@ TEST_CASE("every command has a base command line for the option guard", "[fuzz][
   const Inputs in = make_inputs();
   const auto all = bases(in);
   for (const auto& p : command_paths()) {
-    INFO("stereomachine " << joined(p) << " is new: give it a base command line in "
+    INFO("stereomachine " << joined(p)
+                          << " is new: give it a base command line in "
                              "tests/fuzz/test_fuzz_options.cpp");
     CHECK(all.count(joined(p)) == 1);
   }

@@ -18,7 +18,8 @@ struct Site {
   std::size_t line = 0, line_end = 0;      ///< the lines it spans (block key, item): [line, end)
   std::size_t begin = 0, end = 0;          ///< the entry in its line (flow key, element)
   std::size_t key_begin = 0, key_end = 0;  ///< the key in its line
-  std::size_t val_begin = 0, val_end = 0;  ///< the value in its line (block key with children: none)
+  std::size_t val_begin = 0,
+              val_end = 0;  ///< the value in its line (block key with children: none)
   std::string key, path, value;
   bool children = false;    ///< a block key whose value is the indented lines after it
   bool item_start = false;  ///< a block key right after "- "
@@ -26,8 +27,8 @@ struct Site {
 };
 
 /// Values no field accepts (when `name`-like keys are left aside): refused with exit 2.
-const std::vector<std::string> kAlwaysBad{"''", "~", ".nan", ".inf", "-.inf", "abc", "[1, 2]",
-                                          "{a: 1}"};
+const std::vector<std::string> kAlwaysBad{"''",    "~",   ".nan",   ".inf",
+                                          "-.inf", "abc", "[1, 2]", "{a: 1}"};
 /// Values a field may accept or refuse.
 const std::vector<std::string> kMaybeBad{"0", "-1", "0.5", "4294967297", "1e300", "[]"};
 /// Keys whose value is free text (a name, a list of file names): any scalar is a legal value.
@@ -325,8 +326,8 @@ void value_mutants(const std::vector<std::string>& lines, const Site& s, std::ve
     out.push_back(with_value(lines, s, v));
   }
   if (port) {  // a route to a port or a slot that does not exist
-    for (const std::string& v : {s.value.substr(0, dot) + ".nosuchport",
-                                 "nosuchslot" + s.value.substr(dot)}) {
+    for (const std::string& v :
+         {s.value.substr(0, dot) + ".nosuchport", "nosuchslot" + s.value.substr(dot)}) {
       Mutant m = with_value(lines, s, v);
       m.expect = Expect::kTwo;
       m.field = "nosuch";
@@ -338,11 +339,11 @@ void value_mutants(const std::vector<std::string>& lines, const Site& s, std::ve
 void key_mutants(const std::vector<std::string>& lines, const Site& s,
                  const std::set<std::string>& known, std::vector<Mutant>& out) {
   const bool flow = s.kind == Site::kFlowKey;
-  Mutant del = maybe(flow ? remove_entry(lines, s)
-                          : s.item_start
-                              ? replace_span(lines, s.line, s.key_begin, lines[s.line].size(), "")
-                              : remove_lines(lines, s.line, s.line_end),
-                     "delete " + s.path, s.path);
+  Mutant del =
+      maybe(flow           ? remove_entry(lines, s)
+            : s.item_start ? replace_span(lines, s.line, s.key_begin, lines[s.line].size(), "")
+                           : remove_lines(lines, s.line, s.line_end),
+            "delete " + s.path, s.path);
   if (s.item_start && s.children) del.text = remove_lines(lines, s.line, s.line_end);
   out.push_back(del);
   const std::string entry = lines[s.line].substr(s.begin, s.end - s.begin);
@@ -374,8 +375,8 @@ std::vector<Mutant> mutants(const std::string& text) {
   for (const Site& s : sites) {
     if (s.kind == Site::kItem) {
       out.push_back(maybe(remove_lines(lines, s.line, s.line_end), "delete " + s.path, s.path));
-      out.push_back(maybe(repeat_lines(lines, s.line, s.line_end, false), "repeat " + s.path,
-                          s.path));
+      out.push_back(
+          maybe(repeat_lines(lines, s.line, s.line_end, false), "repeat " + s.path, s.path));
       continue;
     }
     value_mutants(lines, s, out);

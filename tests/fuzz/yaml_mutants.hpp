@@ -14,9 +14,9 @@ namespace sm::fuzz {
 
 /// One mutated file.
 struct Mutant {
-  std::string text;   ///< the whole mutated file
-  std::string what;   ///< e.g. "cameras.width = .nan", "duplicate pipeline.window"
-  std::string path;   ///< the mutated key, dotted ("cameras.width", "slots[2].lanes"; "" = file)
+  std::string text;  ///< the whole mutated file
+  std::string what;  ///< e.g. "cameras.width = .nan", "duplicate pipeline.window"
+  std::string path;  ///< the mutated key, dotted ("cameras.width", "slots[2].lanes"; "" = file)
   Expect expect = Expect::kZeroOrTwo;
   std::string field;  ///< when expect is kTwo: the word the error must name
 };

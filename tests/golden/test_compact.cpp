@@ -38,12 +38,12 @@ TEST_CASE("bilinear interpolation and rounding of the compact form, by hand", "[
     CHECK(sm::compact::interpolate(t, 1, 0, 3, 2).x == 3 * kOne);
   }
   SECTION("round half up after the interpolation") {
-    t.node(1, 0, 1, 0).x = 3;     // 3 / 2^16 px at node (1, 0)
+    t.node(1, 0, 1, 0).x = 3;  // 3 / 2^16 px at node (1, 0)
     // (2, 0): u = 2 -> top = 3 * 2 = 6, val = 6 * 4 = 24 = 1.5 * 16 -> 2.
     CHECK(sm::compact::interpolate(t, 1, 0, 2, 0).x == 2);
-    t.node(1, 0, 1, 0).x = -3;    // -1.5 -> -1 (half up, arithmetic shift)
+    t.node(1, 0, 1, 0).x = -3;  // -1.5 -> -1 (half up, arithmetic shift)
     CHECK(sm::compact::interpolate(t, 1, 0, 2, 0).x == -1);
-    t.node(1, 0, 1, 0).x = 5;     // u = 1: 5 / 4 = 1.25 -> 1; u = 3: 15 / 4 = 3.75 -> 4
+    t.node(1, 0, 1, 0).x = 5;  // u = 1: 5 / 4 = 1.25 -> 1; u = 3: 15 / 4 = 3.75 -> 4
     CHECK(sm::compact::interpolate(t, 1, 0, 1, 0).x == 1);
     CHECK(sm::compact::interpolate(t, 1, 0, 3, 0).x == 4);
   }
@@ -64,9 +64,9 @@ TEST_CASE("bilinear interpolation and rounding of the compact form, by hand", "[
 
 TEST_CASE("fixed point to entry: round half up, saturate into the margin", "[compact][golden]") {
   using sm::compact::to_entry;
-  CHECK(to_entry(2048, 100) == 1);      // exactly 1/32 px -> 1/16
+  CHECK(to_entry(2048, 100) == 1);  // exactly 1/32 px -> 1/16
   CHECK(to_entry(2047, 100) == 0);
-  CHECK(to_entry(-2048, 100) == 0);     // -1/32 -> 0 (half up)
+  CHECK(to_entry(-2048, 100) == 0);  // -1/32 -> 0 (half up)
   CHECK(to_entry(-2049, 100) == -1);
   CHECK(to_entry(std::int64_t{10} * kOne, 100) == 160);
   CHECK(to_entry(std::int64_t{-1000} * kOne, 100) == -16 * 256);
@@ -103,7 +103,8 @@ TEST_CASE("a translation on the grid expands to the exact rectified entries", "[
   for (int k = 0; k < d; ++k) {
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
-        CHECK(full.at(0, k, x, y) == sm::GcEntry{static_cast<std::int16_t>(16 * x), static_cast<std::int16_t>(16 * y)});
+        CHECK(full.at(0, k, x, y) ==
+              sm::GcEntry{static_cast<std::int16_t>(16 * x), static_cast<std::int16_t>(16 * y)});
         REQUIRE(full.at(1, k, x, y).x16 == std::max(lo, 16 * x - 16 * k));
         REQUIRE(full.at(1, k, x, y).y16 == 16 * y);
         REQUIRE(full.at(2, k, x, y).x16 == 16 * x);
@@ -147,11 +148,10 @@ TEST_CASE("expand equals the per-entry definition on random compact tables", "[c
           const sm::GcEntry want = sm::compact::entry(t, c, k, x, y);
           if (!(full.at(c, k, x, y) == want)) {
             if (mismatches == 0) {
-              UNSCOPED_INFO("first mismatch camera " << c << " plane " << k << " (" << x << ", "
-                                                     << y << "): expected " << want.x16 << ","
-                                                     << want.y16 << " got "
-                                                     << full.at(c, k, x, y).x16 << ","
-                                                     << full.at(c, k, x, y).y16);
+              UNSCOPED_INFO("first mismatch camera "
+                            << c << " plane " << k << " (" << x << ", " << y << "): expected "
+                            << want.x16 << "," << want.y16 << " got " << full.at(c, k, x, y).x16
+                            << "," << full.at(c, k, x, y).y16);
             }
             ++mismatches;
           }
@@ -170,7 +170,8 @@ TEST_CASE("compact tables reject bad fields", "[compact][golden]") {
   REQUIRE_THROWS_WITH(CompactTable(0, 48, 2, 8, 4, 3), Catch::Contains("compact width = 0"));
   CompactTable t(64, 48, 2, 8, 4, 3);
   t.node(0, 0, 1, 2).sx = 5;
-  REQUIRE_THROWS_WITH(t.validate(), Catch::Contains("camera 0 segment 0 node (1, 2) step = (5, 0)"));
+  REQUIRE_THROWS_WITH(t.validate(),
+                      Catch::Contains("camera 0 segment 0 node (1, 2) step = (5, 0)"));
   REQUIRE_THROWS_AS(sm::compact::expand(t), std::invalid_argument);
   t.node(0, 0, 1, 2).sx = 0;
   t.node(1, 0, 3, 1).x = sm::compact::kPosLimit + 1;

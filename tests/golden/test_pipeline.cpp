@@ -25,7 +25,8 @@ sm::Image<sm::MinFindOut> match_by_units(const sm::PipelineConfig& cfg,
   std::vector<std::uint32_t> v(static_cast<std::size_t>(p.disparities));
   for (int y = 0; y < p.height; ++y) {
     for (int x = 0; x < p.width; ++x) {
-      for (int d = 0; d < p.disparities; ++d) v[static_cast<std::size_t>(d)] = planes[static_cast<std::size_t>(d)].at(x, y);
+      for (int d = 0; d < p.disparities; ++d)
+        v[static_cast<std::size_t>(d)] = planes[static_cast<std::size_t>(d)].at(x, y);
       out.at(x, y) = sm::min_find(v.data(), p.disparities);
     }
   }
@@ -58,12 +59,15 @@ void require_equal(const sm::Image<sm::MinFindOut>& expect, const sm::Image<sm::
 
 }  // namespace
 
-TEST_CASE("match equals the composition of gc_remap, sad, ssad and min_find", "[pipeline][golden]") {
+TEST_CASE("match equals the composition of gc_remap, sad, ssad and min_find",
+          "[pipeline][golden]") {
   const int cameras = GENERATE(2, 3, 6);
   const int window = GENERATE(1, 3, 13);
   const int disparities = GENERATE(1, 2, 7);
-  const int kind = GENERATE(0, 1, 2);  // 0 pure shifts, 1 random entries, 2 shifts with a few random rows
-  auto g = sm::test::rng(static_cast<std::uint32_t>(cameras * 1000 + window * 10 + disparities + kind * 7919));
+  const int kind =
+      GENERATE(0, 1, 2);  // 0 pure shifts, 1 random entries, 2 shifts with a few random rows
+  auto g = sm::test::rng(
+      static_cast<std::uint32_t>(cameras * 1000 + window * 10 + disparities + kind * 7919));
   const int w = 23, h = 15;
   sm::PipelineParams p;
   p.num_cameras = cameras;
@@ -84,19 +88,23 @@ TEST_CASE("match equals the composition of gc_remap, sad, ssad and min_find", "[
         for (int x = 0; x < w; ++x) {
           const int x16 = random_row ? coord(g) : 16 * x + sx;
           const int y16 = random_row ? coord(g) * h / w : sy;
-          t.at(c, d, x, y) = sm::GcEntry{static_cast<std::int16_t>(x16), static_cast<std::int16_t>(y16)};
+          t.at(c, d, x, y) =
+              sm::GcEntry{static_cast<std::int16_t>(x16), static_cast<std::int16_t>(y16)};
         }
       }
     }
   }
   const sm::PipelineConfig cfg = sm::PipelineConfig::make(p, std::move(t));
   std::vector<sm::GreyImage> codes;
-  for (int c = 0; c < cameras; ++c) codes.push_back(sm::test::random_image<std::uint8_t>(w, h, 0, 15, g));
-  INFO("cameras " << cameras << " window " << window << " disparities " << disparities << " kind " << kind);
+  for (int c = 0; c < cameras; ++c)
+    codes.push_back(sm::test::random_image<std::uint8_t>(w, h, 0, 15, g));
+  INFO("cameras " << cameras << " window " << window << " disparities " << disparities << " kind "
+                  << kind);
   require_equal(match_by_units(cfg, codes), sm::match(cfg, codes));
 }
 
-TEST_CASE("a scene shifted by one known disparity is matched at that disparity", "[pipeline][golden]") {
+TEST_CASE("a scene shifted by one known disparity is matched at that disparity",
+          "[pipeline][golden]") {
   // Camera c at baseline (b_c, 0) sees the base texture moved by b_c * 5 px: SSAD(5) = 0.
   auto g = sm::test::rng(31);
   const int w = 80, h = 24, d0 = 5;
@@ -122,8 +130,9 @@ TEST_CASE("a scene shifted by one known disparity is matched at that disparity",
     for (int d = 0; d < 12; ++d) {
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-          t.at(c, d, x, y) = sm::GcEntry{static_cast<std::int16_t>(16 * (x - b[static_cast<std::size_t>(c - 1)] * d)),
-                                         static_cast<std::int16_t>(16 * y)};
+          t.at(c, d, x, y) = sm::GcEntry{
+              static_cast<std::int16_t>(16 * (x - b[static_cast<std::size_t>(c - 1)] * d)),
+              static_cast<std::int16_t>(16 * y)};
         }
       }
     }
@@ -166,9 +175,12 @@ TEST_CASE("pipeline parameters are validated when built, naming the field", "[pi
   bad([](auto& q) { q.window = 12; }, "window = 12 must be odd");
 
   SECTION("a table of the wrong shape is rejected") {
-    REQUIRE_THROWS_WITH(sm::PipelineConfig::make(p, sm::GcTable(31, 16, 2, 64)), Catch::Contains("table size"));
-    REQUIRE_THROWS_WITH(sm::PipelineConfig::make(p, sm::GcTable(32, 16, 3, 64)), Catch::Contains("table cameras"));
-    REQUIRE_THROWS_WITH(sm::PipelineConfig::make(p, sm::GcTable(32, 16, 2, 63)), Catch::Contains("table disparities"));
+    REQUIRE_THROWS_WITH(sm::PipelineConfig::make(p, sm::GcTable(31, 16, 2, 64)),
+                        Catch::Contains("table size"));
+    REQUIRE_THROWS_WITH(sm::PipelineConfig::make(p, sm::GcTable(32, 16, 3, 64)),
+                        Catch::Contains("table cameras"));
+    REQUIRE_THROWS_WITH(sm::PipelineConfig::make(p, sm::GcTable(32, 16, 2, 63)),
+                        Catch::Contains("table disparities"));
   }
   SECTION("cameras that do not match the configuration are rejected") {
     const auto cfg = sm::PipelineConfig::make(p, sm::GcTable(32, 16, 2, 64));

@@ -12,7 +12,8 @@ TEST_CASE("SAD sums |sample - base| over the non-base cameras", "[sad][golden]")
   const auto s = sm::sad(base, others);
   for (auto v : s.pixels()) REQUIRE(v == 30 + 60 + 0);
   SECTION("the largest SAD: five cameras at 240 against 0") {
-    const auto m = sm::sad(sm::GreyImage(2, 2, 0), std::vector<sm::GreyImage>(5, sm::GreyImage(2, 2, 240)));
+    const auto m =
+        sm::sad(sm::GreyImage(2, 2, 0), std::vector<sm::GreyImage>(5, sm::GreyImage(2, 2, 240)));
     for (auto v : m.pixels()) REQUIRE(v == 1200);
   }
 }

@@ -54,13 +54,15 @@ inline std::uint32_t code_beat(std::uint32_t m, std::uint32_t c) {
 template <typename T, typename Pack>
 void append_frame(std::deque<std::uint32_t>& beats, const Image<T>& img, Pack pack) {
   for (int y = 0; y < img.height(); ++y) {
-    for (int x = 0; x < img.width(); ++x) beats.push_back(pack(marks(x, y, img.width()), img.at(x, y)));
+    for (int x = 0; x < img.width(); ++x)
+      beats.push_back(pack(marks(x, y, img.width()), img.at(x, y)));
   }
 }
 template <typename T, typename Pack>
 void append_frame(std::vector<std::uint32_t>& beats, const Image<T>& img, Pack pack) {
   for (int y = 0; y < img.height(); ++y) {
-    for (int x = 0; x < img.width(); ++x) beats.push_back(pack(marks(x, y, img.width()), img.at(x, y)));
+    for (int x = 0; x < img.width(); ++x)
+      beats.push_back(pack(marks(x, y, img.width()), img.at(x, y)));
   }
 }
 
@@ -88,9 +90,9 @@ inline std::string show_beat(std::uint32_t beat, int payload_bits, bool is_signe
 /// \brief What one run of the driver saw.
 struct Run {
   std::vector<std::uint32_t> got;
-  std::uint64_t cycles = 0;     ///< cycles simulated
-  std::int64_t first_in = -1;   ///< cycle of the first input transfer
-  std::int64_t last_out = -1;   ///< cycle of the last output transfer
+  std::uint64_t cycles = 0;    ///< cycles simulated
+  std::int64_t first_in = -1;  ///< cycle of the first input transfer
+  std::int64_t last_out = -1;  ///< cycle of the last output transfer
   /// First input transfer to last output transfer, both cycles included.
   std::uint64_t span() const { return static_cast<std::uint64_t>(last_out - first_in + 1); }
 };

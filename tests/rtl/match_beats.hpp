@@ -75,20 +75,11 @@ void with_model(int lanes, F&& f) {
     model->final();
   };
   switch (lanes) {
-    case 1:
-      run(std::make_unique<Vsm_match_bench_p1>());
-      break;
-    case 3:
-      run(std::make_unique<Vsm_match_bench_p3>());
-      break;
-    case 8:
-      run(std::make_unique<Vsm_match_bench_p8>());
-      break;
-    case 16:
-      run(std::make_unique<Vsm_match_bench_p16>());
-      break;
-    default:
-      FAIL("no bench model with " << lanes << " lanes");
+    case 1: run(std::make_unique<Vsm_match_bench_p1>()); break;
+    case 3: run(std::make_unique<Vsm_match_bench_p3>()); break;
+    case 8: run(std::make_unique<Vsm_match_bench_p8>()); break;
+    case 16: run(std::make_unique<Vsm_match_bench_p16>()); break;
+    default: FAIL("no bench model with " << lanes << " lanes");
   }
 }
 

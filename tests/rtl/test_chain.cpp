@@ -52,7 +52,8 @@ struct RgbBeat {
 sm::RgbImage flip(const sm::RgbImage& img) {
   sm::RgbImage out(img.width(), img.height());
   for (int y = 0; y < img.height(); ++y) {
-    std::copy(img.row(img.height() - 1 - y), img.row(img.height() - 1 - y) + img.width(), out.row(y));
+    std::copy(img.row(img.height() - 1 - y), img.row(img.height() - 1 - y) + img.width(),
+              out.row(y));
   }
   return out;
 }
@@ -66,7 +67,9 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
   for (const char* n : names) {
     const std::string f = dir + "scene1.row3." + n + ".ppm";
     if (!fs::exists(f)) {
-      std::cout << "SKIPPED: " << f << " not found (the shared data folder is missing: set SM_SHARED_DATA)" << std::endl;
+      std::cout << "SKIPPED: " << f
+                << " not found (the shared data folder is missing: set SM_SHARED_DATA)"
+                << std::endl;
       return;
     }
     views.push_back(sm::io::read_rgb(f, n));
@@ -91,7 +94,8 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
   fs::create_directories(SM_TEST_TMP);
   std::vector<std::string> args{"test_chain"};
   for (int c = 0; c < kCams; ++c) {
-    args.push_back("+gc_table_cam" + std::to_string(c) + "=" + write_table(cfg.table, c, SM_TEST_TMP));
+    args.push_back("+gc_table_cam" + std::to_string(c) + "=" +
+                   write_table(cfg.table, c, SM_TEST_TMP));
   }
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
@@ -107,8 +111,9 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
              static_cast<std::uint64_t>(cfg.kernel.coef[i]) & 0xFFF);
   }
   for (int k = 0; k < 15; ++k) {
-    put_bits(m->cfg_thr_i.data(), k * 20, 20,
-             static_cast<std::uint64_t>(cfg.compress.threshold[static_cast<std::size_t>(k)]) & 0xFFFFF);
+    put_bits(
+        m->cfg_thr_i.data(), k * 20, 20,
+        static_cast<std::uint64_t>(cfg.compress.threshold[static_cast<std::size_t>(k)]) & 0xFFFFF);
   }
 
   std::vector<Source<RgbBeat>> cams;
@@ -117,7 +122,8 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
     for (const auto& f : frames) {
       const auto& img = f[static_cast<std::size_t>(c)];
       for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) beats.push_back(RgbBeat{x == 0 && y == 0, x == w - 1, img.at(x, y)});
+        for (int x = 0; x < w; ++x)
+          beats.push_back(RgbBeat{x == 0 && y == 0, x == w - 1, img.at(x, y)});
       }
     }
     cams.emplace_back(std::move(beats), Pacer(static_cast<std::uint32_t>(100 + c), 0.9));
@@ -134,7 +140,8 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
       if (!cams[static_cast<std::size_t>(c)].done()) {
         const RgbBeat& b = cams[static_cast<std::size_t>(c)].data();
         const std::uint64_t word = (std::uint64_t{b.sof} << 25) | (std::uint64_t{b.eol} << 24) |
-                                   (std::uint64_t{b.p.r} << 16) | (std::uint64_t{b.p.g} << 8) | b.p.b;
+                                   (std::uint64_t{b.p.r} << 16) | (std::uint64_t{b.p.g} << 8) |
+                                   b.p.b;
         put_bits(m->cam_data_i.data(), c * kRgbBits, kRgbBits, word);
       }
     }
@@ -168,8 +175,9 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
   require_same<sm::MinFindOut>(
       expect, sink.got(),
       [&](std::size_t i) {
-        return "frame " + std::to_string(i / n) + " (" + std::to_string(i % n % static_cast<std::size_t>(w)) +
-               ", " + std::to_string(i % n / static_cast<std::size_t>(w)) + ")";
+        return "frame " + std::to_string(i / n) + " (" +
+               std::to_string(i % n % static_cast<std::size_t>(w)) + ", " +
+               std::to_string(i % n / static_cast<std::size_t>(w)) + ")";
       },
       [](const sm::MinFindOut& v) {
         return "d " + std::to_string(v.disp) + " C1 " + std::to_string(v.best) + " L " +
@@ -178,7 +186,8 @@ TEST_CASE("the RTL chain on Tsukuba is bit-exact with the golden pipeline", "[rt
       });
   for (std::size_t i = 0; i < markers.size(); ++i) {
     const std::size_t px = i % n;
-    const int want = (px == 0 ? 2 : 0) + (px % static_cast<std::size_t>(w) == static_cast<std::size_t>(w - 1) ? 1 : 0);
+    const int want = (px == 0 ? 2 : 0) +
+                     (px % static_cast<std::size_t>(w) == static_cast<std::size_t>(w - 1) ? 1 : 0);
     INFO("output beat " << i);
     REQUIRE(markers[i] == want);
   }

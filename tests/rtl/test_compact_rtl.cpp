@@ -117,8 +117,8 @@ void check_all(Vsm_gc_compact& m, const sm::compact::CompactTable& t, std::mt199
         if (word != expect && mismatches++ == 0) {
           char buf[160];
           std::snprintf(buf, sizeof buf,
-                        "(x %d, y %d, k %d): expected x16 %d y16 %d, got x16 %d y16 %d", sl.x,
-                        sl.y, k, e.x16, e.y16, static_cast<std::int16_t>(word & 0xFFFFu),
+                        "(x %d, y %d, k %d): expected x16 %d y16 %d, got x16 %d y16 %d", sl.x, sl.y,
+                        k, e.x16, e.y16, static_cast<std::int16_t>(word & 0xFFFFu),
                         static_cast<std::int16_t>(word >> 16));
           first = buf;
         }

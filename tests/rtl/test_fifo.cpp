@@ -46,8 +46,9 @@ Result stream(Model& m, int n, double p_in, double p_out, std::uint32_t salt, in
   }
   r.got = sink.got();
   std::vector<std::uint32_t> expect(beats.begin(), beats.end());
-  require_same<std::uint32_t>(expect, r.got, [](std::size_t i) { return "beat " + std::to_string(i); },
-                              [](const std::uint32_t& v) { return std::to_string(v); });
+  require_same<std::uint32_t>(
+      expect, r.got, [](std::size_t i) { return "beat " + std::to_string(i); },
+      [](const std::uint32_t& v) { return std::to_string(v); });
   return r;
 }
 

@@ -102,8 +102,8 @@ sm::Image<std::int32_t> responses(const sm::CompressTable& t, int w, std::mt1993
   v.push_back((1 << 19) - 1);
   v.push_back(0);
   std::shuffle(v.begin(), v.end(), g);
-  const int h = static_cast<int>((v.size() + static_cast<std::size_t>(w) - 1) /
-                                 static_cast<std::size_t>(w));
+  const int h =
+      static_cast<int>((v.size() + static_cast<std::size_t>(w) - 1) / static_cast<std::size_t>(w));
   sm::Image<std::int32_t> img(w, h);
   for (std::size_t i = 0; i < img.size(); ++i) img.data()[i] = v[i % v.size()];
   return img;
@@ -158,8 +158,8 @@ TEST_CASE("sm_digitizer matches the golden BT.601 weights", "[rtl][digitizer]") 
   check_digitizer(m, {special_rgb()}, p_in, p_out, 1);
   for (const auto& [w, h] : {std::pair{17, 9}, std::pair{1, 5}, std::pair{33, 1}}) {
     INFO("frame " << w << "x" << h);
-    check_digitizer(m, {random_rgb(w, h, g), random_rgb(w, h, g), random_rgb(w, h, g)}, p_in,
-                    p_out, 2);
+    check_digitizer(m, {random_rgb(w, h, g), random_rgb(w, h, g), random_rgb(w, h, g)}, p_in, p_out,
+                    2);
   }
 }
 
@@ -240,7 +240,9 @@ TEST_CASE("front chain digitizer -> LoG 11 -> compressor matches the golden fron
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const int base = (x * 9 + y * 5 + f * 40) % 256;
-        auto ch = [&](int o) { return static_cast<std::uint8_t>(std::clamp(base + o + noise(g), 0, 255)); };
+        auto ch = [&](int o) {
+          return static_cast<std::uint8_t>(std::clamp(base + o + noise(g), 0, 255));
+        };
         img.at(x, y) = sm::Rgb{ch(0), ch(20), ch(-20)};
       }
     }

@@ -117,8 +117,8 @@ sm::LogKernel random_kernel_full(int size, std::mt19937& g) {
 }
 
 /// Frame sizes: odd, tiny, single lines and columns, and smaller than every kernel.
-const std::vector<std::pair<int, int>> kSizes = {{17, 9}, {5, 4}, {1, 1}, {1, 7}, {9, 1},
-                                                 {2, 3}, {40, 24}, {13, 11}, {3, 16}};
+const std::vector<std::pair<int, int>> kSizes = {{17, 9}, {5, 4},   {1, 1},   {1, 7}, {9, 1},
+                                                 {2, 3},  {40, 24}, {13, 11}, {3, 16}};
 
 template <typename Model>
 void golden_kernels(int size) {
@@ -131,8 +131,8 @@ void golden_kernels(int size) {
   for (double sigma : {0.5, 1.0, 2.3, 4.0}) {
     const sm::LogKernel k = sm::make_log_kernel(size, sigma);
     for (const auto& [w, h] : kSizes) {
-      INFO("size " << size << " sigma " << sigma << " frame " << w << "x" << h << " p_in "
-                   << p_in << " p_out " << p_out);
+      INFO("size " << size << " sigma " << sigma << " frame " << w << "x" << h << " p_in " << p_in
+                   << " p_out " << p_out);
       check_frames(m, random_frames(3, w, h, g, false), k, p_in, p_out, salt++);
     }
   }
@@ -178,8 +178,8 @@ void throughput(int size) {
     for (int n : {1, 3}) {
       INFO("size " << size << " frame " << w << "x" << h << " frames " << n);
       const Run run = check_frames(m, random_frames(n, w, h, g, false), k, 1.0, 1.0, salt++);
-      const std::uint64_t formula = static_cast<std::uint64_t>(n * w * h + w * std::min(r, h - 1) +
-                                                               std::min(r, w - 1) + 7);
+      const std::uint64_t formula =
+          static_cast<std::uint64_t>(n * w * h + w * std::min(r, h - 1) + std::min(r, w - 1) + 7);
       CHECK(run.span() == formula);
     }
   }
@@ -196,8 +196,8 @@ void mid_frame_reset(int size) {
   for (int t = 0; t < 8; ++t) {
     const auto& [w, h] = kSizes[static_cast<std::size_t>(t) % kSizes.size()];
     const int w2 = t % 2 ? w : 19, h2 = t % 2 ? h : 7;
-    INFO("size " << size << " trial " << t << " aborted " << w << "x" << h << " then " << w2
-                 << "x" << h2);
+    INFO("size " << size << " trial " << t << " aborted " << w << "x" << h << " then " << w2 << "x"
+                 << h2);
     const auto aborted = random_frames(2, w, h, g, false);
     configure(m, w, h, k);
     const std::uint64_t stop = std::uniform_int_distribution<std::uint64_t>(

@@ -78,8 +78,7 @@ sm::compact::CompactTable random_compact(Geometry geo, int cams, Mode mode, std:
       for (int j = 0; j < t.grid_h(); ++j) {
         for (int i = 0; i < t.grid_w(); ++i) {
           Node& n = t.node(c, s, i, j);
-          const bool wild =
-              mode == Mode::kExtreme || (mode == Mode::kMixed && rnd(gen, 0, 3) == 0);
+          const bool wild = mode == Mode::kExtreme || (mode == Mode::kMixed && rnd(gen, 0, 3) == 0);
           if (wild) {
             n.x = rnd(gen, 0, 2) == 0 ? rnd(gen, -kPosLimit, kPosLimit)
                                       : (rnd(gen, 0, 1) ? kPosLimit : -kPosLimit);
@@ -112,8 +111,7 @@ sm::compact::CompactTable random_compact(Geometry geo, int cams, Mode mode, std:
 /// A compact table fitted to a real rig: configs/rigs/line3.yaml (3 cameras, barrel distortion,
 /// small rotations) scaled to a kMaxW x kMaxH image, its first `cams` cameras.
 sm::compact::CompactTable fitted_compact(int cams, int d_count, int g, int t) {
-  const std::filesystem::path file =
-      std::filesystem::path(SM_CONFIGS) / "rigs/line3.yaml";
+  const std::filesystem::path file = std::filesystem::path(SM_CONFIGS) / "rigs/line3.yaml";
   sm::rig::Rig rig = sm::rig::load(file.string());
   std::vector<std::string> names;
   for (int c = 0; c < cams; ++c) names.push_back(rig.cameras[sz(c)].name);
@@ -187,8 +185,8 @@ void load_through_port(typename T::Model& m, const sm::compact::CompactTable& t)
 }
 
 template <typename T>
-void check_run(typename T::Model& m, const sm::compact::CompactTable& ct, int n_frames,
-               double p_in, double p_out, std::uint32_t salt, std::mt19937& gen) {
+void check_run(typename T::Model& m, const sm::compact::CompactTable& ct, int n_frames, double p_in,
+               double p_out, std::uint32_t salt, std::mt19937& gen) {
   const Geometry g = geometry_of(ct);
   const sm::GcTable full = sm::compact::expand(ct);
   put_cfg<T>(m, g);
@@ -247,14 +245,18 @@ TEMPLATE_TEST_CASE("sm_gc compact mode: a table fitted to a real rig", "[rtl][gc
   check_run<TestType>(*m, ct, 2, 0.8, 0.7, 77, gen);
 }
 
-TEMPLATE_TEST_CASE("sm_gc compact mode: configurations changed while idle, tables loaded "
-                   "through the write port", "[rtl][gc][compact]", N3P4, N2P1) {
+TEMPLATE_TEST_CASE(
+    "sm_gc compact mode: configurations changed while idle, tables loaded "
+    "through the write port",
+    "[rtl][gc][compact]", N3P4, N2P1) {
   constexpr int kN = TestType::kCams, kP = TestType::kLanes;
   std::mt19937 gen(Catch::rngSeed() + 29u * kN + kP);
   auto m = make_model<TestType>(nullptr);
   reset(*m);
-  const Geometry sizes[] = {{11, 5, 6, 2, kP == 1 ? 0 : 2}, {32, 24, 16, 6, 3},
-                            {5, 3, 12, 2, 4},               {17, 9, 2, 3, kP == 1 ? 0 : 1}};
+  const Geometry sizes[] = {{11, 5, 6, 2, kP == 1 ? 0 : 2},
+                            {32, 24, 16, 6, 3},
+                            {5, 3, 12, 2, 4},
+                            {17, 9, 2, 3, kP == 1 ? 0 : 1}};
   std::uint32_t salt = 300;
   for (const Geometry& geo : sizes) {
     INFO("model " << TestType::kName << " " << geo.w << "x" << geo.h << " D " << geo.d << " g "
@@ -292,8 +294,8 @@ TEMPLATE_TEST_CASE("sm_gc compact mode: throughput without stalls equals the hea
                                      Geometry{1, 1, 1, 2, 0}, Geometry{2, 1, 2 * kP, 4, 8},
                                      Geometry{32, 24, kMaxD, 2, kP == 1 ? 0 : 2});
   const int n_frames = GENERATE(1, 4);
-  INFO("model " << TestType::kName << " " << geo.w << "x" << geo.h << " D " << geo.d
-                << " frames " << n_frames);
+  INFO("model " << TestType::kName << " " << geo.w << "x" << geo.h << " D " << geo.d << " frames "
+                << n_frames);
   const sm::compact::CompactTable ct = random_compact(geo, kN, Mode::kNear, gen);
   auto m = make_model<TestType>(&ct);
   reset(*m);

@@ -29,12 +29,9 @@ void add_frame(Frames& fr, const Geo& g, int cams, Samples kind, std::mt19937& g
   std::bernoulli_distribution coin(0.5);
   auto sample = [&](bool base) -> std::uint8_t {
     switch (kind) {
-      case Samples::kRandom:
-        return static_cast<std::uint8_t>(any(gen));
-      case Samples::kExtremes:
-        return coin(gen) ? 240 : 0;
-      case Samples::kMax:
-        return base ? 0 : 240;
+      case Samples::kRandom: return static_cast<std::uint8_t>(any(gen));
+      case Samples::kExtremes: return coin(gen) ? 240 : 0;
+      case Samples::kMax: return base ? 0 : 240;
     }
     return 0;
   };

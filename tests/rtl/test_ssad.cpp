@@ -38,15 +38,9 @@ void add_frame(Frames& fr, const SsadCfg& c, Plane kind, std::mt19937& gen) {
     sm::Image<std::uint16_t> s(g.w, g.h);
     for (auto& v : s.pixels()) {
       switch (kind) {
-        case Plane::kRandom:
-          v = static_cast<std::uint16_t>(any(gen));
-          break;
-        case Plane::kMax:
-          v = 1200;
-          break;
-        case Plane::kSparse:
-          v = static_cast<std::uint16_t>(rare(gen) ? any(gen) : 0);
-          break;
+        case Plane::kRandom: v = static_cast<std::uint16_t>(any(gen)); break;
+        case Plane::kMax: v = 1200; break;
+        case Plane::kSparse: v = static_cast<std::uint16_t>(rare(gen) ? any(gen) : 0); break;
       }
     }
     ssad.push_back(sm::ssad(s, c.window));

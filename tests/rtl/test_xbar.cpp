@@ -295,9 +295,8 @@ TEST_CASE("sm_stream_xbar 3x1: saturated inputs alternate packets, no bubble", "
   SECTION("the output is busy every cycle: B beats take B + latency cycles") {
     start(m);
     const std::vector<unsigned> route = {1, 1, 1};
-    std::vector<std::vector<std::uint32_t>> beats = {fixed_packets(0, 60, 3),
-                                                     fixed_packets(1, 40, 1),
-                                                     fixed_packets(2, 50, 5)};
+    std::vector<std::vector<std::uint32_t>> beats = {
+        fixed_packets(0, 60, 3), fixed_packets(1, 40, 1), fixed_packets(2, 50, 5)};
     const Outcome r = run(m, g, route, beats, 1.0, 1.0, 320);
     CHECK(r.span() == 150 + g.latency);
   }
@@ -326,8 +325,8 @@ TEST_CASE("sm_stream_xbar throughput: n beats on routes that share no output tak
     const Geo g{4, 4, true, 2};
     Vsm_xbar_4x4 m;
     start(m);
-    std::vector<std::vector<std::uint32_t>> beats = {fixed_packets(0, n, 7),
-                                                     fixed_packets(1, n, 2), {}, {}};
+    std::vector<std::vector<std::uint32_t>> beats = {
+        fixed_packets(0, n, 7), fixed_packets(1, n, 2), {}, {}};
     const Outcome r = run(m, g, {0x3, 0xC, 0x0, 0x0}, beats, 1.0, 1.0, 410);
     CHECK(r.span() == n + g.latency);
   }
@@ -350,8 +349,8 @@ TEST_CASE("sm_stream_xbar throughput: n beats on routes that share no output tak
     const Geo g{3, 2, false, 1};
     Vsm_xbar_3x2_beat m;
     start(m);
-    std::vector<std::vector<std::uint32_t>> beats = {fixed_packets(0, n, 1), {},
-                                                     fixed_packets(2, n, 1)};
+    std::vector<std::vector<std::uint32_t>> beats = {
+        fixed_packets(0, n, 1), {}, fixed_packets(2, n, 1)};
     const Outcome r = run(m, g, {0x2, 0x0, 0x1}, beats, 1.0, 1.0, 440);
     CHECK(r.span() == n + g.latency);
   }
@@ -373,8 +372,7 @@ TEST_CASE("sm_stream_xbar 3x2 per beat with unregistered outputs", "[rtl][xbar]"
     std::uint32_t salt = 500;
     for (const auto& route : tables) {
       INFO("route " << route[0] << " " << route[1] << " " << route[2]);
-      REQUIRE(run(m, g, route, traffic(g, route, 8, 4, gen, seq), p_in, p_out, salt += 7)
-                  .finished);
+      REQUIRE(run(m, g, route, traffic(g, route, 8, 4, gen, seq), p_in, p_out, salt += 7).finished);
     }
   }
   SECTION("saturated inputs to one output alternate beats, also inside packets") {

@@ -7,14 +7,17 @@
 namespace sm::board::test {
 
 /// One chain, explicit slots and routes; placeholders are plain text edits in the tests.
-inline std::string small_board(int width = 40, int height = 24, int disparities = 16,
-                               int lanes = 4, int cams = 3) {
+inline std::string small_board(int width = 40, int height = 24, int disparities = 16, int lanes = 4,
+                               int cams = 3) {
   return "name: small\n"
          "board: {clock_mhz: 100, frames: 2}\n"
-         "cameras: {count: " + std::to_string(cams) + ", width: " + std::to_string(width) +
+         "cameras: {count: " +
+         std::to_string(cams) + ", width: " + std::to_string(width) +
          ", height: " + std::to_string(height) +
          ", pixel_clock_mhz: 100, h_blank: 4, v_blank: 2}\n"
-         "pipeline: {disparities: " + std::to_string(disparities) + ", window: 5}\n"
+         "pipeline: {disparities: " +
+         std::to_string(disparities) +
+         ", window: 5}\n"
          "fifo_depth: 4\n"
          "crossbar:\n"
          "  link_width: 512\n"
@@ -29,7 +32,9 @@ inline std::string small_board(int width = 40, int height = 24, int disparities 
          "slots:\n"
          "  - {name: dig, module: digitizer}\n"
          "  - {name: front, module: front}\n"
-         "  - {name: gc0, module: gc, lanes: " + std::to_string(lanes) + "}\n"
+         "  - {name: gc0, module: gc, lanes: " +
+         std::to_string(lanes) +
+         "}\n"
          "  - {name: sad0, module: sad}\n"
          "  - {name: ssad0, module: ssad}\n"
          "  - {name: mf0, module: min_find}\n"
@@ -51,13 +56,16 @@ inline std::string chains_board(int chains, const std::string& split, int width 
                                 int height = 24, int disparities = 16, int lanes = 4) {
   return "name: chains\n"
          "board: {clock_mhz: 100, frames: 3}\n"
-         "cameras: {count: 3, width: " + std::to_string(width) + ", height: " +
-         std::to_string(height) + ", pixel_clock_mhz: 100, h_blank: 4, v_blank: 2}\n"
-         "pipeline: {disparities: " + std::to_string(disparities) + ", window: 5}\n"
+         "cameras: {count: 3, width: " +
+         std::to_string(width) + ", height: " + std::to_string(height) +
+         ", pixel_clock_mhz: 100, h_blank: 4, v_blank: 2}\n"
+         "pipeline: {disparities: " +
+         std::to_string(disparities) +
+         ", window: 5}\n"
          "fifo_depth: 4\n"
          "crossbar: {link_width: 512, latency: 1}\n"
-         "matching: {chains: " + std::to_string(chains) + ", split: " + split +
-         ", lanes: " + std::to_string(lanes) + "}\n";
+         "matching: {chains: " +
+         std::to_string(chains) + ", split: " + split + ", lanes: " + std::to_string(lanes) + "}\n";
 }
 
 }  // namespace sm::board::test

@@ -37,8 +37,10 @@ TEST_CASE("merge of sub-ranges equals the full-range min-finder", "[sc][merge]")
       e.mf = sm::min_find(v.data() + a, b - a);
       e.first = v[static_cast<std::size_t>(a)];
       e.last = v[static_cast<std::size_t>(b - 1)];
-      for (int d = a + 1; d < b; ++d) e.excl_first = std::min(e.excl_first, v[static_cast<std::size_t>(d)]);
-      for (int d = a; d < b - 1; ++d) e.excl_last = std::min(e.excl_last, v[static_cast<std::size_t>(d)]);
+      for (int d = a + 1; d < b; ++d)
+        e.excl_first = std::min(e.excl_first, v[static_cast<std::size_t>(d)]);
+      for (int d = a; d < b - 1; ++d)
+        e.excl_last = std::min(e.excl_last, v[static_cast<std::size_t>(d)]);
       parts.push_back(e);
       n.push_back(b - a);
     }
@@ -108,11 +110,10 @@ TEST_CASE("watchdog: a host that stops reading is named", "[sc][board]") {
   t.replace(t.find("board: {clock_mhz: 100, frames: 2}"), 34,
             "board: {clock_mhz: 100, frames: 2, watchdog_cycles: 20000}");
   auto s = make_sim(t);
-  REQUIRE_THROWS_WITH(s.sim->run_direct(),
-                      Catch::Contains("watchdog: no beat moved") &&
-                          Catch::Contains("FIFO 'mf0.out->link.in' is full") &&
-                          Catch::Contains("module 'link'") &&
-                          Catch::Contains("the host stopped reading"));
+  REQUIRE_THROWS_WITH(s.sim->run_direct(), Catch::Contains("watchdog: no beat moved") &&
+                                               Catch::Contains("FIFO 'mf0.out->link.in' is full") &&
+                                               Catch::Contains("module 'link'") &&
+                                               Catch::Contains("the host stopped reading"));
 }
 
 TEST_CASE("host link bandwidth limits the frame rate", "[sc][board]") {

@@ -106,39 +106,48 @@ TEST_CASE("bad board files give clear errors", "[sc][config]") {
     require_error(replace(ok, "from: gc0.out", "from: gc0.output"), "no output port 'output'");
   }
   SECTION("two drivers on one input") {
-    require_error(replace(ok, "{from: sad0.out, to: ssad0.in}", "{from: sad0.out, to: ssad0.in}\n    - {from: dig.out, to: ssad0.in}"),
+    require_error(replace(ok, "{from: sad0.out, to: ssad0.in}",
+                          "{from: sad0.out, to: ssad0.in}\n    - {from: dig.out, to: ssad0.in}"),
                   "routed twice");
-    std::string t = replace(ok, "{from: gc0.out, to: sad0.in}", "{from: gc0.out, to: [sad0.in, sadb.in]}");
-    t = replace(t, "    - {from: mf0.out, to: link.in}", "    - {from: mf0.out, to: link.in}\n    - {from: sadb.out, to: ssad0.in}");
-    t = replace(t, "  - {name: link, module: dsp_link}", "  - {name: link, module: dsp_link}\n  - {name: sadb, module: sad}");
+    std::string t =
+        replace(ok, "{from: gc0.out, to: sad0.in}", "{from: gc0.out, to: [sad0.in, sadb.in]}");
+    t = replace(t, "    - {from: mf0.out, to: link.in}",
+                "    - {from: mf0.out, to: link.in}\n    - {from: sadb.out, to: ssad0.in}");
+    t = replace(t, "  - {name: link, module: dsp_link}",
+                "  - {name: link, module: dsp_link}\n  - {name: sadb, module: sad}");
     require_error(t, "'ssad0.in' has two drivers: 'sad0.out' and 'sadb.out'");
   }
   SECTION("an input without driver") {
-    require_error(replace(ok, "    - {from: sad0.out, to: ssad0.in}\n", ""), "'sad0.out' is not routed");
+    require_error(replace(ok, "    - {from: sad0.out, to: ssad0.in}\n", ""),
+                  "'sad0.out' is not routed");
   }
   SECTION("wrong stream kind") {
     require_error(replace(ok, "{from: gc0.out, to: sad0.in}", "{from: gc0.out, to: ssad0.in}"),
                   "carries gc beats but 'ssad0.in' takes sad beats");
   }
   SECTION("a route to a slot that does not exist, further down a chain") {
-    std::string t = replace(ok, "  - {name: link, module: dsp_link}",
-                            "  - {name: link, module: dsp_link}\n  - {name: sa, module: sad, lanes: 4, "
-                            "disparities: [0, 16], stripe: [0, 24]}\n  - {name: sb, module: ssad}");
+    std::string t =
+        replace(ok, "  - {name: link, module: dsp_link}",
+                "  - {name: link, module: dsp_link}\n  - {name: sa, module: sad, lanes: 4, "
+                "disparities: [0, 16], stripe: [0, 24]}\n  - {name: sb, module: ssad}");
     t = replace(t, "    - {from: mf0.out, to: link.in}",
-                "    - {from: mf0.out, to: link.in}\n    - {from: sa.out, to: sb.in}\n    - {from: sb.out, to: mfx.in}");
+                "    - {from: mf0.out, to: link.in}\n    - {from: sa.out, to: sb.in}\n    - {from: "
+                "sb.out, to: mfx.in}");
     require_error(t, "no slot 'mfx'");
   }
   SECTION("a link too narrow for its stream") {
-    require_error(replace(ok, "link_width: 512", "link_width: 40"),
-                  "crossbar.link_width = 40 bits is too narrow for the gc stream of 'gc0.out' (75 bits");
+    require_error(
+        replace(ok, "link_width: 512", "link_width: 40"),
+        "crossbar.link_width = 40 bits is too narrow for the gc stream of 'gc0.out' (75 bits");
   }
   SECTION("disparity range not covered exactly once") {
     require_error(replace(ok, "lanes: 4}", "lanes: 4, disparities: [0, 12]}"),
                   "disparity 12 of row 0 is covered by 0 min_find modules");
   }
   SECTION("inconsistent chain") {
-    require_error(replace(ok, "{name: ssad0, module: ssad}", "{name: ssad0, module: ssad, lanes: 2}"),
-                  "slots.ssad0.lanes = 2 differs from its input 'sad0' (4)");
+    require_error(
+        replace(ok, "{name: ssad0, module: ssad}", "{name: ssad0, module: ssad, lanes: 2}"),
+        "slots.ssad0.lanes = 2 differs from its input 'sad0' (4)");
   }
   SECTION("pixel clock above the board clock") {
     require_error(replace(ok, "pixel_clock_mhz: 100", "pixel_clock_mhz: 150"),
@@ -189,8 +198,8 @@ TEST_CASE("a real loop is found", "[sc][config]") {
 }
 
 TEST_CASE("overrides edit a board before it is parsed", "[sc][config]") {
-  const std::string t =
-      sm::board::apply_overrides(small_board(), {{"cameras.width", "32"}, {"slots.gc0.lanes", "2"}});
+  const std::string t = sm::board::apply_overrides(
+      small_board(), {{"cameras.width", "32"}, {"slots.gc0.lanes", "2"}});
   const auto b = parse_board(t);
   CHECK(b.width == 32);
   CHECK(b.slot("sad0").lanes == 2);
@@ -202,59 +211,104 @@ TEST_CASE("overrides edit a board before it is parsed", "[sc][config]") {
 TEST_CASE("every field refuses null, empty, NaN, inf, a wrong type and values out of range",
           "[sc][config]") {
   // the message begins "<field> = <value> ", ranges are printed as integers
-  require_refusals(small_board(), {
-      {"board.clock_mhz", "0", nullptr},          {"board.clock_mhz", ".nan", nullptr},
-      {"board.clock_mhz", ".inf", nullptr},       {"board.clock_mhz", "-.inf", nullptr},
-      {"board.clock_mhz", "~", "null"},           {"board.clock_mhz", "fast", nullptr},
-      {"board.frames", "0", nullptr},             {"board.frames", "1001", nullptr},
-      {"board.frames", "-1", nullptr},            {"board.frames", "1.5", nullptr},
-      {"board.frames", "~", "null"},              {"board.frames", "''", "''"},
-      {"board.frames", "[3]", nullptr},           {"board.frames", "{a: 3}", nullptr},
-      {"board.frames", ".nan", nullptr},          {"board.frames", "99999999999999999999", nullptr},
-      {"board.watchdog_cycles", "0", nullptr},    {"board.watchdog_cycles", "-5", nullptr},
-      {"board.watchdog_cycles", "null", "null"},  {"cameras.count", "1", nullptr},
-      {"cameras.count", "7", nullptr},            {"cameras.width", "0", nullptr},
-      {"cameras.width", "2049", nullptr},         {"cameras.width", "010", nullptr},
-      {"cameras.width", "0x10", nullptr},         {"cameras.height", "~", "null"},
-      {"cameras.pixel_clock_mhz", ".nan", nullptr}, {"cameras.pixel_clock_mhz", "101", nullptr},
-      {"cameras.h_blank", "-1", nullptr},         {"cameras.v_blank", "100001", nullptr},
-      {"cameras.mode", "''", "''"},               {"cameras.mode", "~", "null"},
-      {"pipeline.disparities", "0", nullptr},     {"pipeline.disparities", "257", nullptr},
-      {"pipeline.window", "4", nullptr},          {"pipeline.window", "15", nullptr},
-      {"pipeline.window", "~", "null"},           {"pipeline.window", "''", "''"},
-      {"pipeline.log_size", "2", nullptr},        {"pipeline.log_size", "17", nullptr},
-      {"pipeline.log_sigma", ".nan", nullptr},    {"pipeline.log_sigma", "0.4", nullptr},
-      {"pipeline.log_sigma", ".inf", nullptr},    {"pipeline.compress_scale", "0", nullptr},
-      {"pipeline.compress_scale", "32768", nullptr}, {"pipeline.min_disparity", "1001", nullptr},
-      {"fifo_depth", "0", nullptr},               {"fifo_depth", "1048577", nullptr},
-      {"fifo_depth", "~", "null"},                {"crossbar.link_width", "0", nullptr},
-      {"crossbar.link_width", "65537", nullptr},  {"crossbar.latency", "-1", nullptr},
-      {"crossbar.latency", "1001", nullptr},      {"name", "''", "''"},
-      {"name", "~", "null"},                      {"slots.gc0.lanes", "0", nullptr},
-      {"slots.gc0.lanes", "17", nullptr},         {"slots.gc0.lanes", "~", "null"},
-      {"slots.gc0.fifo_depth", "0", nullptr},     {"slots.gc0.fifo_depth", "1048577", nullptr},
-      {"slots.gc0.disparities", "[-1, -1]", nullptr}, {"slots.gc0.stripe", "[-1, -1]", nullptr},
-      {"slots.gc0.disparities", "[0]", nullptr},  {"slots.gc0.disparities", "[0, x]", "x"},
-      {"slots.gc0.stripe", "[0, .nan]", ".nan"},  {"slots.gc0.disparities", "~", "null"},
-      {"slots.gc0.table_ports", "0", nullptr},    {"slots.gc0.table_ports", "82", nullptr},
-      {"slots.gc0.impl", "''", "''"},             {"slots.gc0.impl", "fpga", "'fpga'"},
-      {"slots.link.stall_after", "-5", nullptr},  {"slots.link.stall_after", "~", "null"},
-      {"slots.link.link_mbytes_s", "0", nullptr}, {"slots.link.link_mbytes_s", ".nan", nullptr},
-      {"slots.link.link_mbytes_s", ".inf", nullptr},
-      {"pipeline.window", "", nullptr},  // --set pipeline.window='' (the shell's empty value)
-      {"pipeline", "~", "null"},                  {"cameras", "[1]", nullptr},
-      {"crossbar", "5", nullptr},                 {"crossbar.routes", "~", "null"},
-  });
+  require_refusals(
+      small_board(),
+      {
+          {"board.clock_mhz", "0", nullptr},
+          {"board.clock_mhz", ".nan", nullptr},
+          {"board.clock_mhz", ".inf", nullptr},
+          {"board.clock_mhz", "-.inf", nullptr},
+          {"board.clock_mhz", "~", "null"},
+          {"board.clock_mhz", "fast", nullptr},
+          {"board.frames", "0", nullptr},
+          {"board.frames", "1001", nullptr},
+          {"board.frames", "-1", nullptr},
+          {"board.frames", "1.5", nullptr},
+          {"board.frames", "~", "null"},
+          {"board.frames", "''", "''"},
+          {"board.frames", "[3]", nullptr},
+          {"board.frames", "{a: 3}", nullptr},
+          {"board.frames", ".nan", nullptr},
+          {"board.frames", "99999999999999999999", nullptr},
+          {"board.watchdog_cycles", "0", nullptr},
+          {"board.watchdog_cycles", "-5", nullptr},
+          {"board.watchdog_cycles", "null", "null"},
+          {"cameras.count", "1", nullptr},
+          {"cameras.count", "7", nullptr},
+          {"cameras.width", "0", nullptr},
+          {"cameras.width", "2049", nullptr},
+          {"cameras.width", "010", nullptr},
+          {"cameras.width", "0x10", nullptr},
+          {"cameras.height", "~", "null"},
+          {"cameras.pixel_clock_mhz", ".nan", nullptr},
+          {"cameras.pixel_clock_mhz", "101", nullptr},
+          {"cameras.h_blank", "-1", nullptr},
+          {"cameras.v_blank", "100001", nullptr},
+          {"cameras.mode", "''", "''"},
+          {"cameras.mode", "~", "null"},
+          {"pipeline.disparities", "0", nullptr},
+          {"pipeline.disparities", "257", nullptr},
+          {"pipeline.window", "4", nullptr},
+          {"pipeline.window", "15", nullptr},
+          {"pipeline.window", "~", "null"},
+          {"pipeline.window", "''", "''"},
+          {"pipeline.log_size", "2", nullptr},
+          {"pipeline.log_size", "17", nullptr},
+          {"pipeline.log_sigma", ".nan", nullptr},
+          {"pipeline.log_sigma", "0.4", nullptr},
+          {"pipeline.log_sigma", ".inf", nullptr},
+          {"pipeline.compress_scale", "0", nullptr},
+          {"pipeline.compress_scale", "32768", nullptr},
+          {"pipeline.min_disparity", "1001", nullptr},
+          {"fifo_depth", "0", nullptr},
+          {"fifo_depth", "1048577", nullptr},
+          {"fifo_depth", "~", "null"},
+          {"crossbar.link_width", "0", nullptr},
+          {"crossbar.link_width", "65537", nullptr},
+          {"crossbar.latency", "-1", nullptr},
+          {"crossbar.latency", "1001", nullptr},
+          {"name", "''", "''"},
+          {"name", "~", "null"},
+          {"slots.gc0.lanes", "0", nullptr},
+          {"slots.gc0.lanes", "17", nullptr},
+          {"slots.gc0.lanes", "~", "null"},
+          {"slots.gc0.fifo_depth", "0", nullptr},
+          {"slots.gc0.fifo_depth", "1048577", nullptr},
+          {"slots.gc0.disparities", "[-1, -1]", nullptr},
+          {"slots.gc0.stripe", "[-1, -1]", nullptr},
+          {"slots.gc0.disparities", "[0]", nullptr},
+          {"slots.gc0.disparities", "[0, x]", "x"},
+          {"slots.gc0.stripe", "[0, .nan]", ".nan"},
+          {"slots.gc0.disparities", "~", "null"},
+          {"slots.gc0.table_ports", "0", nullptr},
+          {"slots.gc0.table_ports", "82", nullptr},
+          {"slots.gc0.impl", "''", "''"},
+          {"slots.gc0.impl", "fpga", "'fpga'"},
+          {"slots.link.stall_after", "-5", nullptr},
+          {"slots.link.stall_after", "~", "null"},
+          {"slots.link.link_mbytes_s", "0", nullptr},
+          {"slots.link.link_mbytes_s", ".nan", nullptr},
+          {"slots.link.link_mbytes_s", ".inf", nullptr},
+          {"pipeline.window", "", nullptr},  // --set pipeline.window='' (the shell's empty value)
+          {"pipeline", "~", "null"},
+          {"cameras", "[1]", nullptr},
+          {"crossbar", "5", nullptr},
+          {"crossbar.routes", "~", "null"},
+      });
   const std::string no_slots = small_board().substr(0, small_board().find("slots:\n"));
   require_refused(no_slots + "slots: ~\n", "slots", "null");
   require_refused(no_slots + "slots: {a: 1}\n", "slots", "{a: 1}");
   require_refused(no_slots + "slots:\n  - {name: dig, module: ''}\n", "slots.dig.module", "''");
   // the shorthand
-  require_refusals(sm::board::test::chains_board(2, "disparity"), {
-      {"matching.lanes", "0", nullptr},        {"matching.lanes", "~", "null"},
-      {"matching.chains", "0", nullptr},       {"matching.fifo_depth", "0", nullptr},
-      {"matching.table_ports", "0", nullptr},  {"matching.split", "''", "''"},
-  });
+  require_refusals(sm::board::test::chains_board(2, "disparity"),
+                   {
+                       {"matching.lanes", "0", nullptr},
+                       {"matching.lanes", "~", "null"},
+                       {"matching.chains", "0", nullptr},
+                       {"matching.fifo_depth", "0", nullptr},
+                       {"matching.table_ports", "0", nullptr},
+                       {"matching.split", "''", "''"},
+                   });
 }
 
 TEST_CASE("ranges are printed as integers", "[sc][config]") {
@@ -270,8 +324,8 @@ TEST_CASE("a key given twice is refused at every level, naming its path", "[sc][
                   "8");
   require_refused(replace(ok, "width: 40,", "width: 40, width: 64,"), "cameras.width", "64");
   require_refused(replace(ok, "lanes: 4}", "lanes: 4, lanes: 2}"), "slots.gc0.lanes", "2");
-  require_refused(replace(ok, "to: sad0.in}", "to: sad0.in, to: x.in}"),
-                  "crossbar.routes[2].to", "x.in");
+  require_refused(replace(ok, "to: sad0.in}", "to: sad0.in, to: x.in}"), "crossbar.routes[2].to",
+                  "x.in");
   require_refused(replace(ok, "board: {clock_mhz: 100, frames: 2}\n",
                           "board: {clock_mhz: 100, frames: 2}\nboard: {clock_mhz: 50}\n"),
                   "board", "{clock_mhz: 50}");
@@ -284,17 +338,21 @@ TEST_CASE("a key given twice is refused at every level, naming its path", "[sc][
 TEST_CASE("not given is not a value: defaults are resolved after parsing", "[sc][config]") {
   const auto b = parse_board(small_board());
   CHECK(b.slot("gc0").lanes == 4);
-  CHECK(b.slot("sad0").fifo_depth == 4);       // the board's
-  CHECK(b.slot("gc0").table_ports == 0);       // as many as a beat needs
-  CHECK_FALSE(b.slot("link").stall_after);     // never
-  CHECK(b.slot("link").link_mbytes_s == 0);    // unlimited
-  CHECK(b.watchdog_cycles == 0);               // automatic
+  CHECK(b.slot("sad0").fifo_depth == 4);     // the board's
+  CHECK(b.slot("gc0").table_ports == 0);     // as many as a beat needs
+  CHECK_FALSE(b.slot("link").stall_after);   // never
+  CHECK(b.slot("link").link_mbytes_s == 0);  // unlimited
+  CHECK(b.watchdog_cycles == 0);             // automatic
   // the ends of every documented range are accepted
-  const auto e = parse_board(sm::board::apply_overrides(
-      small_board(), {{"board.frames", "1000"}, {"board.watchdog_cycles", "1"},
-                      {"fifo_depth", "1048576"}, {"slots.sad0.fifo_depth", "1"},
-                      {"slots.link.stall_after", "0"}, {"slots.link.link_mbytes_s", "0.001"},
-                      {"slots.gc0.table_ports", "1"}, {"crossbar.latency", "0"}}));
+  const auto e =
+      parse_board(sm::board::apply_overrides(small_board(), {{"board.frames", "1000"},
+                                                             {"board.watchdog_cycles", "1"},
+                                                             {"fifo_depth", "1048576"},
+                                                             {"slots.sad0.fifo_depth", "1"},
+                                                             {"slots.link.stall_after", "0"},
+                                                             {"slots.link.link_mbytes_s", "0.001"},
+                                                             {"slots.gc0.table_ports", "1"},
+                                                             {"crossbar.latency", "0"}}));
   CHECK(e.frames == 1000);
   CHECK(e.slot("sad0").fifo_depth == 1);
   CHECK(e.slot("ssad0").fifo_depth == 1048576);

@@ -60,7 +60,7 @@ std::string error_of(const std::string& text) {
 }  // namespace
 
 TEST_CASE("kinds table: one row per built-in kind, in Kind order", "[sc][kinds]") {
-  const Kind all[] = {Kind::Digitizer, Kind::Front, Kind::Gc,    Kind::Sad,
+  const Kind all[] = {Kind::Digitizer, Kind::Front,   Kind::Gc,    Kind::Sad,
                       Kind::Ssad,      Kind::MinFind, Kind::Merge, Kind::DspLink};
   REQUIRE(kinds().size() == 8);
   for (Kind k : all) {

@@ -50,7 +50,7 @@ TEST_CASE("bounds: each limit by its formula on a small board", "[sc][report]") 
   CHECK(bound(r, "front").fps == Approx(100e6 / (40.0 * 24)));
   // matching: 4 groups x (40 x 24 + 2 x (40 + 24)) SSAD slots
   CHECK(bound(r, "matching").fps == Approx(100e6 / (4.0 * (40 * 24 + 2 * (40 + 24)))));
-  CHECK_FALSE(has_bound(r, "link"));  // unlimited host link
+  CHECK_FALSE(has_bound(r, "link"));   // unlimited host link
   CHECK_FALSE(has_bound(r, "merge"));  // one chain
   CHECK(r.limit == "matching");
   // the simple peak stays, labelled: lanes x clock / (W H D)

@@ -38,7 +38,7 @@ TEST_CASE("plot: the bound drawn after the measured line stays visible", "[sc][p
   REQUIRE(img.cols == 900);
   REQUIRE(count_colour(img, {255, 0, 0}) > 200);  // the dashed red bound over the blue line
   REQUIRE(count_colour(img, {0, 0, 255}) > 200);  // and the blue line between the dashes
-  f.series = {bound, measured};  // drawn first, the thick line hides the bound
+  f.series = {bound, measured};                   // drawn first, the thick line hides the bound
   REQUIRE(count_colour(render(f), {255, 0, 0}) < count_colour(img, {255, 0, 0}) / 2);
 }
 

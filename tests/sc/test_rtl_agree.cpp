@@ -217,8 +217,8 @@ void require_same_beats(const Chain& model, const Chain& rtl, std::size_t want, 
     const Got& m = model.sink->got[first];
     const Got& r = rtl.sink->got[first];
     FAIL(bad << " of " << want << " output beats differ; first #" << first << ": model cycle "
-              << m.cycle << " (" << m.b.x << ", " << m.b.y << ", g " << m.b.g << "), rtl cycle "
-              << r.cycle << " (" << r.b.x << ", " << r.b.y << ", g " << r.b.g << ")");
+             << m.cycle << " (" << m.b.x << ", " << m.b.y << ", g " << m.b.g << "), rtl cycle "
+             << r.cycle << " (" << r.b.x << ", " << r.b.y << ", g " << r.b.g << ")");
   }
 }
 
@@ -261,7 +261,9 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   FrameData data = random_frame(
       b, Catch::rngSeed() + 5,
       [](std::mt19937& gen) { return static_cast<std::uint8_t>(gen() & 255); },
-      [](int c) { return sm::lut::Baseline{c % 2 ? 1.0 * c : -1.0 * c, 0.0}; });
+      [](int c) {
+        return sm::lut::Baseline{c % 2 ? 1.0 * c : -1.0 * c, 0.0};
+      });
   data.want_subrange(0, D);
   data.prepare();
   const int G = (D + lanes - 1) / lanes;
@@ -278,8 +280,7 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   }
   Chain model = chain(k, std::move(unit), beats, seed, p_go, p_go);
   Chain rtl = chain(k, make_rtl_unit(b, s, data, H, 0), beats, seed, p_go, p_go);
-  const std::size_t want = kind == Kind::MinFind ? std::size_t(frames) * W * H
-                                                 : beats.size();
+  const std::size_t want = kind == Kind::MinFind ? std::size_t(frames) * W * H : beats.size();
   run_until(k, model, rtl, want, 200000);
   require_no_more(k, model, rtl, want);
   require_same_beats(model, rtl, want, [](const Got& m, const Got& r) {
@@ -291,8 +292,8 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   check_same_activity(model, rtl);
   CHECK(rtl.unit->activity().busy == std::uint64_t(frames) * rtl.unit->frame_cycles());
   const int r = window / 2;
-  const std::uint64_t own = kind == Kind::Ssad ? std::uint64_t(W * H + r * (W + H)) * G
-                                               : std::uint64_t(W * H) * G;
+  const std::uint64_t own =
+      kind == Kind::Ssad ? std::uint64_t(W * H + r * (W + H)) * G : std::uint64_t(W * H) * G;
   CHECK(rtl.unit->frame_cycles() == own);
   if (p_go == 1.0) {
     // without stalls one frame every own-cycles-per-frame cycles (sm_ssad header: S = (W H +
@@ -327,8 +328,14 @@ template <typename M>
 class RtlGc : public Unit {
  public:
   RtlGc(const FrameData& data, int lanes, const std::string& tag)
-      : Unit("gc", Kind::Gc), data_(data), P_(lanes), N_(data.cameras()), W_(data.width()),
-        H_(data.height()), D_(data.disparities()), G_((D_ + lanes - 1) / lanes),
+      : Unit("gc", Kind::Gc),
+        data_(data),
+        P_(lanes),
+        N_(data.cameras()),
+        W_(data.width()),
+        H_(data.height()),
+        D_(data.disparities()),
+        G_((D_ + lanes - 1) / lanes),
         ctx_(std::make_unique<VerilatedContext>()) {
     // the tables, one hex word per line in address order (docs/rtl.md)
     namespace fs = std::filesystem;
@@ -336,13 +343,15 @@ class RtlGc : public Unit {
     std::vector<std::string> args{"test"};
     const auto& t = data.config().table;
     for (int c = 0; c < N_; ++c) {
-      const std::string f = std::string(SM_TEST_TMP) + "/gc_" + tag + "_cam" + std::to_string(c) + ".hex";
+      const std::string f =
+          std::string(SM_TEST_TMP) + "/gc_" + tag + "_cam" + std::to_string(c) + ".hex";
       std::ofstream o(f);
       for (int d = 0; d < t.planes_of(c); ++d) {
         for (int y = 0; y < H_; ++y) {
           for (int x = 0; x < W_; ++x) {
             const auto e = t.at(c, d, x, y);
-            const std::uint32_t w = (std::uint32_t(std::uint16_t(e.y16)) << 16) | std::uint16_t(e.x16);
+            const std::uint32_t w =
+                (std::uint32_t(std::uint16_t(e.y16)) << 16) | std::uint16_t(e.x16);
             char buf[16];
             std::snprintf(buf, sizeof buf, "%08x\n", w);
             o << buf;
@@ -373,7 +382,8 @@ class RtlGc : public Unit {
       // codes beat: one marker pair above the codes of every camera (sm::beats::joint_bits)
       put(m_->codes_data_i, kCode * N_ + sm::beats::kMark.lsb("sof"), 1, b.sof);
       put(m_->codes_data_i, kCode * N_ + sm::beats::kMark.lsb("eol"), 1, b.eol);
-      for (int c = 0; c < N_; ++c) put(m_->codes_data_i, kCode * c, kCode, b.v[static_cast<std::size_t>(c)]);
+      for (int c = 0; c < N_; ++c)
+        put(m_->codes_data_i, kCode * c, kCode, b.v[static_cast<std::size_t>(c)]);
     }
     m_->codes_valid_i = valid;
     m_->gc_ready_i = oready;
@@ -450,7 +460,9 @@ TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][r
   const FrameData data = random_frame(
       b, Catch::rngSeed() + 11,
       [](std::mt19937& gen) { return static_cast<std::uint8_t>(gen() & 255); },
-      [](int c) { return sm::lut::Baseline{0.37 * c, c % 2 ? 0.21 : -0.13}; });
+      [](int c) {
+        return sm::lut::Baseline{0.37 * c, c % 2 ? 0.21 : -0.13};
+      });
   const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
     return data.codes()[static_cast<std::size_t>(c)].at(x, y);
   });
@@ -490,8 +502,8 @@ TEST_CASE("front model agrees with the Verilated sm_front", "[sc][rtl]") {
   const auto size = GENERATE(std::pair{13, 9}, std::pair{4, 3}, std::pair{1, 1}, std::pair{2, 7},
                              std::pair{17, 1}, std::pair{1, 6}, std::pair{64, 5}, std::pair{6, 64});
   // (input, output) go probabilities: no stalls, both random, heavy back-pressure, a slow source
-  const auto pace = GENERATE(std::pair{1.0, 1.0}, std::pair{0.6, 0.6}, std::pair{1.0, 0.3},
-                             std::pair{0.3, 1.0});
+  const auto pace =
+      GENERATE(std::pair{1.0, 1.0}, std::pair{0.6, 0.6}, std::pair{1.0, 0.3}, std::pair{0.3, 1.0});
   const int W = size.first, H = size.second, frames = 2;
   const int cams = 2 + (3 * W + H + log_size) % 5;  // 2 .. 6, each with both kernels
   const int R = log_size / 2;
@@ -507,7 +519,9 @@ TEST_CASE("front model agrees with the Verilated sm_front", "[sc][rtl]") {
   const FrameData data = random_frame(
       b, Catch::rngSeed() + 17 + static_cast<std::uint32_t>(W * 100 + H),
       [](std::mt19937& gen) { return static_cast<std::uint8_t>(116 + gen() % 24); },
-      [](int c) { return sm::lut::Baseline{1.0 * c, 0.0}; });
+      [](int c) {
+        return sm::lut::Baseline{1.0 * c, 0.0};
+      });
   if (W * H >= 100) {  // the code check sees more than the saturated codes
     std::vector<int> seen(16, 0);
     for (auto v : data.codes()[0].pixels()) seen[v] = 1;
@@ -526,8 +540,8 @@ TEST_CASE("front model agrees with the Verilated sm_front", "[sc][rtl]") {
   run_until(k, model, rtl, want, 200000);
   require_no_more(k, model, rtl, want);
   require_same_beats(model, rtl, want, [cams](const Got& m, const Got& r) {
-    bool same = m.cycle == r.cycle && m.b.frame == r.b.frame && m.b.x == r.b.x &&
-                m.b.y == r.b.y && m.b.sof == r.b.sof && m.b.eol == r.b.eol;
+    bool same = m.cycle == r.cycle && m.b.frame == r.b.frame && m.b.x == r.b.x && m.b.y == r.b.y &&
+                m.b.sof == r.b.sof && m.b.eol == r.b.eol;
     for (std::size_t c = 0; c < static_cast<std::size_t>(cams); ++c) {
       same = same && m.b.v[c] == r.b.v[c];
     }
@@ -601,12 +615,11 @@ TEST_CASE("a board with the Verilated front runs like the one with its model", "
 #endif
 
 #ifdef SM_BOARD_HAVE_MATCH_RTL
-TEST_CASE("a board with Verilated matching units runs like the one with its models",
-          "[sc][rtl]") {
+TEST_CASE("a board with Verilated matching units runs like the one with its models", "[sc][rtl]") {
   // (cameras, lanes) of the Verilated models, 40 x 24 px, 16 disparities (16, 6 and 2 groups)
   const auto set = GENERATE(std::pair{2, 1}, std::pair{4, 3}, std::pair{6, 8});
   // which slots run as RTL: each unit alone, and all of them (with the front when it is built)
-  std::vector<std::vector<std::string>> choices{{"sad0"}, {"ssad0"}, {"mf0"}};
+  std::vector<std::vector<std::string> > choices{{"sad0"}, {"ssad0"}, {"mf0"}};
 #ifdef SM_BOARD_HAVE_FRONT_RTL
   choices.push_back({"front", "sad0", "ssad0", "mf0"});
 #else

@@ -52,7 +52,8 @@ TEST_CASE("SystemC fused engine, quantum 1 = plain loop", "[sc][engine]") {
   check_same_as_direct(so, "stripe");
 }
 
-TEST_CASE("SystemC fused engine, quantum 97 = plain loop (stops on the exact cycle)", "[sc][engine]") {
+TEST_CASE("SystemC fused engine, quantum 97 = plain loop (stops on the exact cycle)",
+          "[sc][engine]") {
   ScOptions so;
   so.fused = true;
   so.quantum = 97;  // no divisor of any frame or run length here
@@ -63,7 +64,8 @@ TEST_CASE("SystemC engine: a bad quantum is rejected", "[sc][engine]") {
   auto a = test::make_sim(test::small_board());
   ScOptions so;
   so.quantum = 4;  // per-module engine
-  CHECK_THROWS_WITH(run_systemc(*a.sim, so), Catch::Contains("--quantum = 4 needs the fused engine"));
+  CHECK_THROWS_WITH(run_systemc(*a.sim, so),
+                    Catch::Contains("--quantum = 4 needs the fused engine"));
   so.fused = true;
   so.quantum = 0;
   CHECK_THROWS_WITH(run_systemc(*a.sim, so), Catch::Contains("--quantum = 0 is not in 1.."));
@@ -173,13 +175,14 @@ std::string value_at(const FstDump& d, std::size_t sig, std::uint64_t t) {
 }  // namespace
 
 TEST_CASE("FST waveforms: cycle c shows that cycle's level, strobes and state", "[sc][trace]") {
-  const std::string path = std::string(SM_TEST_TMP) + "/wave_exact_" + std::to_string(::getpid()) + ".fst";
+  const std::string path =
+      std::string(SM_TEST_TMP) + "/wave_exact_" + std::to_string(::getpid()) + ".fst";
   std::filesystem::create_directories(SM_TEST_TMP);
   auto a = test::make_sim(test::small_board());
   BoardSim& sim = *a.sim;
   const BeatBuffer& fifo = *sim.buffers().at(2);  // gc0.out -> sad0.in: fills and stalls
-  const Unit& unit = *sim.units().at(2);           // gc0
-  std::vector<unsigned> level;                     // during cycle c
+  const Unit& unit = *sim.units().at(2);          // gc0
+  std::vector<unsigned> level;                    // during cycle c
   std::vector<int> push, state;
   {
     sim.start_trace(path);
@@ -212,8 +215,10 @@ TEST_CASE("FST waveforms: cycle c shows that cycle's level, strobes and state", 
   std::filesystem::remove(path);
 }
 
-TEST_CASE("FST waveforms hold every cycle: strobes and states add up to the counters", "[sc][trace]") {
-  const std::string path = std::string(SM_TEST_TMP) + "/wave_" + std::to_string(::getpid()) + ".fst";
+TEST_CASE("FST waveforms hold every cycle: strobes and states add up to the counters",
+          "[sc][trace]") {
+  const std::string path =
+      std::string(SM_TEST_TMP) + "/wave_" + std::to_string(::getpid()) + ".fst";
   std::filesystem::create_directories(SM_TEST_TMP);
   auto a = test::make_sim(test::small_board());
   ScOptions so;
@@ -234,7 +239,8 @@ TEST_CASE("FST waveforms hold every cycle: strobes and states add up to the coun
     CHECK(cycles_at(d, index_of(d, n + "_pop"), "1", period) == b->pops());
     // the level never exceeds the high-water mark and reaches it
     unsigned hi = 0;
-    for (const auto& c : d.changes[index_of(d, n + "_level")]) hi = std::max(hi, unsigned(std::stoul(c.second, nullptr, 2)));
+    for (const auto& c : d.changes[index_of(d, n + "_level")])
+      hi = std::max(hi, unsigned(std::stoul(c.second, nullptr, 2)));
     CHECK(hi == b->high_water());
   }
   for (const auto& u : a.sim->units()) {
@@ -299,7 +305,8 @@ TEST_CASE("simulate: table, JSON, PNGs, bit-exact, trace", "[sc][cli]") {
   const std::string board = write_board("cli_small.yaml", test::small_board());
   const std::string out = std::string(SM_TEST_TMP) + "/cli_sim";
   fs::remove_all(out);
-  REQUIRE(run_cli("simulate --board " + board + " -o " + out + " --trace " + out + "/w.fst --no-progress") == 0);
+  REQUIRE(run_cli("simulate --board " + board + " -o " + out + " --trace " + out +
+                  "/w.fst --no-progress") == 0);
   const std::string log = cli_log();
   INFO(log);
   CHECK(log.find("bit-exact: yes") != std::string::npos);
@@ -326,7 +333,8 @@ TEST_CASE("simulate: a bad board file exits 2 and writes nothing", "[sc][cli]") 
   const std::string out = std::string(SM_TEST_TMP) + "/cli_bad";
   fs::remove_all(out);
   CHECK(run_cli("simulate --board " + board + " -o " + out) == 2);
-  CHECK(cli_log().find("error: slots.sad0.module = 'sadd' is not a known module") != std::string::npos);
+  CHECK(cli_log().find("error: slots.sad0.module = 'sadd' is not a known module") !=
+        std::string::npos);
   CHECK_FALSE(fs::exists(out));
   CHECK(run_cli("simulate --board /nonexistent.yaml -o " + out) == 2);
   CHECK_FALSE(fs::exists(out));
@@ -334,12 +342,13 @@ TEST_CASE("simulate: a bad board file exits 2 and writes nothing", "[sc][cli]") 
   CHECK(run_cli("simulate --board " + good + " -o " + out + " --trace " + out + "/w.vcd") == 2);
   CHECK(cli_log().find("--trace = '" + out + "/w.vcd' must end in .fst") != std::string::npos);
   CHECK(run_cli("simulate --board " + good + " -o " + out + " --engine systemc --quantum 8") == 2);
-  CHECK(cli_log().find("--quantum = 8 applies to --engine systemc-fused only") != std::string::npos);
+  CHECK(cli_log().find("--quantum = 8 applies to --engine systemc-fused only") !=
+        std::string::npos);
   CHECK(run_cli("simulate --board " + good + " -o " + out + " --quantum 0") == 2);
   CHECK(cli_log().find("error: --quantum = 0 is out of range [1, 1048576]") != std::string::npos);
   // an empty value is refused, never read as "not given"
-  for (const char* bad : {"--frames ''", "--frames 0", "--frames 1001", "--quantum ''",
-                          "--prefix ''", "-o ''"}) {
+  for (const char* bad :
+       {"--frames ''", "--frames 0", "--frames 1001", "--quantum ''", "--prefix ''", "-o ''"}) {
     INFO(bad);
     const std::string where = std::string(bad).rfind("-o ", 0) == 0 ? "" : " -o " + out;
     CHECK(run_cli("simulate --board " + good + where + " " + bad) == 2);
@@ -350,7 +359,8 @@ TEST_CASE("simulate: a bad board file exits 2 and writes nothing", "[sc][cli]") 
 
 TEST_CASE("simulate: the watchdog ends a stuck run naming FIFO and module", "[sc][cli]") {
   std::string t = test::small_board();
-  t.replace(t.find("{name: link, module: dsp_link}"), 30, "{name: link, module: dsp_link, stall_after: 50}");
+  t.replace(t.find("{name: link, module: dsp_link}"), 30,
+            "{name: link, module: dsp_link, stall_after: 50}");
   t.replace(t.find("frames: 2}"), 10, "frames: 2, watchdog_cycles: 10000}");
   const std::string board = write_board("cli_stuck.yaml", t);
   CHECK(run_cli("simulate --board " + board + " -o " SM_TEST_TMP "/cli_stuck") == 1);

@@ -12,14 +12,17 @@ namespace sm::test {
 inline std::string two_camera_rig(const std::string& t1, const std::string& extra1 = "",
                                   const std::string& distortion1 = "[-0.05, 0.01, 0, 0, 0]",
                                   const std::string& r1 = "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]") {
-  const std::string common = "    width: 48\n    height: 32\n"
-                             "    K: [[60, 0, 23.5], [0, 60, 15.5], [0, 0, 1]]\n";
+  const std::string common =
+      "    width: 48\n    height: 32\n"
+      "    K: [[60, 0, 23.5], [0, 60, 15.5], [0, 0, 1]]\n";
   return "name: test rig\ncameras:\n"
-         "  - name: base\n" + common +
+         "  - name: base\n" +
+         common +
          "    distortion: [0, 0, 0, 0, 0]\n    R: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n"
          "    t: [0, 0, 0]\n"
-         "  - name: other\n" + common + "    distortion: " + distortion1 + "\n    R: " + r1 +
-         "\n    t: " + t1 + "\n" + extra1;
+         "  - name: other\n" +
+         common + "    distortion: " + distortion1 + "\n    R: " + r1 + "\n    t: " + t1 + "\n" +
+         extra1;
 }
 
 }  // namespace sm::test

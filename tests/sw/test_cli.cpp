@@ -49,7 +49,8 @@ TEST_CASE("run on the built-in scene writes disparity PNGs and a report", "[cli]
   for (const char* f : {"run_disparity16.png", "run_disparity_color.png", "run_report.json"}) {
     CHECK(fs::exists(dir / "out" / f));
   }
-  const cv::Mat d = cv::imread((dir / "out" / "run_disparity16.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat d =
+      cv::imread((dir / "out" / "run_disparity16.png").string(), cv::IMREAD_UNCHANGED);
   CHECK(d.type() == CV_16UC1);
   CHECK(d.cols == 384);
   std::ifstream rep(dir / "out" / "run_report.json");
@@ -74,11 +75,13 @@ TEST_CASE("bad input exits with 2, names the field and writes nothing", "[cli][s
        "cannot read image"},
       {"images of different sizes", "run " + a + " " + b + " -b 1,0", "camera 1 is 30x24"},
       {"a window of 14", "run " + a + " " + a2 + " -b 1,0 -w 14", "window = 14"},
-      {"7 cameras", "run " + a + " " + a2 + " " + a2 + " " + a2 + " " + a2 + " " + a2 + " " + a2 +
-                        " -b 1,0 -b 2,0 -b 3,0 -b 4,0 -b 5,0 -b 6,0",
+      {"7 cameras",
+       "run " + a + " " + a2 + " " + a2 + " " + a2 + " " + a2 + " " + a2 + " " + a2 +
+           " -b 1,0 -b 2,0 -b 3,0 -b 4,0 -b 5,0 -b 6,0",
        "cameras = 7"},
       {"a disparity count of 0", "run " + a + " " + a2 + " -b 1,0 -d 0", "disparities = 0"},
-      {"a missing baseline", "run " + a + " " + a2 + " " + a2 + " -b 1,0", "--baseline: expected 2"},
+      {"a missing baseline", "run " + a + " " + a2 + " " + a2 + " -b 1,0",
+       "--baseline: expected 2"},
       {"a malformed baseline", "run " + a + " " + a2 + " -b 1x0", "--baseline #1 = '1x0'"},
       {"an unknown option", "run " + a + " " + a2 + " -b 1,0 --windw 3", "windw"},
       {"mismatched ground truth", "run " + a + " " + a2 + " -b 1,0 --ground-truth " + b_grey,

@@ -125,7 +125,8 @@ TEST_CASE("SSD refinement improves a deliberately perturbed homography", "[homog
   const Matrix3d h0 = hg::estimate(corners, clicked);
   auto corner_error = [&](const Matrix3d& m) {
     double worst = 0;
-    for (const auto& p : corners) worst = std::max(worst, (hg::apply(m, p) - hg::apply(h, p)).norm());
+    for (const auto& p : corners)
+      worst = std::max(worst, (hg::apply(m, p) - hg::apply(h, p)).norm());
     return worst;
   };
   const hg::RefineResult r = hg::refine_ssd(a, b, h0, hg::Region{100, 80, 540, 400});
@@ -154,15 +155,19 @@ TEST_CASE("parallel-plane homographies interpolate in 1/z, infinity included", "
   const Matrix3d hinf = k1 * r * k0.inverse();
   // Arbitrary scales (and a sign flip) as a DLT would return them.
   for (double z : {4.0, 25.0, 60.0, 400.0}) {
-    CHECK(rel_error(hg::interpolate_planes(-3.7 * h10, 0.2 * h100, 10, 100, z), plane_h(k0, k1, r, t, n, z)) < 1e-9);
-    CHECK(rel_error(hg::interpolate_planes(2.5 * h10, -0.4 * hinf, 10, INFINITY, z), plane_h(k0, k1, r, t, n, z)) < 1e-9);
+    CHECK(rel_error(hg::interpolate_planes(-3.7 * h10, 0.2 * h100, 10, 100, z),
+                    plane_h(k0, k1, r, t, n, z)) < 1e-9);
+    CHECK(rel_error(hg::interpolate_planes(2.5 * h10, -0.4 * hinf, 10, INFINITY, z),
+                    plane_h(k0, k1, r, t, n, z)) < 1e-9);
   }
   CHECK(rel_error(hg::interpolate_planes(h10, hinf, 10, INFINITY, INFINITY), hinf) < 1e-12);
-  REQUIRE_THROWS_WITH(hg::interpolate_planes(h10, h100, 10, 10, 20), Catch::Contains("z1 = z2 = 10"));
+  REQUIRE_THROWS_WITH(hg::interpolate_planes(h10, h100, 10, 10, 20),
+                      Catch::Contains("z1 = z2 = 10"));
   REQUIRE_THROWS_WITH(hg::interpolate_planes(h10, h100, -1, 10, 20), Catch::Contains("z1 = -1"));
 }
 
-TEST_CASE("planes of constant disparity of a rectified pair are the rectified table", "[homography][sw]") {
+TEST_CASE("planes of constant disparity of a rectified pair are the rectified table",
+          "[homography][sw]") {
   // Rectified pair, f = 400 px, B = 0.1 m: the wall at z1 = 8 m is shifted by f B / z1 = 5 px,
   // infinity not at all; planes are then 1 px apart and plane k sits at x - k.
   hg::PlanesScheme s;
@@ -177,7 +182,7 @@ TEST_CASE("planes of constant disparity of a rectified pair are the rectified ta
   s.disparities = 12;
   const hg::PlanesMapping m(s);
   CHECK(m.centre_displacement() == Approx(5.0));
-  CHECK(m.depth_of(5) == Approx(8.0));   // disparity 5 is the wall
+  CHECK(m.depth_of(5) == Approx(8.0));  // disparity 5 is the wall
   CHECK(std::isinf(m.depth_of(0)));
   for (int k = 0; k < 12; ++k) {
     CHECK((m.position(1, k, 17.25, 9.0) - Vector2d(17.25 - k, 9.0)).norm() < 1e-9);
@@ -187,7 +192,8 @@ TEST_CASE("planes of constant disparity of a rectified pair are the rectified ta
   REQUIRE_THROWS_WITH(hg::PlanesMapping(s), Catch::Contains("not two distinct planes"));
 }
 
-TEST_CASE("the ground-plane scheme steps 1 px along the epipolar line from the ground", "[homography][sw]") {
+TEST_CASE("the ground-plane scheme steps 1 px along the epipolar line from the ground",
+          "[homography][sw]") {
   // Rectified rig, cameras 1 and 2 at baselines 1 and 2 (B = 0.2 m), height 1.2 m, horizon at
   // cy = 20: the ground at row y has disparity B (y - cy) / h per unit baseline, so camera c sees
   // base pixel (x, y) at level d at x - b_c (B (y - cy) / h + d).

@@ -8,16 +8,16 @@
 using sm::lut::Baseline;
 
 TEST_CASE("rectified tables move each camera by its baseline times the disparity", "[lut][sw]") {
-  const auto t = sm::lut::rectified_table(40, 30, {Baseline{1, 0}, Baseline{-2, 0}, Baseline{0, 1},
-                                                   Baseline{0.5, -0.25}},
-                                          8, 3);
+  const auto t = sm::lut::rectified_table(
+      40, 30, {Baseline{1, 0}, Baseline{-2, 0}, Baseline{0, 1}, Baseline{0.5, -0.25}}, 8, 3);
   REQUIRE(t.num_cameras() == 5);
   REQUIRE(t.disparities() == 8);
   for (int k : {0, 4, 7}) {
     const int d = 3 + k;  // min_disparity 3
     for (int y : {0, 13, 29}) {
       for (int x : {0, 17, 39}) {
-        CHECK(t.at(0, k, x, y) == sm::GcEntry{static_cast<std::int16_t>(16 * x), static_cast<std::int16_t>(16 * y)});
+        CHECK(t.at(0, k, x, y) ==
+              sm::GcEntry{static_cast<std::int16_t>(16 * x), static_cast<std::int16_t>(16 * y)});
         CHECK(t.at(1, k, x, y).x16 == 16 * x - 16 * d);
         CHECK(t.at(1, k, x, y).y16 == 16 * y);
         CHECK(t.at(2, k, x, y).x16 == 16 * x + 32 * d);
@@ -54,7 +54,8 @@ TEST_CASE("entries beyond the margin saturate without changing any sample", "[lu
 }
 
 TEST_CASE("rectified table arguments are validated", "[lut][sw]") {
-  REQUIRE_THROWS_WITH(sm::lut::rectified_table(10, 10, {}, 4), Catch::Contains("table cameras = 1"));
+  REQUIRE_THROWS_WITH(sm::lut::rectified_table(10, 10, {}, 4),
+                      Catch::Contains("table cameras = 1"));
   REQUIRE_THROWS_WITH(sm::lut::rectified_table(10, 10, {Baseline{1, 0}}, 0),
                       Catch::Contains("table disparities = 0"));
   REQUIRE_THROWS_WITH(sm::lut::rectified_table(10, 10, {Baseline{1, 0}}, 4, -1),

@@ -31,13 +31,15 @@ namespace {
 
 sm::GcTable random_table(int w, int h, int cams, int disp, std::uint32_t salt) {
   auto g = sm::test::rng(salt);
-  std::uniform_int_distribution<int> xs(-16 * 256, 16 * (w - 1 + 256)), ys(-16 * 256, 16 * (h - 1 + 256));
+  std::uniform_int_distribution<int> xs(-16 * 256, 16 * (w - 1 + 256)),
+      ys(-16 * 256, 16 * (h - 1 + 256));
   sm::GcTable t(w, h, cams, disp);
   for (int c = 0; c < cams; ++c) {
     for (int k = 0; k < t.planes_of(c); ++k) {
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-          t.at(c, k, x, y) = sm::GcEntry{static_cast<std::int16_t>(xs(g)), static_cast<std::int16_t>(ys(g))};
+          t.at(c, k, x, y) =
+              sm::GcEntry{static_cast<std::int16_t>(xs(g)), static_cast<std::int16_t>(ys(g))};
         }
       }
     }
@@ -101,8 +103,10 @@ TEST_CASE("the binary table round-trips and its layout is as documented", "[lut_
   // Camera 2, plane 3, pixel (6, 4): plane index 1 + 4 + 3 = 8.
   const std::size_t at = 32 + 4 * ((8 * 5 + 4) * 7 + 6);
   const sm::GcEntry e = t.at(2, 3, 6, 4);
-  CHECK(static_cast<std::int16_t>(static_cast<unsigned char>(b[at]) | (static_cast<unsigned char>(b[at + 1]) << 8)) == e.x16);
-  CHECK(static_cast<std::int16_t>(static_cast<unsigned char>(b[at + 2]) | (static_cast<unsigned char>(b[at + 3]) << 8)) == e.y16);
+  CHECK(static_cast<std::int16_t>(static_cast<unsigned char>(b[at]) |
+                                  (static_cast<unsigned char>(b[at + 1]) << 8)) == e.x16);
+  CHECK(static_cast<std::int16_t>(static_cast<unsigned char>(b[at + 2]) |
+                                  (static_cast<unsigned char>(b[at + 3]) << 8)) == e.y16);
   CHECK(sm::lut_io::parse_table(b, "mem") == t);
   REQUIRE_THROWS_WITH(sm::lut_io::parse_table(b.substr(0, b.size() - 1), "f.smgc"),
                       Catch::Contains("f.smgc: file is") && Catch::Contains("bytes, expected"));
@@ -118,7 +122,8 @@ TEST_CASE("a table file pointing outside the margin is rejected naming the entry
   sm::GcTable t(8, 6, 2, 3);
   t.at(1, 2, 5, 4).x16 = static_cast<std::int16_t>(16 * (7 + 256) + 1);  // 1/16 px beyond the band
   REQUIRE_THROWS_WITH(sm::lut_io::parse_table(sm::lut_io::table_bytes(t), "bad.smgc"),
-                      Catch::Contains("bad.smgc") && Catch::Contains("camera 1 disparity 2 pixel (5, 4)") &&
+                      Catch::Contains("bad.smgc") &&
+                          Catch::Contains("camera 1 disparity 2 pixel (5, 4)") &&
                           Catch::Contains("4209"));
   t.at(1, 2, 5, 4).x16 = static_cast<std::int16_t>(16 * (7 + 256));  // on the band: legal
   CHECK_NOTHROW(sm::lut_io::parse_table(sm::lut_io::table_bytes(t), "ok.smgc"));
@@ -133,14 +138,15 @@ TEST_CASE("hex files hold {y16, x16} words in plane, row, column order", "[lut_i
   std::istringstream is(disp);
   for (std::string l; std::getline(is, l);) lines.push_back(l);
   REQUIRE(lines.size() == 2u * 2u * 3u);
-  CHECK(lines[(1 * 2 + 0) * 3 + 2] == "0002ffff");   // address (plane H + y) W + x
-  CHECK(lines[(0 * 2 + 1) * 3 + 0] == "00100000");   // plane 0 (0, 1): x16 = 0, y16 = 16
-  CHECK(base.substr(4 * 9, 9) == "f000f000\n");       // base (1, 1)
+  CHECK(lines[(1 * 2 + 0) * 3 + 2] == "0002ffff");  // address (plane H + y) W + x
+  CHECK(lines[(0 * 2 + 1) * 3 + 0] == "00100000");  // plane 0 (0, 1): x16 = 0, y16 = 16
+  CHECK(base.substr(4 * 9, 9) == "f000f000\n");     // base (1, 1)
   CHECK(sm::lut_io::table_hex_name("out/lut", 0) == "out/lut_cam0_base.hex");
   CHECK(sm::lut_io::table_hex_name("out/lut", 3) == "out/lut_cam3_disp.hex");
   const sm::GcTable r = random_table(9, 4, 3, 5, 22);
   sm::GcTable back(9, 4, 3, 5);
-  for (int c = 0; c < 3; ++c) sm::lut_io::parse_table_hex(sm::lut_io::table_hex(r, c), c, back, "hex");
+  for (int c = 0; c < 3; ++c)
+    sm::lut_io::parse_table_hex(sm::lut_io::table_hex(r, c), c, back, "hex");
   CHECK(back == r);
 }
 
@@ -151,7 +157,8 @@ TEST_CASE("the compact binary file round-trips", "[lut_io][sw]") {
   CHECK(b.size() == 40 + t.bytes());
   CHECK(sm::lut_io::parse_compact(b, "c") == t);
   std::string lines = sm::lut_io::compact_hex(t, 1);
-  CHECK(static_cast<std::size_t>(std::count(lines.begin(), lines.end(), '\n')) == 4 * t.nodes_of(1));
+  CHECK(static_cast<std::size_t>(std::count(lines.begin(), lines.end(), '\n')) ==
+        4 * t.nodes_of(1));
   // A translation is exact in the compact form: it expands to the rectified table.
   CHECK(sm::compact::expand(t) == sm::lut::rectified_table(50, 30, {{1, 0}, {-0.5, 2}}, 9, 2));
 }
@@ -178,7 +185,8 @@ TEST_CASE("an ideal rig gives the rectified table", "[rig][sw]") {
   // a pure shift by the baseline times the disparity (docs/pipeline.md), bit for bit.
   const sm::rig::Rig line = ideal_rig(40, 30, {{1, 0}, {-2, 0}});
   const sm::rig::RigMapping ml(line, 6, 1);
-  CHECK(sm::lut::table_from_mapping(ml) == sm::lut::rectified_table(40, 30, {{1, 0}, {-2, 0}}, 6, 1));
+  CHECK(sm::lut::table_from_mapping(ml) ==
+        sm::lut::rectified_table(40, 30, {{1, 0}, {-2, 0}}, 6, 1));
   const sm::rig::Rig ell = ideal_rig(40, 30, {{1, 0}, {0, 1}});
   const sm::rig::RigMapping me(ell, 5);
   CHECK(sm::lut::table_from_mapping(me) == sm::lut::rectified_table(40, 30, {{1, 0}, {0, 1}}, 5));
@@ -191,7 +199,8 @@ TEST_CASE("rig files: round trip and bad fields", "[rig][sw]") {
   const fs::path dir = scratch("sm_rig_");
   sm::rig::Rig r = ideal_rig(48, 32, {{1, 0}, {0, 1}});
   r.cameras[1].distortion = {-0.1, 0.02, 0.001, -0.002, 0.003};
-  r.cameras[2].R = Eigen::AngleAxisd(0.01, Eigen::Vector3d(0.3, 1, 0).normalized()).toRotationMatrix();
+  r.cameras[2].R =
+      Eigen::AngleAxisd(0.01, Eigen::Vector3d(0.3, 1, 0).normalized()).toRotationMatrix();
   write(dir / "r.yaml", sm::rig::to_yaml(r, "a comment\nsecond line"));
   const sm::rig::Rig back = sm::rig::load((dir / "r.yaml").string());
   REQUIRE(back.cameras.size() == 3);
@@ -199,12 +208,15 @@ TEST_CASE("rig files: round trip and bad fields", "[rig][sw]") {
   CHECK(back.cameras[2].R == r.cameras[2].R);  // 17 significant digits: exact
   CHECK(back.cameras[2].t == r.cameras[2].t);
   CHECK(back.select({"c2", "c0"}).cameras[0].name == "c2");
-  REQUIRE_THROWS_WITH(back.select({"c0", "nothere"}),
-                      Catch::Contains("camera 'nothere' is not in the rig 'ideal' (it has: c0, c1, c2)"));
+  REQUIRE_THROWS_WITH(
+      back.select({"c0", "nothere"}),
+      Catch::Contains("camera 'nothere' is not in the rig 'ideal' (it has: c0, c1, c2)"));
   const std::vector<std::pair<std::string, std::string>> bad{
       {rig_text(camera_yaml("left", 0)), "cameras = 1 is out of range [2, 6]"},
-      {rig_text(camera_yaml("left", 0) + camera_yaml("right", 0.1, false)), "camera 'right' K is missing"},
-      {rig_text(camera_yaml("left", 0) + "  -\n" + camera_yaml("right", 0.1)), "camera #1 is missing"},
+      {rig_text(camera_yaml("left", 0) + camera_yaml("right", 0.1, false)),
+       "camera 'right' K is missing"},
+      {rig_text(camera_yaml("left", 0) + "  -\n" + camera_yaml("right", 0.1)),
+       "camera #1 is missing"},
       {"name: x\n", "cameras is missing"},
       {rig_text(camera_yaml("left", 0) + camera_yaml("left", 0.1)), "name is used twice"},
       {rig_text(camera_yaml("left", 0) + camera_yaml("right", 0)), "the cameras coincide"},
@@ -227,9 +239,9 @@ TEST_CASE("lut and calibrate on the command line", "[lut][cli][sw]") {
     INFO(r.output);
     REQUIRE(r.code == 0);
     CHECK_THAT(r.output, Catch::Contains("compact form") && Catch::Contains("ratio"));
-    for (const char* f : {"lut.smgc", "lut.smcpt", "lut_cam0_base.hex", "lut_cam1_disp.hex",
-                          "lut_cam0_compact.hex", "lut_cam1_compact.hex", "lut_error.png",
-                          "lut_fig4.png", "lut_report.json"}) {
+    for (const char* f :
+         {"lut.smgc", "lut.smcpt", "lut_cam0_base.hex", "lut_cam1_disp.hex", "lut_cam0_compact.hex",
+          "lut_cam1_compact.hex", "lut_error.png", "lut_fig4.png", "lut_report.json"}) {
       CHECK(fs::exists(dir / "out" / f));
     }
     const sm::GcTable t = sm::lut_io::read_table((dir / "out" / "lut.smgc").string());
@@ -252,8 +264,9 @@ TEST_CASE("lut and calibrate on the command line", "[lut][cli][sw]") {
     bad.at(1, 3, 10, 20).y16 = -16 * 256 - 1;
     write(dir / "bad.smgc", sm::lut_io::table_bytes(bad));
     write(dir / "one.yaml", rig_text(camera_yaml("left", 0)));
-    write(dir / "hom.yaml", "scheme: planes\nwidth: 48\nheight: 32\nz1: 10\nz2: inf\ncameras:\n"
-                            "  - H1: [[1, 0, -3], [0, 1, 0], [0, 0, 1]]\n");
+    write(dir / "hom.yaml",
+          "scheme: planes\nwidth: 48\nheight: 32\nz1: 10\nz2: inf\ncameras:\n"
+          "  - H1: [[1, 0, -3], [0, 1, 0], [0, 0, 1]]\n");
     struct Case {
       const char* name;
       std::string args;
@@ -261,22 +274,26 @@ TEST_CASE("lut and calibrate on the command line", "[lut][cli][sw]") {
     };
     const std::string rig = (dir / "rig.yaml").string();
     const std::vector<Case> cases{
-        {"a missing camera", "lut --rig " + rig + " --cameras left,middle", "camera 'middle' is not in the rig"},
+        {"a missing camera", "lut --rig " + rig + " --cameras left,middle",
+         "camera 'middle' is not in the rig"},
         {"a rig of one camera", "lut --rig " + (dir / "one.yaml").string(), "cameras = 1"},
         {"a table outside the margin", "lut --table " + (dir / "bad.smgc").string(),
          "camera 1 disparity 3 pixel (10, 20)"},
         {"no source", "lut -d 8", "exactly one of --rig, --homographies, --table"},
-        {"a missing H2", "lut --homographies " + (dir / "hom.yaml").string(), "camera #1 H2 is missing"},
+        {"a missing H2", "lut --homographies " + (dir / "hom.yaml").string(),
+         "camera #1 H2 is missing"},
         {"257 disparities", "lut --rig " + rig + " -d 257", "disparities = 257"},
         {"three point pairs", "calibrate homography a.png b.png -p 0,0:1,1 -p 9,0:9,1 -p 0,9:1,9",
          "points = 3"},
         {"collinear points",
          "calibrate homography a.png b.png -p 0,0:1,1 -p 9,0:9,1 -p 19,0:1,9 -p 29,0:5,5",
          "source points are collinear"},
-        {"a malformed point", "calibrate homography a.png b.png -p 0,0-1,1", "--point #1 = '0,0-1,1'"},
+        {"a malformed point", "calibrate homography a.png b.png -p 0,0-1,1",
+         "--point #1 = '0,0-1,1'"},
     };
     for (const Case& c : cases) {
-      const Result r = run(c.args + " -o " + out + (std::string(c.args).rfind("calibrate", 0) == 0 ? "/h.yaml" : ""));
+      const Result r = run(c.args + " -o " + out +
+                           (std::string(c.args).rfind("calibrate", 0) == 0 ? "/h.yaml" : ""));
       INFO(c.name << ": " << r.output);
       CHECK(r.code == 2);
       CHECK_THAT(r.output, Catch::Contains(c.message));

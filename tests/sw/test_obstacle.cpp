@@ -223,7 +223,8 @@ TEST_CASE("bad detector input is rejected naming the field", "[obstacle][sw]") {
   REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("min_height_m = 0"));
   o = {};
   o.max_range_m = 4;
-  REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("max_range_m = 4 must be finite and exceed min_range_m = 5"));
+  REQUIRE_THROWS_WITH(o.validate(),
+                      Catch::Contains("max_range_m = 4 must be finite and exceed min_range_m = 5"));
   o = {};
   o.hough.step = 0;
   REQUIRE_THROWS_WITH(o.validate(), Catch::Contains("hough step = 0"));

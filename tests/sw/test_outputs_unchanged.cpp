@@ -44,8 +44,8 @@ std::string pixel_hash(const fs::path& png) {
 
 /// The report without what changes from run to run (wall time, speed, paths).
 json stable_figures(json j) {
-  for (const char* k : {"outputs", "simulation", "timings_ms", "golden_mpds_per_s", "source",
-                      "ground_truth"}) {
+  for (const char* k :
+       {"outputs", "simulation", "timings_ms", "golden_mpds_per_s", "source", "ground_truth"}) {
     j.erase(k);
   }
   if (j.contains("inputs")) {
@@ -91,8 +91,8 @@ void check_case(const std::string& name, const json& now) {
     return;
   }
   REQUIRE(base.contains(name));
-  INFO("case " << name << " differs from " << kBaseline.string() << "\nrecorded: "
-               << base[name].dump() << "\nnow:      " << now.dump());
+  INFO("case " << name << " differs from " << kBaseline.string()
+               << "\nrecorded: " << base[name].dump() << "\nnow:      " << now.dump());
   CHECK(base[name] == now);
 }
 
@@ -117,7 +117,9 @@ TEST_CASE("run on the built-in scene and on Tsukuba: outputs as recorded", "[out
     WARN("SKIPPED: Tsukuba not found under " << t.string() << " (set SM_SHARED_DATA)");
     return;
   }
-  auto view = [&t](int c) { return (t / ("scene1.row3.col" + std::to_string(c) + ".ppm")).string(); };
+  auto view = [&t](int c) {
+    return (t / ("scene1.row3.col" + std::to_string(c) + ".ppm")).string();
+  };
   const std::string args = "run " + view(3) + " " + view(4) + " " + view(5) + " " + view(2) + " " +
                            view(1) + " -b 1,0 -b 2,0 -b -1,0 -b -2,0 -d 16 --ground-truth " +
                            (t / "truedisp.row3.col3.pgm").string() + " --gt-scale 16";

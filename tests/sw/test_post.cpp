@@ -22,7 +22,7 @@ sm::MinFindOut mf(std::uint16_t d, std::uint32_t l, std::uint32_t c, std::uint32
 }  // namespace
 
 TEST_CASE("parabola sub-pixel offsets worked out by hand", "[subpixel][sw]") {
-  CHECK(sm::post::subpixel_offset16(mf(5, 20, 10, 20)) == 0);   // symmetric
+  CHECK(sm::post::subpixel_offset16(mf(5, 20, 10, 20)) == 0);  // symmetric
   // left 10, best 0, right 30: vertex at (10 - 30) / (2 * 40) = -0.25 px = -4/16
   CHECK(sm::post::subpixel_offset16(mf(5, 10, 0, 30)) == -4);
   CHECK(sm::post::subpixel_offset16(mf(5, 30, 0, 10)) == 4);
@@ -37,9 +37,12 @@ TEST_CASE("parabola sub-pixel offsets worked out by hand", "[subpixel][sw]") {
 
 TEST_CASE("a sampled parabola's vertex is recovered to 1/32 px", "[subpixel][sw]") {
   for (double v = 4.5; v < 5.5; v += 0.01) {
-    auto f = [&](int d) { return static_cast<std::uint32_t>(std::lround(1000 * (d - v) * (d - v))); };
+    auto f = [&](int d) {
+      return static_cast<std::uint32_t>(std::lround(1000 * (d - v) * (d - v)));
+    };
     const int d = static_cast<int>(std::lround(v));
-    const int off = sm::post::subpixel_offset16(mf(static_cast<std::uint16_t>(d), f(d - 1), f(d), f(d + 1)));
+    const int off =
+        sm::post::subpixel_offset16(mf(static_cast<std::uint16_t>(d), f(d - 1), f(d), f(d + 1)));
     INFO("vertex " << v);
     REQUIRE(std::abs(d + off / 16.0 - v) <= 1.0 / 32 + 0.003);
   }

@@ -34,8 +34,10 @@ cv::Mat board_view(int side, double tilt) {
   const float s = static_cast<float>(side);
   const cv::Point2f src[4] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
   const float d = static_cast<float>(tilt) * s;
-  const cv::Point2f dst[4] = {{0.15f * s + d, 0.2f * s}, {0.85f * s - d, 0.2f * s + d},
-                              {0.85f * s, 0.8f * s - d}, {0.15f * s, 0.8f * s}};
+  const cv::Point2f dst[4] = {{0.15f * s + d, 0.2f * s},
+                              {0.85f * s - d, 0.2f * s + d},
+                              {0.85f * s, 0.8f * s - d},
+                              {0.15f * s, 0.8f * s}};
   cv::Mat out;
   cv::warpPerspective(flat, out, cv::getPerspectiveTransform(src, dst), cv::Size(side, side),
                       cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(255));
@@ -44,9 +46,10 @@ cv::Mat board_view(int side, double tilt) {
 
 }  // namespace
 
-TEST_CASE("calibrate chessboard reports each image, searches large ones downscaled, and refuses "
-          "cameras that coincide",
-          "[cli][calibrate][refuse][sw]") {
+TEST_CASE(
+    "calibrate chessboard reports each image, searches large ones downscaled, and refuses "
+    "cameras that coincide",
+    "[cli][calibrate][refuse][sw]") {
   const fs::path dir = sm::test::fresh_dir("sm_refuse_calib_");
   std::string images;
   for (int v = 0; v < 3; ++v) {
@@ -79,7 +82,8 @@ TEST_CASE("calibrate chessboard reports each image, searches large ones downscal
                                                    " -o " + (dir / "rig.yaml").string());
   INFO(rb.output);
   CHECK(rb.code == 2);
-  CHECK_THAT(rb.output, Catch::StartsWith("error: image '" + big.string() + "' is 3000x3000: "
+  CHECK_THAT(rb.output, Catch::StartsWith("error: image '" + big.string() +
+                                          "' is 3000x3000: "
                                           "larger than the 2048x2048 px the tables support"));
   CHECK_FALSE(fs::exists(dir / "rig.yaml"));
   fs::remove_all(dir);

@@ -147,38 +147,42 @@ TEST_CASE("images that are not 8-bit, transparent, truncated or too large are re
           "[cli][refuse][sw]") {
   const fs::path dir = images();
   const std::string a = (dir / "a.png").string();
-  const auto pair = [&](const char* other) { return "run " + a + " " + (dir / other).string() + " -b 1,0"; };
+  const auto pair = [&](const char* other) {
+    return "run " + a + " " + (dir / other).string() + " -b 1,0";
+  };
   check_refused(
       {
-          {"16-bit", pair("deep.png"), "image '" + (dir / "deep.png").string() +
-                                            "' (camera 1) is 16-bit"},
+          {"16-bit", pair("deep.png"),
+           "image '" + (dir / "deep.png").string() + "' (camera 1) is 16-bit"},
           {"float", pair("float.tiff"), "is 32-bit float"},
           {"transparent", pair("transparent.png"), "has transparent pixels (alpha down to 10)"},
-          {"truncated JPEG", "run " + (dir / "whole.jpg").string() + " " +
-                                 (dir / "cut.jpg").string() + " -b 1,0",
+          {"truncated JPEG",
+           "run " + (dir / "whole.jpg").string() + " " + (dir / "cut.jpg").string() + " -b 1,0",
            "is a truncated JPEG"},
-          {"damaged JPEG", "run " + (dir / "whole.jpg").string() + " " +
-                               (dir / "damaged.jpg").string() + " -b 1,0",
+          {"damaged JPEG",
+           "run " + (dir / "whole.jpg").string() + " " + (dir / "damaged.jpg").string() + " -b 1,0",
            "' (camera 1) is damaged (the decoder says: Corrupt JPEG data"},
           {"header beyond the decoder's limits", pair("huge.ppm"), "OpenCV refused it"},
-          {"truncated PNG", pair("cut.png"), "cannot read image '" + (dir / "cut.png").string() +
-                                                 "' (camera 1) (not an image OpenCV decodes: "
-                                                 "libpng error: PNG input buffer is incomplete"},
-          {"truncated PGM", pair("cut.pgm"), "cannot read image '" + (dir / "cut.pgm").string() +
-                                                 "' (camera 1) (not an image OpenCV decodes: "
-                                                 "Unexpected end of input stream)"},
-          {"truncated JPEG for a homography", "calibrate homography " +
-                                                  (dir / "whole.jpg").string() + " " +
-                                                  (dir / "cut.jpg").string() +
-                                                  " -p 0,0:0,0 -p 9,0:9,0 -p 0,9:0,9 -p 9,9:9,9 "
-                                                  "--region 0,0,20,20",
+          {"truncated PNG", pair("cut.png"),
+           "cannot read image '" + (dir / "cut.png").string() +
+               "' (camera 1) (not an image OpenCV decodes: "
+               "libpng error: PNG input buffer is incomplete"},
+          {"truncated PGM", pair("cut.pgm"),
+           "cannot read image '" + (dir / "cut.pgm").string() +
+               "' (camera 1) (not an image OpenCV decodes: "
+               "Unexpected end of input stream)"},
+          {"truncated JPEG for a homography",
+           "calibrate homography " + (dir / "whole.jpg").string() + " " +
+               (dir / "cut.jpg").string() +
+               " -p 0,0:0,0 -p 9,0:9,0 -p 0,9:0,9 -p 9,9:9,9 "
+               "--region 0,0,20,20",
            "is a truncated JPEG"},
       },
       dir / "out");
   // A whole JPEG and an opaque alpha channel are fine; the alpha channel is dropped with a note.
-  const sm::test::CliResult j = run_cli("run " + (dir / "whole.jpg").string() + " " +
-                                        (dir / "whole2.jpg").string() + " -b 1,0 -d 4 -o " +
-                                        (dir / "j").string());
+  const sm::test::CliResult j =
+      run_cli("run " + (dir / "whole.jpg").string() + " " + (dir / "whole2.jpg").string() +
+              " -b 1,0 -d 4 -o " + (dir / "j").string());
   INFO(j.output);
   CHECK(j.code == 0);
   const sm::test::CliResult o = run_cli(pair("opaque.png") + " -d 4 -o " + (dir / "o").string());
@@ -205,9 +209,9 @@ TEST_CASE("a command that fails writes none of its outputs and no temporaries",
   CHECK(left == std::vector<std::string>{"run_report.json"});
   // calibrate homography -o DIR: refused before any work, no DIR.tmp.
   const std::string a = (dir / "a.png").string();
-  const sm::test::CliResult h = run_cli("calibrate homography " + a + " " + a +
-                                        " -p 0,0:0,0 -p 9,0:9,0 -p 0,9:0,9 -p 9,9:9,9 -o " +
-                                        out.string());
+  const sm::test::CliResult h =
+      run_cli("calibrate homography " + a + " " + a +
+              " -p 0,0:0,0 -p 9,0:9,0 -p 0,9:0,9 -p 9,9:9,9 -o " + out.string());
   INFO(h.output);
   CHECK(h.code == 2);
   CHECK_THAT(h.output, Catch::Contains("is a directory"));
@@ -236,8 +240,8 @@ TEST_CASE("running out of memory is a clear error, exit 2, nothing written", "[c
   std::string rig = sm::test::two_camera_rig("[-0.1, 0, 0]");
   for (const char* from : {"width: 48", "height: 32"}) {
     for (auto at = rig.find(from); at != std::string::npos; at = rig.find(from)) {
-      rig.replace(at, std::string(from).size(), std::string(from).substr(0, 7) == "width: " ?
-                                                    "width: 2048" : "height: 2048");
+      rig.replace(at, std::string(from).size(),
+                  std::string(from).substr(0, 7) == "width: " ? "width: 2048" : "height: 2048");
     }
   }
   std::ofstream((dir / "rig.yaml").string()) << rig;

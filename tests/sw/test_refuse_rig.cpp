@@ -27,8 +27,8 @@ namespace {
 const char* kT1 = "[-0.1, 0, 0]";  // camera 1 0.1 units to the right of the base
 
 sm::rig::Rig load_text(const std::string& text) {
-  const fs::path p = fs::temp_directory_path() /
-                      ("sm_refuse_rig_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path p =
+      fs::temp_directory_path() / ("sm_refuse_rig_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << text;
   return sm::rig::load(p.string());
 }
@@ -71,8 +71,8 @@ TEST_CASE("the rectified view is optional, not spelled as a value, and range-che
                     Catch::Contains("rectified.focal_px = 0 is out of range"));
   const sm::rig::Rig given = load_text("rectified: {cx: 0}\n" + two_camera_rig(kT1));
   CHECK(sm::rig::rectify(given).K(0, 2) == 0.0);
-  const fs::path p = fs::temp_directory_path() /
-                      ("sm_refuse_rig_round_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path p =
+      fs::temp_directory_path() / ("sm_refuse_rig_round_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(p) << sm::rig::to_yaml(given);
   CHECK(sm::rig::load(p.string()).rectified.cx == 0.0);
 }
@@ -92,7 +92,8 @@ TEST_CASE("a lens whose distortion folds over inside the used area is refused",
   // 1 + 3 k1 r^2 = 0 at r = 0.408; the 48x32 view at f = 60 reaches r = 0.48 in its corners.
   CHECK_THROWS_WITH(sm::rig::RigMapping(folded, 8),
                     Catch::Contains("camera 'other' distortion (k1 = -2") &&
-                        Catch::Contains("folds over") && Catch::Contains("stops growing at r = 0.40"));
+                        Catch::Contains("folds over") &&
+                        Catch::Contains("stops growing at r = 0.40"));
   const sm::rig::Rig mild = load_text(two_camera_rig(kT1, "", "[-0.3, 0, 0, 0, 0]"));
   CHECK_NOTHROW(sm::rig::RigMapping(mild, 8));
 }
@@ -148,8 +149,10 @@ TEST_CASE("lut refuses points behind a camera and entries beyond the margin unle
   CHECK_FALSE(fs::exists(out));
   // Allowed: written, the counts printed without --report, and the compact report says which
   // entries it cannot represent instead of a worst error of 0.
-  r = sm::test::run_cli("lut --rig " + rig + " -d 4 --min-disparity 300 --allow-outside --report "
-                        "-o " + out);
+  r = sm::test::run_cli("lut --rig " + rig +
+                        " -d 4 --min-disparity 300 --allow-outside --report "
+                        "-o " +
+                        out);
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("beyond the 256 px margin") &&
@@ -182,9 +185,10 @@ TEST_CASE("table files with another header version or reserved word are refused"
 TEST_CASE("homography files refuse unknown and repeated keys and non-finite numbers",
           "[cli][lut][refuse][sw]") {
   const fs::path dir = sm::test::fresh_dir("sm_refuse_hom_");
-  const std::string good = "scheme: planes\nwidth: 48\nheight: 32\nz1: 10\nz2: inf\ncameras:\n"
-                           "  - H1: [[1, 0, -3], [0, 1, 0], [0, 0, 1]]\n"
-                           "    H2: [[1, 0, -0.3], [0, 1, 0], [0, 0, 1]]\n";
+  const std::string good =
+      "scheme: planes\nwidth: 48\nheight: 32\nz1: 10\nz2: inf\ncameras:\n"
+      "  - H1: [[1, 0, -3], [0, 1, 0], [0, 0, 1]]\n"
+      "    H2: [[1, 0, -0.3], [0, 1, 0], [0, 0, 1]]\n";
   const std::string file = (dir / "hom.yaml").string(), out = (dir / "out").string();
   struct Case {
     std::string text;
@@ -199,7 +203,8 @@ TEST_CASE("homography files refuse unknown and repeated keys and non-finite numb
   };
   for (const Case& c : cases) {
     std::ofstream(file) << c.text;
-    const sm::test::CliResult r = sm::test::run_cli("lut --homographies " + file + " -d 4 -o " + out);
+    const sm::test::CliResult r =
+        sm::test::run_cli("lut --homographies " + file + " -d 4 -o " + out);
     INFO(c.text << r.output);
     CHECK(r.code == 2);
     CHECK_THAT(r.output, Catch::StartsWith("error: ") && Catch::Contains(c.message));

@@ -44,12 +44,13 @@ TEST_CASE("chessboard pair: the first table plane is initUndistortRectifyMap", "
   if (!have(list)) return;
   const auto views = sm::calib::read_image_list(list.string(), 2);
   REQUIRE(views.size() == 13);
-  const sm::calib::Calibration cal = sm::calib::calibrate_chessboard(views, {"left", "right"}, {9, 6, 1.0});
+  const sm::calib::Calibration cal =
+      sm::calib::calibrate_chessboard(views, {"left", "right"}, {9, 6, 1.0});
   const auto& rep = cal.report;
   std::cout << "chessboard pair: calibrateCamera RMS " << rep.camera_rms[0] << " / "
-            << rep.camera_rms[1] << " px, stereoCalibrate RMS " << rep.stereo_rms[0]
-            << " px over " << rep.stereo_views[0] << " views, rectified epipolar RMS "
-            << rep.rectified_y_rms[0] << " px" << std::endl;
+            << rep.camera_rms[1] << " px, stereoCalibrate RMS " << rep.stereo_rms[0] << " px over "
+            << rep.stereo_views[0] << " views, rectified epipolar RMS " << rep.rectified_y_rms[0]
+            << " px" << std::endl;
   CHECK(rep.camera_views[0] == 13);
   CHECK(rep.stereo_rms[0] < 1.0);
   CHECK(rep.rectified_y_rms[0] < 0.5);
@@ -70,7 +71,8 @@ TEST_CASE("chessboard pair: the first table plane is initUndistortRectifyMap", "
       cv::eigen2cv(cam.K, k);
       for (int i = 0; i < 5; ++i) dist.at<double>(i) = cam.distortion[static_cast<std::size_t>(i)];
       cv::eigen2cv(rect.camera_rotation(cal.rig, c), r);
-      cv::initUndistortRectifyMap(k, dist, r, kr, cv::Size(t.width(), t.height()), CV_32FC1, mx, my);
+      cv::initUndistortRectifyMap(k, dist, r, kr, cv::Size(t.width(), t.height()), CV_32FC1, mx,
+                                  my);
       const int shift = c == 0 ? 0 : d0;  // camera 1 sees plane d0 at (x - d0, y)
       double worst = 0.0;
       long compared = 0;
@@ -92,7 +94,8 @@ TEST_CASE("chessboard pair: the first table plane is initUndistortRectifyMap", "
   }
 }
 
-TEST_CASE("the compact form of the shipped rigs: <= 1/32 px and >= 50x smaller", "[compact][system]") {
+TEST_CASE("the compact form of the shipped rigs: <= 1/32 px and >= 50x smaller",
+          "[compact][system]") {
   int rigs = 0;
   for (const auto& f : fs::directory_iterator(kRigs)) {
     if (f.path().extension() != ".yaml") continue;
@@ -105,8 +108,9 @@ TEST_CASE("the compact form of the shipped rigs: <= 1/32 px and >= 50x smaller",
     const double full = 4.0 * 640 * 480 * (1 + 64.0 * (rig.cameras.size() - 1));
     const double ratio = full / static_cast<double>(ch.table.bytes());
     std::cout << f.path().filename().string() << ": compact " << ch.table.bytes() << " bytes (grid "
-              << (1 << ch.table.grid_shift()) << " px, segments of " << (1 << ch.table.segment_shift())
-              << "), full " << full << " bytes, ratio " << ratio << "x;";
+              << (1 << ch.table.grid_shift()) << " px, segments of "
+              << (1 << ch.table.segment_shift()) << "), full " << full << " bytes, ratio " << ratio
+              << "x;";
     for (std::size_t c = 0; c < ch.evaluation.cameras.size(); ++c) {
       const auto& e = ch.evaluation.cameras[c];
       std::cout << " camera " << c << " worst " << e.max16 << " mean " << e.mean16 << "/16 px;";
@@ -191,9 +195,10 @@ TEST_CASE("ground-plane scheme: the rendered road lands on disparity 0", "[groun
   const double frac = static_cast<double>(within) / static_cast<double>(total);
   std::cout << "ground-plane scheme: ground homography worst error DLT " << geo_dlt
             << " px -> refined " << geo << " px (SSD RMS " << ref.rms_before << " -> "
-            << ref.rms_after << "); road pixels below the horizon within 0.5 px of disparity 0: "
-            << 100.0 * frac << " % of " << total << ", mean |d| " << sum / static_cast<double>(total)
-            << " px" << std::endl;
+            << ref.rms_after
+            << "); road pixels below the horizon within 0.5 px of disparity 0: " << 100.0 * frac
+            << " % of " << total << ", mean |d| " << sum / static_cast<double>(total) << " px"
+            << std::endl;
   CHECK(geo < 0.1);
   CHECK(geo < geo_dlt);
   CHECK(frac >= 0.99);

@@ -42,7 +42,8 @@ bool have(const std::vector<std::string>& files) {
 
 sm::eval::Scores evaluate(const Case& c, bool subpixel) {
   std::vector<sm::RgbImage> cams;
-  for (const auto& f : c.files) cams.push_back(sm::io::downscale(sm::io::read_rgb(f, "test"), c.downscale));
+  for (const auto& f : c.files)
+    cams.push_back(sm::io::downscale(sm::io::read_rgb(f, "test"), c.downscale));
   sm::PipelineParams p;  // the defaults: one parameter set for every real data set
   p.num_cameras = static_cast<int>(cams.size());
   p.width = cams[0].width();

@@ -63,10 +63,9 @@ inline constexpr Layout<2> kMark{"mark_t",
                                  {{{"sof", 1}, {"eol", 1}}}};
 inline constexpr int kMarkBits = kMark.bits();
 
-inline constexpr Layout<2> kRgbBeat{
-    "rgb_beat_t",
-    "Camera pixel: R [23:16], G [15:8], B [7:0].",
-    {{{"m", kMarkBits, false, "mark_t"}, {"rgb", 24}}}};
+inline constexpr Layout<2> kRgbBeat{"rgb_beat_t",
+                                    "Camera pixel: R [23:16], G [15:8], B [7:0].",
+                                    {{{"m", kMarkBits, false, "mark_t"}, {"rgb", 24}}}};
 inline constexpr Layout<2> kGreyBeat{
     "grey_beat_t", "", {{{"m", kMarkBits, false, "mark_t"}, {"grey", l::kGreyBits}}}};
 inline constexpr Layout<2> kRespBeat{

@@ -63,7 +63,8 @@ void put(T& port, int lsb, int width, std::uint64_t v) {
 template <typename T>
 std::uint64_t get(const T& port, int lsb, int width) {
   if constexpr (std::is_integral_v<T>) {
-    return (static_cast<std::uint64_t>(port) >> lsb) & (width >= 64 ? ~0ull : ((1ull << width) - 1));
+    return (static_cast<std::uint64_t>(port) >> lsb) &
+           (width >= 64 ? ~0ull : ((1ull << width) - 1));
   } else {
     return get_bits(const_cast<T&>(port).data(), lsb, width);
   }

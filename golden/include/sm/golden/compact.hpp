@@ -15,10 +15,10 @@
 
 namespace sm::compact {
 
-inline constexpr int kFracBits = 16;           ///< fractional bits of node positions and steps
-inline constexpr int kMinGridShift = 2;        ///< node spacing 2^g px, g in 2..6 (4..64 px)
+inline constexpr int kFracBits = 16;     ///< fractional bits of node positions and steps
+inline constexpr int kMinGridShift = 2;  ///< node spacing 2^g px, g in 2..6 (4..64 px)
 inline constexpr int kMaxGridShift = 6;
-inline constexpr int kMaxSegmentShift = 8;     ///< 2^t disparities per segment, t in 0..8
+inline constexpr int kMaxSegmentShift = 8;  ///< 2^t disparities per segment, t in 0..8
 /// |node position| <= kPosLimit (just under 4096 px): fits signed 29 bits.
 inline constexpr std::int32_t kPosLimit = (std::int32_t{1} << 28) - 1;
 /// |node step| <= kStepLimit (just under 256 px per disparity): fits signed 25 bits.

@@ -8,18 +8,18 @@
 namespace sm::limits {
 
 // Cameras and image geometry.
-inline constexpr int kMinCameras = 2;     ///< base camera + at least one other
-inline constexpr int kMaxCameras = 6;     ///< as the CMU machine
-inline constexpr int kMaxWidth = 2048;    ///< px
-inline constexpr int kMaxHeight = 2048;   ///< px
-inline constexpr int kGreyBits = 8;       ///< digitizer output, unsigned
+inline constexpr int kMinCameras = 2;    ///< base camera + at least one other
+inline constexpr int kMaxCameras = 6;    ///< as the CMU machine
+inline constexpr int kMaxWidth = 2048;   ///< px
+inline constexpr int kMaxHeight = 2048;  ///< px
+inline constexpr int kGreyBits = 8;      ///< digitizer output, unsigned
 
 // LoG convolver.
-inline constexpr int kMinLogSize = 3;     ///< odd kernel side, px
+inline constexpr int kMinLogSize = 3;  ///< odd kernel side, px
 inline constexpr int kMaxLogSize = 15;
-inline constexpr int kLogPosSum = 1024;   ///< target sum of the positive coefficients
-inline constexpr int kLogCoefBits = 12;   ///< signed coefficient width
-inline constexpr int kLogRespBits = 20;   ///< signed response width (|resp| <= 255 * positive sum)
+inline constexpr int kLogPosSum = 1024;  ///< target sum of the positive coefficients
+inline constexpr int kLogCoefBits = 12;  ///< signed coefficient width
+inline constexpr int kLogRespBits = 20;  ///< signed response width (|resp| <= 255 * positive sum)
 inline constexpr double kMinLogSigma = 0.5;
 inline constexpr double kMaxLogSigma = 4.0;
 
@@ -32,20 +32,21 @@ inline constexpr int kCodeZero = 1 << (kCodeBits - 1);  ///< code of a zero resp
 inline constexpr int kMaxCompressScale = 32767;
 
 // Geometry compensation.
-inline constexpr int kSubpixBits = 4;                 ///< table coordinates in 1/16 px
+inline constexpr int kSubpixBits = 4;  ///< table coordinates in 1/16 px
 inline constexpr int kSubpix = 1 << kSubpixBits;
-inline constexpr int kGcCoordBits = 16;               ///< signed table entry width per axis
-inline constexpr int kGcMargin = 256;                 ///< px a table may point outside the image
-inline constexpr int kSampleBits = kCodeBits + kSubpixBits;  ///< re-projected sample, 4.4 fixed point
+inline constexpr int kGcCoordBits = 16;  ///< signed table entry width per axis
+inline constexpr int kGcMargin = 256;    ///< px a table may point outside the image
+inline constexpr int kSampleBits =
+    kCodeBits + kSubpixBits;  ///< re-projected sample, 4.4 fixed point
 
 // Matching.
 inline constexpr int kMinDisparities = 1;
 inline constexpr int kMaxDisparities = 256;
-inline constexpr int kDispBits = 8;                   ///< disparity index 0..255
-inline constexpr int kMinWindow = 1;                  ///< odd SSAD window side
+inline constexpr int kDispBits = 8;   ///< disparity index 0..255
+inline constexpr int kMinWindow = 1;  ///< odd SSAD window side
 inline constexpr int kMaxWindow = 13;
-inline constexpr int kSadBits = 11;                   ///< <= (kMaxCameras-1) * 240 = 1200
-inline constexpr int kSsadBits = 18;                  ///< <= 1200 * 13 * 13 = 202800
+inline constexpr int kSadBits = 11;   ///< <= (kMaxCameras-1) * 240 = 1200
+inline constexpr int kSsadBits = 18;  ///< <= 1200 * 13 * 13 = 202800
 inline constexpr std::uint32_t kSsadNone = (1u << kSsadBits) - 1;  ///< "no such value" sentinel
 
 // Host output.

@@ -23,14 +23,14 @@ namespace sm {
 
 /// \brief The user-facing parameters of one pipeline configuration; validate() names bad fields.
 struct PipelineParams {
-  int num_cameras = 2;        ///< 2..6, camera 0 is the base
-  int width = 0;              ///< px, 1..2048
-  int height = 0;             ///< px, 1..2048
-  int log_size = 11;          ///< odd LoG kernel side, 3..15
-  double log_sigma = 1.0;     ///< LoG sigma in px, 0.5..4.0
-  int compress_scale = 700;   ///< LoG response per code step near zero, 1..32767 (docs/pipeline.md)
-  int disparities = 64;       ///< disparity planes searched, 1..256
-  int window = 13;            ///< odd SSAD window side, 1..13
+  int num_cameras = 2;       ///< 2..6, camera 0 is the base
+  int width = 0;             ///< px, 1..2048
+  int height = 0;            ///< px, 1..2048
+  int log_size = 11;         ///< odd LoG kernel side, 3..15
+  double log_sigma = 1.0;    ///< LoG sigma in px, 0.5..4.0
+  int compress_scale = 700;  ///< LoG response per code step near zero, 1..32767 (docs/pipeline.md)
+  int disparities = 64;      ///< disparity planes searched, 1..256
+  int window = 13;           ///< odd SSAD window side, 1..13
 
   /// Throws std::invalid_argument naming the first bad field, its value and the legal range.
   void validate() const;
@@ -117,9 +117,11 @@ class GcTable {
 
  private:
   std::size_t offset(int camera, int d, int y) const {
-    const std::size_t plane = camera == 0 ? 0 : 1 + static_cast<std::size_t>(camera - 1) *
-                                                        static_cast<std::size_t>(disparities_) +
-                                                    static_cast<std::size_t>(d);
+    const std::size_t plane =
+        camera == 0
+            ? 0
+            : 1 + static_cast<std::size_t>(camera - 1) * static_cast<std::size_t>(disparities_) +
+                  static_cast<std::size_t>(d);
     return (plane * static_cast<std::size_t>(height_) + static_cast<std::size_t>(y)) *
            static_cast<std::size_t>(width_);
   }
@@ -171,7 +173,7 @@ class MinFindStream {
 
  private:
   int next_d_ = 0;
-  std::uint32_t prev_ = limits::kSsadNone;        // SSAD(d - 1)
+  std::uint32_t prev_ = limits::kSsadNone;         // SSAD(d - 1)
   std::uint32_t prefix_min2_ = limits::kSsadNone;  // min SSAD(0 .. d - 2)
   std::uint32_t before_ = limits::kSsadNone;       // min SSAD(0 .. best - 2)
   std::uint32_t after_ = limits::kSsadNone;        // min SSAD(best + 2 .. d - 1)

@@ -13,19 +13,19 @@
 namespace sm::calib {
 
 struct BoardOptions {
-  int cols = 9;          ///< inner corners per row
-  int rows = 6;          ///< inner corners per column
-  double square = 1.0;   ///< side of one square, world units (the rig's t is in these units)
+  int cols = 9;         ///< inner corners per row
+  int rows = 6;         ///< inner corners per column
+  double square = 1.0;  ///< side of one square, world units (the rig's t is in these units)
 };
 
 /// \brief One camera's and one pair's fit, and what was left out.
 struct CalibrationReport {
-  std::vector<double> camera_rms;          ///< calibrateCamera reprojection RMS per camera, px
-  std::vector<int> camera_views;           ///< views with the board found, per camera
-  std::vector<double> stereo_rms;          ///< stereoCalibrate RMS of (base, c), c >= 1, px
-  std::vector<int> stereo_views;           ///< views used per pair
-  std::vector<double> rectified_y_rms;     ///< RMS of y_c - y_0 - by d over the rectified corners
-  std::vector<std::string> skipped;        ///< "left07.jpg: board not found", ...
+  std::vector<double> camera_rms;       ///< calibrateCamera reprojection RMS per camera, px
+  std::vector<int> camera_views;        ///< views with the board found, per camera
+  std::vector<double> stereo_rms;       ///< stereoCalibrate RMS of (base, c), c >= 1, px
+  std::vector<int> stereo_views;        ///< views used per pair
+  std::vector<double> rectified_y_rms;  ///< RMS of y_c - y_0 - by d over the rectified corners
+  std::vector<std::string> skipped;     ///< "left07.jpg: board not found", ...
 };
 
 struct Calibration {

@@ -32,11 +32,11 @@ struct CameraError {
   double max16 = 0.0;
   double mean16 = 0.0;
   int worst_x = 0, worst_y = 0, worst_plane = 0;
-  int max_entry_diff16 = 0;          ///< max |expanded entry - full-table entry|, 1/16 px units
+  int max_entry_diff16 = 0;  ///< max |expanded entry - full-table entry|, 1/16 px units
   std::uint64_t entries_differing = 0;
   std::uint64_t entries = 0;
-  std::uint64_t non_finite = 0;      ///< exact positions behind the camera (not measured)
-  std::uint64_t beyond_margin = 0;   ///< exact positions beyond the table margin (not measured)
+  std::uint64_t non_finite = 0;     ///< exact positions behind the camera (not measured)
+  std::uint64_t beyond_margin = 0;  ///< exact positions beyond the table margin (not measured)
   /// Entries no table can represent (behind the camera or beyond the margin): not measured.
   std::uint64_t not_representable() const { return non_finite + beyond_margin; }
   /// Entries whose error max16 and mean16 describe; 0: there is no error figure at all.
@@ -53,8 +53,8 @@ struct Evaluation {
 /// base rows y = row_offset, row_offset + row_step, ... (all rows by default; a subset gives a
 /// lower bound of the worst error, used to screen candidates).
 std::vector<Evaluation> evaluate(const lut::Mapping& m,
-                                 const std::vector<compact::CompactTable>& tables,
-                                 int row_step = 1, int row_offset = 0);
+                                 const std::vector<compact::CompactTable>& tables, int row_step = 1,
+                                 int row_offset = 0);
 
 /// \brief The compact form chosen for a tolerance, and every candidate tried.
 struct Candidate {

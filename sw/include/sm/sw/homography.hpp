@@ -37,21 +37,21 @@ struct Region {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
-inline constexpr double kMinSigma = 0.1;  ///< px, smallest refinement smoothing
+inline constexpr double kMinSigma = 0.1;   ///< px, smallest refinement smoothing
 inline constexpr double kMaxSigma = 20.0;  ///< px, largest
 
 struct RefineOptions {
-  double sigma = 1.0;        ///< px, kMinSigma..kMaxSigma, Gaussian pre-smoothing of both images
+  double sigma = 1.0;  ///< px, kMinSigma..kMaxSigma, Gaussian pre-smoothing of both images
   int max_iterations = 50;
-  double tolerance = 1e-8;   ///< stop when the relative cost decrease is below this
+  double tolerance = 1e-8;  ///< stop when the relative cost decrease is below this
 };
 
 struct RefineResult {
-  Eigen::Matrix3d h;         ///< refined, unit Frobenius norm
-  double rms_before = 0.0;   ///< grey levels, RMS of I_other(H p) - I_base(p) over the region
+  Eigen::Matrix3d h;        ///< refined, unit Frobenius norm
+  double rms_before = 0.0;  ///< grey levels, RMS of I_other(H p) - I_base(p) over the region
   double rms_after = 0.0;
   int iterations = 0;
-  std::size_t pixels = 0;    ///< region pixels whose warp lies inside the other image at the end
+  std::size_t pixels = 0;  ///< region pixels whose warp lies inside the other image at the end
 };
 
 /// Levenberg-Marquardt on the 8 parameters of H (H(2,2) fixed after scaling) minimising
@@ -81,10 +81,10 @@ Eigen::Matrix3d interpolate_planes(const Eigen::Matrix3d& h1, const Eigen::Matri
 /// base camera's plane is the identity.
 struct PlanesScheme {
   int width = 0, height = 0;
-  double z1 = 0.0;                      ///< distance of plane 1 (only for depth_of)
-  double z2 = 0.0;                      ///< distance of plane 2, may be +infinity
-  std::vector<Eigen::Matrix3d> h1;      ///< per non-base camera: base -> camera for plane 1
-  std::vector<Eigen::Matrix3d> h2;      ///< per non-base camera: base -> camera for plane 2
+  double z1 = 0.0;                  ///< distance of plane 1 (only for depth_of)
+  double z2 = 0.0;                  ///< distance of plane 2, may be +infinity
+  std::vector<Eigen::Matrix3d> h1;  ///< per non-base camera: base -> camera for plane 1
+  std::vector<Eigen::Matrix3d> h2;  ///< per non-base camera: base -> camera for plane 2
   int disparities = 64;
   int min_disparity = 0;
 };
@@ -97,8 +97,8 @@ class PlanesMapping : public lut::Mapping {
   int num_cameras() const override { return static_cast<int>(s_.h1.size()) + 1; }
   int disparities() const override { return s_.disparities; }
   Eigen::Vector2d position(int camera, int plane, double x, double y) const override;
-  double weight(int plane) const;   ///< a_k
-  double depth_of(int plane) const; ///< 1 / (a_k (1/z1 - 1/z2) + 1/z2); infinity at a_k = 0
+  double weight(int plane) const;    ///< a_k
+  double depth_of(int plane) const;  ///< 1 / (a_k (1/z1 - 1/z2) + 1/z2); infinity at a_k = 0
   double centre_displacement() const { return d0_; }
 
  private:
@@ -117,7 +117,7 @@ struct GroundScheme {
   std::vector<Eigen::Matrix3d> ground;    ///< per non-base camera: base -> camera, ground plane
   std::vector<Eigen::Matrix3d> infinity;  ///< per non-base camera: base -> camera, plane at inf.
   int disparities = 64;
-  int min_disparity = 0;                  ///< may be negative (levels below the ground)
+  int min_disparity = 0;  ///< may be negative (levels below the ground)
 };
 
 class GroundMapping : public lut::Mapping {
@@ -134,8 +134,8 @@ class GroundMapping : public lut::Mapping {
 
  private:
   GroundScheme s_;
-  std::vector<Eigen::Matrix3d> inf_;   // H_inf per camera
-  std::vector<Eigen::Vector3d> epi_;   // scaled epipole per camera: H_ground = H_inf + e w^T
+  std::vector<Eigen::Matrix3d> inf_;  // H_inf per camera
+  std::vector<Eigen::Vector3d> epi_;  // scaled epipole per camera: H_ground = H_inf + e w^T
   Eigen::Vector3d w_;
 };
 

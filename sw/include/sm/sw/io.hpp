@@ -21,10 +21,10 @@ RgbImage read_rgb(const std::string& path, const std::string& role);
 /// channel counts throw std::runtime_error.
 Image<std::uint16_t> read_gt(const std::string& path);
 
-cv::Mat to_mat(const RgbImage& img);        ///< CV_8UC3, BGR
-cv::Mat to_mat(const GreyImage& img);       ///< CV_8UC1
+cv::Mat to_mat(const RgbImage& img);              ///< CV_8UC3, BGR
+cv::Mat to_mat(const GreyImage& img);             ///< CV_8UC1
 cv::Mat to_mat(const Image<std::uint16_t>& img);  ///< CV_16UC1
-RgbImage rgb_from_mat(const cv::Mat& bgr);  ///< CV_8UC3 or CV_8UC1 input
+RgbImage rgb_from_mat(const cv::Mat& bgr);        ///< CV_8UC3 or CV_8UC1 input
 
 /// Area-averaged downscale by an integer factor (1 = unchanged), as cv::resize INTER_AREA; a factor
 /// outside [1, 8] or larger than the image throws std::invalid_argument.

@@ -132,8 +132,8 @@ struct Detection {
   std::vector<std::optional<float>> free_range_m;
   /// 1 = road free up to the nearest obstacle of the column; all 0 in a blind frame.
   Image<std::uint8_t> free_space;
-  RoadRegion road;                 ///< the region road_seen is measured on
-  double road_seen = 0.0;          ///< processed share of the road region, 0..1
+  RoadRegion road;         ///< the region road_seen is measured on
+  double road_seen = 0.0;  ///< processed share of the road region, 0..1
   /// Why the frame is blind (the ground was not found, too little of the road was seen); empty
   /// when it is not. A blind frame vouches for no free space.
   std::string blind_reason;

@@ -26,7 +26,7 @@ struct Series {
   Rgb colour{0, 0, 0};
   Line line = Line::solid;
   Marker marker = Marker::none;
-  double width = 1.0;  ///< line width (PLplot units, about 1 px at 900 px wide)
+  double width = 1.0;       ///< line width (PLplot units, about 1 px at 900 px wide)
   bool right_axis = false;  ///< plotted against the right-hand y axis
 };
 
@@ -48,7 +48,7 @@ struct Axis {
 struct Figure {
   std::string title;
   Axis x, y;
-  std::optional<Axis> y2;  ///< right-hand axis for series with right_axis
+  std::optional<Axis> y2;      ///< right-hand axis for series with right_axis
   std::vector<Series> series;  ///< drawn in order: later series are drawn over earlier ones
   std::vector<Note> notes;
   int width = 900, height = 560;

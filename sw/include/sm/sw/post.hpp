@@ -15,9 +15,9 @@ int subpixel_offset16(const MinFindOut& m);
 
 /// \brief How the host turns min-finder outputs into a disparity image.
 struct DisparityOptions {
-  int min_disparity = 0;   ///< px of plane 0
-  bool subpixel = false;   ///< parabola interpolation
-  int uniqueness = 0;      ///< percent: invalid when (C2 - C1) * 100 < uniqueness * C1; 0 = off
+  int min_disparity = 0;  ///< px of plane 0
+  bool subpixel = false;  ///< parabola interpolation
+  int uniqueness = 0;     ///< percent: invalid when (C2 - C1) * 100 < uniqueness * C1; 0 = off
 };
 
 /// Disparity in 1/16 px (16 (min_disparity + d) + offset), kDispInvalid where rejected.

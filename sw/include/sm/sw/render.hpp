@@ -17,12 +17,12 @@ namespace sm::render {
 /// \brief Solid value-noise texture: grey = mean + contrast * noise, noise in [-1, 1].
 struct Texture {
   std::uint32_t seed = 1;
-  double cell = 0.05;     ///< m, size of the finest noise cell
-  int octaves = 4;        ///< each octave doubles the cell and halves the weight
-  double mean = 128.0;    ///< grey level
-  double contrast = 60.0; ///< grey levels
+  double cell = 0.05;      ///< m, size of the finest noise cell
+  int octaves = 4;         ///< each octave doubles the cell and halves the weight
+  double mean = 128.0;     ///< grey level
+  double contrast = 60.0;  ///< grey levels
   Rgb tint{255, 255, 255};
-  double gain = 0.5;      ///< weight of each coarser octave relative to the finer one (0.5: 1/f)
+  double gain = 0.5;  ///< weight of each coarser octave relative to the finer one (0.5: 1/f)
 };
 
 /// \brief Paint on a plane: the hit points with x in [x0, x1] and z in [z0, z1] (m, base-camera
@@ -33,8 +33,8 @@ struct Marking {
   double x1 = 0.075;
   double z0 = 0.0;
   double z1 = 1e9;
-  double dash = 0.0;          ///< m, 0 = solid line
-  double gap = 0.0;           ///< m
+  double dash = 0.0;  ///< m, 0 = solid line
+  double gap = 0.0;   ///< m
   double grey = 220.0;
   double texture_keep = 0.3;  ///< fraction of the plane texture's deviation kept on the paint
 };
@@ -54,9 +54,9 @@ struct Box {
   Eigen::Vector3d lo{-0.5, -0.5, 4};
   Eigen::Vector3d hi{0.5, 0.5, 5};
   Texture texture;
-  std::uint16_t id = 0;    ///< label written to Rendered::ids (0 = unlabelled)
-  int repeat_count = 1;    ///< 1..100000 copies
-  double repeat_z = 0.0;   ///< m between copies, > hi.z - lo.z when repeat_count > 1
+  std::uint16_t id = 0;   ///< label written to Rendered::ids (0 = unlabelled)
+  int repeat_count = 1;   ///< 1..100000 copies
+  double repeat_z = 0.0;  ///< m between copies, > hi.z - lo.z when repeat_count > 1
 };
 
 /// \brief An upright (truncated) cone standing on its base, axis along -y (up), e.g. a traffic
@@ -67,8 +67,8 @@ struct Cone {
   double top_radius = 0.025;       ///< m, 0..base_radius
   double height = 0.5;             ///< m, > 0
   Texture texture;
-  std::uint16_t id = 0;            ///< label written to Rendered::ids (0 = unlabelled)
-  bool band = true;                ///< reflective collar
+  std::uint16_t id = 0;  ///< label written to Rendered::ids (0 = unlabelled)
+  bool band = true;      ///< reflective collar
 };
 
 struct Scene {
@@ -90,10 +90,10 @@ struct Rig {
   int width = 384;
   int height = 288;
   double focal_px = 400.0;
-  double baseline_m = 0.1;                 ///< length of the unit baseline
-  std::vector<lut::Baseline> cameras;      ///< the non-base cameras, in unit baselines
-  int supersample = 3;                     ///< n x n rays per pixel
-  double noise_sigma = 1.0;                ///< grey levels of Gaussian sensor noise
+  double baseline_m = 0.1;             ///< length of the unit baseline
+  std::vector<lut::Baseline> cameras;  ///< the non-base cameras, in unit baselines
+  int supersample = 3;                 ///< n x n rays per pixel
+  double noise_sigma = 1.0;            ///< grey levels of Gaussian sensor noise
   std::uint32_t noise_seed = 7;
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();  ///< camera -> scene rotation
   Eigen::Vector3d position = Eigen::Vector3d::Zero();         ///< base camera centre, m
@@ -101,11 +101,11 @@ struct Rig {
 };
 
 struct Rendered {
-  std::vector<RgbImage> images;     ///< base first
-  Image<std::uint16_t> gt16;        ///< base disparity f B / z in 1/16 px, 0 = unknown (sky);
-                                    ///< z is the depth along the camera axis
-  Image<std::uint16_t> ids;         ///< id of the box or cone each base pixel centre sees, else 0
-  double max_disparity = 0.0;       ///< px, largest ground-truth disparity
+  std::vector<RgbImage> images;  ///< base first
+  Image<std::uint16_t> gt16;     ///< base disparity f B / z in 1/16 px, 0 = unknown (sky);
+                                 ///< z is the depth along the camera axis
+  Image<std::uint16_t> ids;      ///< id of the box or cone each base pixel centre sees, else 0
+  double max_disparity = 0.0;    ///< px, largest ground-truth disparity
 };
 
 Rendered render(const Scene& scene, const Rig& rig);

@@ -21,11 +21,11 @@ struct Camera {
   std::string name;
   int width = 0;
   int height = 0;
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();   ///< [fx 0 cx; 0 fy cy; 0 0 1], px
-  std::array<double, 5> distortion{};                ///< k1 k2 p1 p2 k3
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();   ///< rig (world) -> camera rotation
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();       ///< X_cam = R X_world + t
-  std::vector<std::string> images;                   ///< optional, for people
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< [fx 0 cx; 0 fy cy; 0 0 1], px
+  std::array<double, 5> distortion{};               ///< k1 k2 p1 p2 k3
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< rig (world) -> camera rotation
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();      ///< X_cam = R X_world + t
+  std::vector<std::string> images;                  ///< optional, for people
 
   Eigen::Vector3d centre() const;  ///< -R^T t, world units
   /// Pixel of a point in camera coordinates (distortion applied); NaN when z <= 0.
@@ -77,9 +77,9 @@ struct Rectification {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< rectified intrinsics (all cameras)
   int width = 0;
   int height = 0;
-  double unit_baseline = 1.0;                       ///< |C1 - C0|, world units
-  std::vector<Eigen::Vector3d> baseline;            ///< per camera: rectified (C_c - C_0) / unit
-  double x_angle_deg = 0.0;  ///< camera 1's baseline to the base's rows, 0..90 degrees
+  double unit_baseline = 1.0;             ///< |C1 - C0|, world units
+  std::vector<Eigen::Vector3d> baseline;  ///< per camera: rectified (C_c - C_0) / unit
+  double x_angle_deg = 0.0;               ///< camera 1's baseline to the base's rows, 0..90 degrees
   bool ambiguous_x = false;  ///< x_angle_deg within 5 degrees of 45: x_axis_warning() says so
   /// Rotation from camera c's frame into the rectified frame: what cv::initUndistortRectifyMap
   /// takes as R (with K as the new camera matrix).

@@ -50,7 +50,7 @@ struct Bound {
 struct Bounds {
   std::vector<Bound> limits;  ///< camera, front, matching, then table, merge, link if they apply
   std::vector<Bound> chains;  ///< matching per chain (named by its min-finder slot)
-  double peak_fps = 0;  ///< lanes x clock / (W x rows x D) per chain, lowest: no overheads
+  double peak_fps = 0;        ///< lanes x clock / (W x rows x D) per chain, lowest: no overheads
   /// The lowest limit.
   const Bound& lowest() const;
 };
@@ -65,7 +65,7 @@ struct Report {
   std::optional<double> cycles_per_frame, fps, mpds, ratio;
   double latency_cycles = 0, latency_first_cycles = 0;
   Bounds bounds;
-  std::string limit;  ///< name of the lowest bound
+  std::string limit;     ///< name of the lowest bound
   double bound_fps = 0;  ///< the lowest bound; ratio = fps / bound_fps
   std::string bottleneck, explanation;
   std::vector<ModuleReport> modules;

@@ -60,9 +60,9 @@ struct Route {
 
 struct Board {
   std::string name;
-  std::string source;         ///< file it was read from
-  double clock_mhz = 100.0;   ///< board clock
-  int frames = 3;             ///< frames to simulate
+  std::string source;        ///< file it was read from
+  double clock_mhz = 100.0;  ///< board clock
+  int frames = 3;            ///< frames to simulate
   /// Cycles without a beat moving before the watchdog fires; 0: automatic (4 camera frame
   /// periods, >= 1 M cycles), what a board file that does not give the field gets (it cannot
   /// give 0).
@@ -71,16 +71,16 @@ struct Board {
   int cameras = 2;
   int width = 0, height = 0;
   double pixel_clock_mhz = 0;
-  int h_blank = 0;            ///< pixel clocks per line outside the active pixels
-  int v_blank = 0;            ///< lines per frame outside the active lines
+  int h_blank = 0;                      ///< pixel clocks per line outside the active pixels
+  int v_blank = 0;                      ///< lines per frame outside the active lines
   std::string camera_mode = "trigger";  ///< trigger: a frame starts when the board can take it
   // pipeline
   PipelineParams params;
   int min_disparity = 0;
   // interconnect
-  int fifo_depth = 4;         ///< default depth of every input FIFO, beats
-  int link_width = 512;       ///< crossbar link width, bits
-  int link_latency = 0;       ///< crossbar cycles on top of the FIFO's own register
+  int fifo_depth = 4;    ///< default depth of every input FIFO, beats
+  int link_width = 512;  ///< crossbar link width, bits
+  int link_latency = 0;  ///< crossbar cycles on top of the FIFO's own register
   std::vector<Slot> slots;
   std::vector<Route> routes;
 

@@ -19,14 +19,14 @@ namespace sm::board {
 /// the min-finder output over its sub-range [d0, d1) with disp local to the sub-range, plus the
 /// SSAD of its first and last disparity and the minima without the first / without the last.
 struct MfExt {
-  MinFindOut mf;                         ///< disp is local: 0 .. d1 - d0 - 1
+  MinFindOut mf;                                 ///< disp is local: 0 .. d1 - d0 - 1
   std::uint32_t first = limits::kSsadNone;       ///< SSAD(d0)
   std::uint32_t last = limits::kSsadNone;        ///< SSAD(d1 - 1)
   std::uint32_t excl_first = limits::kSsadNone;  ///< min SSAD(d0 + 1 .. d1 - 1)
   std::uint32_t excl_last = limits::kSsadNone;   ///< min SSAD(d0 .. d1 - 2)
   friend bool operator==(const MfExt& a, const MfExt& b) {
-    return a.mf == b.mf && a.first == b.first && a.last == b.last &&
-           a.excl_first == b.excl_first && a.excl_last == b.excl_last;
+    return a.mf == b.mf && a.first == b.first && a.last == b.last && a.excl_first == b.excl_first &&
+           a.excl_last == b.excl_last;
   }
 };
 

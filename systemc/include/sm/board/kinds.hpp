@@ -28,8 +28,8 @@ using Ports = std::vector<std::pair<std::string, Stream>>;
 struct BuildContext {
   const Board& board;
   const Slot& slot;
-  FrameData& data;   ///< the golden replay; a factory may ask for what it needs (want_subrange)
-  FrameGate* gate;   ///< frame-buffer credits between the digitizer and the gcs
+  FrameData& data;  ///< the golden replay; a factory may ask for what it needs (want_subrange)
+  FrameGate* gate;  ///< frame-buffer credits between the digitizer and the gcs
 };
 
 /// How a kind takes part in a matching chain (lanes, disparity sub-range and stripe).

@@ -12,11 +12,11 @@
 namespace sm::board {
 
 struct SweepPoint {
-  std::string label;  ///< the swept value (or the board name)
+  std::string label;          ///< the swept value (or the board name)
   std::optional<double> fps;  ///< none: the point failed
   std::optional<double> mpds;
   std::optional<double> bound_fps;  ///< the lowest bound (docs/board.md "Bounds")
-  std::string limit;  ///< its name
+  std::string limit;                ///< its name
 };
 
 /// How the x axis of a sweep reads its labels: numbers (log2 when all are powers of two) or

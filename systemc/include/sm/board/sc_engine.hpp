@@ -17,8 +17,8 @@ namespace sm::board {
 constexpr unsigned kMaxQuantum = 1u << 20;
 
 struct ScOptions {
-  std::string trace;     ///< FST waveform file (sm/board/wave.hpp); empty: none
-  bool progress = false; ///< progress bar on stderr
+  std::string trace;      ///< FST waveform file (sm/board/wave.hpp); empty: none
+  bool progress = false;  ///< progress bar on stderr
   /// false: one SC_METHOD per module (the reference); true: one SC_METHOD ticking all modules
   /// (same cycles, fewer scheduler activations).
   bool fused = false;

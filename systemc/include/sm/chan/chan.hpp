@@ -55,7 +55,11 @@ template <typename T>
 class Buffer : public Channel {
  public:
   Buffer(std::string name, unsigned capacity, unsigned latency = 1)
-      : name_(std::move(name)), cap_(capacity), latency_(latency), mem_(capacity), ready_(capacity) {
+      : name_(std::move(name)),
+        cap_(capacity),
+        latency_(latency),
+        mem_(capacity),
+        ready_(capacity) {
     if (capacity < 1) throw std::invalid_argument("buffer '" + name_ + "': capacity must be >= 1");
     if (latency < 1) throw std::invalid_argument("buffer '" + name_ + "': latency must be >= 1");
   }
