@@ -52,11 +52,12 @@ module sm_chain #(
   `SM_ASSERT_INIT(num_cams_range, NumCams >= 2 && NumCams <= 6, "NumCams must be 2..6")
 
   localparam int unsigned CodeBits = sm_limits_pkg::CodeBits;
-  localparam int unsigned CodesBits = 2 + CodeBits * NumCams;
+  localparam int unsigned CodesBits = $bits(sm_pkg::mark_t) + CodeBits * NumCams;
   localparam int unsigned GreyBeatBits = $bits(sm_pkg::grey_beat_t);
-  localparam int unsigned GcBits = 3 + 8 + 8 * Lanes * (NumCams - 1);
-  localparam int unsigned SadBits = 3 + sm_limits_pkg::SadBits * Lanes;
-  localparam int unsigned SsadBits = 3 + sm_limits_pkg::SsadBits * Lanes;
+  localparam int unsigned GcBits =
+      sm_pkg::MatchHdrBits + sm_limits_pkg::SampleBits * (1 + Lanes * (NumCams - 1));
+  localparam int unsigned SadBits = sm_pkg::MatchHdrBits + sm_limits_pkg::SadBits * Lanes;
+  localparam int unsigned SsadBits = sm_pkg::MatchHdrBits + sm_limits_pkg::SsadBits * Lanes;
   localparam int unsigned LogXBits = $clog2(MaxWidth + 1);
   localparam int unsigned LogYBits = $clog2(MaxHeight + 1);
   localparam int unsigned MatchXBits = $clog2(MaxWidth + 1);

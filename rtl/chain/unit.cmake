@@ -8,7 +8,7 @@ set(SM_CHAIN_SOURCES
   ${SM_RTL_DIR}/prim/sm_stream_fifo.sv ${SM_RTL_DIR}/prim/sm_stream_reg.sv
   ${SM_RTL_DIR}/front/sm_digitizer.sv ${SM_RTL_DIR}/front/sm_log_conv.sv
   ${SM_RTL_DIR}/front/sm_compress.sv ${SM_RTL_DIR}/front/sm_front.sv
-  ${SM_RTL_DIR}/gc/sm_gc.sv ${SM_RTL_DIR}/gc/sm_gc_coord.sv
+  ${SM_RTL_DIR}/gc/sm_gc.sv ${SM_RTL_DIR}/gc/sm_gc_addr_full.sv ${SM_RTL_DIR}/gc/sm_gc_coord.sv
   ${SM_RTL_DIR}/gc/sm_gc_interp.sv ${SM_RTL_DIR}/gc/sm_gc_table_mem.sv
   ${SM_RTL_DIR}/match/sm_sad.sv ${SM_RTL_DIR}/match/sm_ssad.sv ${SM_RTL_DIR}/match/sm_min_find.sv)
 sm_rtl_lint(${SM_UNIT_DIR}/sm_chain.sv DEPS ${SM_CHAIN_SOURCES})

@@ -6,11 +6,12 @@ set(SM_COMPACT_GEN_SOURCES ${SM_RTL_DIR}/gc/sm_gc_table_mem.sv ${SM_COMPACT_DIR}
     ${SM_COMPACT_DIR}/sm_gc_compact.sv)
 set(SM_COMPACT_GC_SOURCES ${SM_RTL_DIR}/prim/sm_stream_fifo.sv ${SM_RTL_DIR}/gc/sm_gc_interp.sv
     ${SM_RTL_DIR}/gc/sm_gc_coord.sv ${SM_COMPACT_GEN_SOURCES}
-    ${SM_RTL_DIR}/gc/sm_gc.sv)
+    ${SM_COMPACT_DIR}/sm_gc_addr_compact.sv ${SM_RTL_DIR}/gc/sm_gc.sv)
 
 sm_rtl_lint(${SM_COMPACT_DIR}/sm_gc_bilerp.sv)
 sm_rtl_lint(${SM_COMPACT_DIR}/sm_gc_compact.sv DEPS ${SM_RTL_DIR}/gc/sm_gc_table_mem.sv
             ${SM_COMPACT_DIR}/sm_gc_bilerp.sv)
+sm_rtl_lint(${SM_COMPACT_DIR}/sm_gc_addr_compact.sv DEPS ${SM_COMPACT_GEN_SOURCES})
 # sm_gc's own lint test (rtl/gc) elaborates the full-table mode; this one the compact mode.
 add_test(NAME lint_sm_gc_compact_mode
          COMMAND verilator --lint-only -Wall --top-module sm_gc -GCompact=1 -I${SM_RTL_DIR}/pkg

@@ -19,31 +19,14 @@
 // The matcher issues a beat only when the FIFO has room for every beat in flight (credit
 // counter), so the pipeline never stalls and back-pressure only pauses the issue.
 //
-// Full-table mode (Compact = 0): S0 -> S1 is one table read. Table memories (sm_gc_table_mem):
-// one per camera, word {y16, x16}; camera 0 at y W + x, camera c >= 1 at (d H + y) W + x with the
-// configured W, H, D (docs/rtl.md). Loaded by $readmemh from +gc_table_cam<c>=<file> in
-// simulation, or through the tbl_wr_* port (a host loader; write only while the unit is idle).
-// Per cycle: 1 + P (NumCams - 1) table reads.
+// Address paths, chosen by Compact and with the same ports: sm_gc_addr_full (S0 -> S1 is one read
+// of the full (x, y, d) table memories) and sm_gc_addr_compact (node memories and one coordinate
+// generator per camera, Extra = 5 more stages K1 .. K5 at the same throughput). Their headers give
+// the table layouts, loaders and read ports.
 //
-// Compact mode (Compact = 1, docs/lut.md "Compact form"): one sm_gc_compact per camera (node
-// memory + 6-stage coordinate generator) replaces the table memories, so S0 -> S1 takes
-// Extra = 5 more stages (K1 .. K5) at the same throughput. S0 holds, per issue slot (pixel x, y,
-// group g), the node index (s Gh + j) Gw + i of the cell (i, j) = (x >> g, y >> g) in segment
-// s = g P >> t (kept as running sums j Gw and s Gw Gh: no multiplier), u = x & (2^g - 1),
-// v = y & (2^g - 1) and jk = g P & (2^t - 1); every generator delivers the entries of all its
-// lanes (planes jk + l of segment s) at S1. Node memories: camera 0 MaxGw MaxGh nodes of 2 words
-// (x, y), camera c >= 1 MaxSegs MaxGw MaxGh nodes of 4 words (x, y, sx, sy), with
-// MaxGw = ((MaxWidth - 1) >> MinGridShift) + 2 and MaxGh likewise; word address
-// ((s Gh + j) Gw + i) words_per_node + word (the layout of sm::lut_io::compact_hex), loaded by
-// $readmemh from +gc_compact_cam<c>=<file> or through the tbl_wr_* port (tbl_wr_cam_i = camera,
-// tbl_wr_addr_i = word address, only while idle). Per cycle: 4 node reads per camera. Segment
-// rule: every group of P lanes lies in one segment, i.e. 2^t >= D or P divides 2^t (P a power of
-// two <= 2^t); this is exactly the condition under which no group straddles a segment boundary,
-// asserted on the configuration.
-//
-// Frame store (sm_gc_table_mem, Init = 0): per camera 2 x 2^YBits x 2^XBits codes addressed {buffer, y, x}
-// (no multiplier; MaxWidth / MaxHeight that are powers of two waste nothing); 4 (1 + P
-// (NumCams - 1)) code reads per cycle. All memories are modelled as multi-ported arrays; their
+// Frame store (sm_gc_table_mem, Init = 0): per camera 2 x 2^YBits x 2^XBits codes addressed
+// {buffer, y, x} (no multiplier; MaxWidth / MaxHeight that are powers of two waste nothing);
+// 4 (1 + P (NumCams - 1)) code reads per cycle. All memories are modelled as multi-ported arrays; their
 // headers say how a real implementation banks / replicates them.
 //
 // Latency (no stalls, measured by tests/rtl/test_gc.cpp and tests/rtl/test_gc_compact.cpp): the
@@ -101,8 +84,9 @@ module sm_gc #(
   localparam int unsigned BaseNodes = MaxGw * MaxGh,
   localparam int unsigned CamNodes = MaxSegs * BaseNodes,
   localparam int unsigned LdAddrBits = Compact != 0 ? $clog2(4 * CamNodes) : TblAddrBits,
-  localparam int unsigned InBits = 2 + CodeBits * NumCams,
-  localparam int unsigned OutBits = sm_pkg::MatchHdrBits + SampleBits + SampleBits * Lanes * (NumCams - 1)
+  localparam int unsigned InBits = $bits(sm_pkg::mark_t) + CodeBits * NumCams,
+  localparam int unsigned OutBits =
+      sm_pkg::MatchHdrBits + SampleBits + SampleBits * Lanes * (NumCams - 1)
 ) (
   input  logic                   clk_i,
   input  logic                   rst_ni,
@@ -147,10 +131,11 @@ module sm_gc #(
   localparam int unsigned NumSamp = 1 + Lanes * (NumCams - 1);     // sample 0 = base
   localparam int unsigned NumOther = Lanes * (NumCams - 1);
   localparam int unsigned Extra = Compact != 0 ? 5 : 0;            // compact stages K1..K5
-  localparam int unsigned FifoDepth = sm_pkg::GcFifoDepth + Extra;                   // 4 + Extra stages, FIFO, pop
+  localparam int unsigned FifoDepth = sm_pkg::GcFifoDepth + Extra;  // 4 + Extra stages, FIFO, pop
   localparam int unsigned CntBits = $clog2(FifoDepth + 1);
   localparam int unsigned SumBits = DBits + 1;                     // d + Lanes without overflow
-  localparam int unsigned CtlBits = 3 + 1 + 1 + Lanes;             // {hdr, last, buf, lane on}
+  // {hdr, last, buf, lane on}
+  localparam int unsigned CtlBits = sm_pkg::MatchHdrBits + 1 + 1 + Lanes;
 
   typedef enum logic [1:0] {
     BufFree,    // may be written
@@ -211,7 +196,7 @@ module sm_gc #(
 
   // Pipeline control.
   logic v0_q, v1_q, v2_q, v3_q;
-  logic [2:0] hdr0_q, hdr1_q, hdr2_q, hdr3_q;   // {sof, eol, eop}
+  logic [sm_pkg::MatchHdrBits-1:0] hdr0_q, hdr1_q, hdr2_q, hdr3_q;   // {sof, eol, eop}
   logic last0_q, last1_q, last2_q;
   logic buf0_q, buf1_q, buf2_q;
   logic [Lanes-1:0] lv0_q, lv1_q, lv2_q, lv3_q;  // lane carries a disparity < D
@@ -358,226 +343,74 @@ module sm_gc #(
   end
 
   // ------------------------------------------------------------ S0 -> S1: table entries
-  // Sample s: 0 = base (camera 0); 1 + (c - 1) Lanes + l = camera c >= 1, lane l.
+  // Sample s: 0 = base (camera 0); 1 + (c - 1) Lanes + l = camera c >= 1, lane l. The two address
+  // paths have the same ports; the compact one is Extra cycles longer.
   logic [NumSamp*WordBits-1:0] ent1;                  // S1: table words {y16, x16}
 
   if (Compact == 0) begin : gen_full
-    localparam int unsigned PixDepth = MaxWidth * MaxHeight;
-    localparam int unsigned PixBits = PixDepth > 1 ? $clog2(PixDepth) : 1;
-
-    logic [TblAddrBits-1:0] hw_q, phw_q;
-    logic [Lanes*TblAddrBits-1:0] lane_hw_q, lane_hw_d;
-    logic [PixBits-1:0] p_d, p_q;                     // y W + x of the pixel being issued
-    logic [TblAddrBits-1:0] dghw_d, dghw_q;           // g P H W
-    logic [Lanes*TblAddrBits-1:0] taddr0_d, taddr0_q; // lane l: (d H + y) W + x, 0 when d >= D
-    logic [PixBits-1:0] paddr0_q;                     // camera 0: y W + x
-    logic unused_compact_cfg;
-
-    assign unused_compact_cfg = ^{cfg_grid_shift_i, cfg_seg_shift_i};
-
-    always_comb begin
-      lane_hw_d = '0;
-      for (int l = 0; l < Lanes; l++) begin
-        lane_hw_d[l*TblAddrBits +: TblAddrBits] = TblAddrBits'(l) * hw_q;
-      end
-    end
-
-    // Products modulo 2^TblAddrBits: every address they form is < D H W <= TblDepth, so the
-    // modular sums below are exact.
-    always_ff @(posedge clk_i) begin
-      hw_q <= TblAddrBits'(cfg_width_i) * TblAddrBits'(cfg_height_i);
-      phw_q <= TblAddrBits'(Lanes) * hw_q;
-      lane_hw_q <= lane_hw_d;
-    end
-
-    always_comb begin
-      p_d = p_q;
-      dghw_d = dghw_q;
-      if (issue) begin
-        if (is_eop) begin
-          dghw_d = '0;
-          p_d = is_last ? '0 : p_q + 1'b1;
-        end else begin
-          dghw_d = dghw_q + phw_q;
-        end
-      end
-    end
-
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        p_q <= '0;
-        dghw_q <= '0;
-      end else begin
-        p_q <= p_d;
-        dghw_q <= dghw_d;
-      end
-    end
-
-    // S0: table addresses
-    always_comb begin
-      for (int l = 0; l < Lanes; l++) begin
-        taddr0_d[l*TblAddrBits +: TblAddrBits] =
-            lane_on[l] ? dghw_q + lane_hw_q[l*TblAddrBits +: TblAddrBits] + TblAddrBits'(p_q) : '0;
-      end
-    end
-
-    always_ff @(posedge clk_i) begin
-      taddr0_q <= taddr0_d;
-      paddr0_q <= p_q;
-    end
-
-    // S1: table read
-    for (genvar c = 0; c < NumCams; c = c + 1) begin : gen_cam
-      if (c == 0) begin : gen_base
-        sm_gc_table_mem #(
-          .Cam(c),
-          .Depth(PixDepth),
-          .NumRd(1)
-        ) u_tbl (
-          .clk_i,
-          .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
-          .wr_addr_i(tbl_wr_addr_i[PixBits-1:0]),
-          .wr_data_i(tbl_wr_data_i),
-          .rd_addr_i(paddr0_q),
-          .rd_data_o(ent1[0 +: WordBits])
-        );
-      end else begin : gen_other
-        sm_gc_table_mem #(
-          .Cam(c),
-          .Depth(TblDepth),
-          .NumRd(Lanes)
-        ) u_tbl (
-          .clk_i,
-          .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
-          .wr_addr_i(tbl_wr_addr_i),
-          .wr_data_i(tbl_wr_data_i),
-          .rd_addr_i(taddr0_q),
-          .rd_data_o(ent1[(1 + (c-1)*Lanes)*WordBits +: Lanes*WordBits])
-        );
-      end
-    end
+    sm_gc_addr_full #(
+      .NumCams(NumCams),
+      .Lanes(Lanes),
+      .MaxWidth(MaxWidth),
+      .MaxHeight(MaxHeight),
+      .MaxDisp(MaxDisp),
+      .LdAddrBits(LdAddrBits)
+    ) u_addr (
+      .clk_i,
+      .rst_ni,
+      .cfg_width_i,
+      .cfg_height_i,
+      .cfg_disp_i,
+      .cfg_grid_shift_i,
+      .cfg_seg_shift_i,
+      .idle_i(idle_o),
+      .issue_i(issue),
+      .eop_i(is_eop),
+      .eol_i(is_eol),
+      .last_i(is_last),
+      .x_i(ix_q),
+      .y_i(iy_q),
+      .dg_i(dg_q),
+      .lane_on_i(lane_on),
+      .tbl_wr_en_i,
+      .tbl_wr_cam_i,
+      .tbl_wr_addr_i,
+      .tbl_wr_data_i,
+      .ent_o(ent1)
+    );
   end else begin : gen_compact
-    localparam int unsigned GwBits = $clog2(MaxGw + 1);
-    localparam int unsigned GhBits = $clog2(MaxGh + 1);
-    localparam int unsigned NodeBits = $clog2(CamNodes);
-    localparam int unsigned CiBits = $clog2(MaxGw);  // i <= MaxGw - 2
-    localparam int unsigned GsBits = 6;  // u, v and the grid mask: 2^g - 1 <= 63
-    localparam int unsigned JkBits = 8;  // jk and the segment mask: 2^t - 1 <= 255
-
-    logic [GwBits-1:0] gw_q;
-    logic [GhBits-1:0] gh_q;
-    logic [NodeBits-1:0] gwgh_q;
-    logic [CoordBits-1:0] xhi_q, yhi_q;      // min(32767, 16 (size - 1) + 4096)
-    logic [16:0] xlim, ylim;
-    logic [GsBits-1:0] gmask;
-    logic [JkBits-1:0] tmask;
-    logic [NodeBits-1:0] rb_d, rb_q;         // j Gw, the row of cells of pixel row iy_q
-    logic [NodeBits-1:0] sb_d, sb_q;         // s Gw Gh, the segment of group dg_q
-    logic [CiBits-1:0] ci;                   // i = x >> g
-    logic [NodeBits-1:0] node0_q;            // S0: (s Gh + j) Gw + i
-    logic [NodeBits-1:0] bnode0_q;           // S0: j Gw + i (camera 0)
-    logic [GsBits-1:0] u0_q, v0c_q;          // S0: x & (2^g - 1), y & (2^g - 1)
-    logic [JkBits-1:0] jk0_q;                // S0: g P & (2^t - 1)
-
-    assign gmask = GsBits'((7'd1 << cfg_grid_shift_i) - 7'd1);
-    assign tmask = JkBits'((9'd1 << cfg_seg_shift_i) - 9'd1);
-    assign xlim = 17'({cfg_width_i - 1'b1, 4'b0}) + 17'd4096;
-    assign ylim = 17'({cfg_height_i - 1'b1, 4'b0}) + 17'd4096;
-
-    always_ff @(posedge clk_i) begin
-      gw_q <= GwBits'(((cfg_width_i - 1'b1) >> cfg_grid_shift_i) + WBits'(2));
-      gh_q <= GhBits'(((cfg_height_i - 1'b1) >> cfg_grid_shift_i) + HBits'(2));
-      gwgh_q <= NodeBits'(gw_q) * NodeBits'(gh_q);
-      xhi_q <= xlim > 17'd32767 ? CoordBits'(32767) : CoordBits'(xlim);
-      yhi_q <= ylim > 17'd32767 ? CoordBits'(32767) : CoordBits'(ylim);
-    end
-
-    // Running sums instead of j Gw and s Gw Gh products: j grows by 1 when the next row starts a
-    // row of cells, s by 1 when the next group starts a segment (the segment rule makes a group
-    // start a segment exactly when its first disparity is a multiple of 2^t).
-    always_comb begin
-      rb_d = rb_q;
-      sb_d = sb_q;
-      if (issue) begin
-        if (is_eop) begin
-          sb_d = '0;
-          if (is_last) begin
-            rb_d = '0;
-          end else if (ix_q == wm1 && ((GsBits'(iy_q) + GsBits'(1)) & gmask) == '0) begin
-            rb_d = rb_q + NodeBits'(gw_q);
-          end
-        end else if (((JkBits'(dg_q) + JkBits'(Lanes)) & tmask) == '0) begin
-          sb_d = sb_q + gwgh_q;
-        end
-      end
-    end
-
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        rb_q <= '0;
-        sb_q <= '0;
-      end else begin
-        rb_q <= rb_d;
-        sb_q <= sb_d;
-      end
-    end
-
-    // S0: cell addresses, one for all cameras c >= 1 and one for camera 0 (segment 0).
-    assign ci = CiBits'(ix_q >> cfg_grid_shift_i);
-
-    always_ff @(posedge clk_i) begin
-      node0_q <= sb_q + rb_q + NodeBits'(ci);
-      bnode0_q <= rb_q + NodeBits'(ci);
-      u0_q <= GsBits'(ix_q) & gmask;
-      v0c_q <= GsBits'(iy_q) & gmask;
-      jk0_q <= JkBits'(dg_q) & tmask;
-    end
-
-    // K1..K5, S1: one coordinate generator per camera.
-    for (genvar c = 0; c < NumCams; c = c + 1) begin : gen_cam
-      localparam int unsigned Nodes = c == 0 ? BaseNodes : CamNodes;
-      localparam int unsigned Num = c == 0 ? 1 : Lanes;
-      localparam int unsigned First = c == 0 ? 0 : 1 + (c - 1) * Lanes;
-      localparam int unsigned NBits = $clog2(Nodes);
-      localparam int unsigned WABits = $clog2(Nodes * (c == 0 ? 2 : 4));
-
-      sm_gc_compact #(
-        .Cam(c),
-        .Lanes(Num),
-        .Nodes(Nodes)
-      ) u_gen (
-        .clk_i,
-        .cfg_grid_shift_i,
-        .gw_i(NBits'(gw_q)),
-        .xhi_i(xhi_q),
-        .yhi_i(yhi_q),
-        .wr_en_i(tbl_wr_en_i && (tbl_wr_cam_i == CamBits'(c))),
-        .wr_addr_i(tbl_wr_addr_i[WABits-1:0]),
-        .wr_data_i(tbl_wr_data_i),
-        .node_i(NBits'(c == 0 ? bnode0_q : node0_q)),
-        .u_i(u0_q),
-        .v_i(v0c_q),
-        .jk_i(jk0_q),
-        .ent_o(ent1[First*WordBits +: Num*WordBits])
-      );
-    end
-
-    // Configuration checks of the compact mode.
-    localparam int unsigned SegBits = DBits + 1;
-    logic [DBits-1:0] segs;
-    logic [SegBits-1:0] seg_len;
-    logic seg_rule;
-    assign segs = ((cfg_disp_i - 1'b1) >> cfg_seg_shift_i) + 1'b1;
-    assign seg_len = SegBits'(1) << cfg_seg_shift_i;
-    assign seg_rule = seg_len >= SegBits'(cfg_disp_i) ||
-                      ((Lanes & (Lanes - 1)) == 0 && seg_len >= SegBits'(Lanes));
-    `SM_ASSERT(cfg_compact_range, !idle_o |-> cfg_grid_shift_i >= 3'(MinGridShift) &&
-               cfg_grid_shift_i <= 3'd6 && cfg_seg_shift_i <= 4'd8 && segs <= DBits'(MaxSegs),
-               "cfg_grid_shift (MinGridShift..6) / cfg_seg_shift (0..8, MaxSegs) out of range")
-    `SM_ASSERT(cfg_segment_rule, !idle_o |-> seg_rule,
-               "compact segment rule: 2^t >= D, or Lanes a power of two <= 2^t")
-    `SM_ASSERT(cfg_compact_static, !idle_o |-> $stable({cfg_grid_shift_i, cfg_seg_shift_i}),
-               "cfg_grid_shift / cfg_seg_shift may change only while the unit is idle")
+    sm_gc_addr_compact #(
+      .NumCams(NumCams),
+      .Lanes(Lanes),
+      .MaxWidth(MaxWidth),
+      .MaxHeight(MaxHeight),
+      .MaxDisp(MaxDisp),
+      .MinGridShift(MinGridShift),
+      .MaxSegs(MaxSegs),
+      .LdAddrBits(LdAddrBits)
+    ) u_addr (
+      .clk_i,
+      .rst_ni,
+      .cfg_width_i,
+      .cfg_height_i,
+      .cfg_disp_i,
+      .cfg_grid_shift_i,
+      .cfg_seg_shift_i,
+      .idle_i(idle_o),
+      .issue_i(issue),
+      .eop_i(is_eop),
+      .eol_i(is_eol),
+      .last_i(is_last),
+      .x_i(ix_q),
+      .y_i(iy_q),
+      .dg_i(dg_q),
+      .lane_on_i(lane_on),
+      .tbl_wr_en_i,
+      .tbl_wr_cam_i,
+      .tbl_wr_addr_i,
+      .tbl_wr_data_i,
+      .ent_o(ent1)
+    );
   end
 
   // ------------------------------------------------------------ per-sample datapath S2, S3
@@ -663,7 +496,7 @@ module sm_gc #(
 
   always_comb begin
     beat = '0;
-    beat[OutBits-1 -: 3] = hdr3_q;
+    beat[OutBits-1 -: sm_pkg::MatchHdrBits] = hdr3_q;
     beat[NumOther*SampleBits +: SampleBits] = samp[0 +: SampleBits];
     for (int c = 1; c < NumCams; c++) begin
       for (int l = 0; l < Lanes; l++) begin

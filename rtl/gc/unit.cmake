@@ -2,15 +2,16 @@
 # Geometry compensation: frame store, table memories, bilinear re-projection (sm_gc).
 set(SM_GC_DIR ${SM_UNIT_DIR})
 set(SM_GC_SOURCES ${SM_RTL_DIR}/prim/sm_stream_fifo.sv ${SM_GC_DIR}/sm_gc_interp.sv
-    ${SM_GC_DIR}/sm_gc_coord.sv ${SM_GC_DIR}/sm_gc_table_mem.sv
+    ${SM_GC_DIR}/sm_gc_coord.sv ${SM_GC_DIR}/sm_gc_table_mem.sv ${SM_GC_DIR}/sm_gc_addr_full.sv
     ${SM_GC_DIR}/sm_gc.sv)
 
 sm_rtl_lint(${SM_GC_DIR}/sm_gc_interp.sv)
 sm_rtl_lint(${SM_GC_DIR}/sm_gc_coord.sv)
 sm_rtl_lint(${SM_GC_DIR}/sm_gc_table_mem.sv)
+sm_rtl_lint(${SM_GC_DIR}/sm_gc_addr_full.sv DEPS ${SM_GC_DIR}/sm_gc_table_mem.sv)
 sm_rtl_lint(${SM_GC_DIR}/sm_gc.sv DEPS ${SM_RTL_DIR}/prim/sm_stream_fifo.sv
             ${SM_GC_DIR}/sm_gc_interp.sv ${SM_GC_DIR}/sm_gc_coord.sv
-            ${SM_GC_DIR}/sm_gc_table_mem.sv)
+            ${SM_GC_DIR}/sm_gc_table_mem.sv ${SM_GC_DIR}/sm_gc_addr_full.sv)
 
 # Four parameter sets (the C++ compile of each model is the build cost): 2 and 6 cameras, 1 lane
 # and the largest lane count tested (8), and an odd lane count. MaxHeight 24 is not a power of two

@@ -16,7 +16,8 @@ module sm_match_bench #(
   parameter int unsigned MaxHeight = 24,
   /// Largest disparity count, 1..256.
   parameter int unsigned MaxDisp = 16,
-  localparam int unsigned GcW = sm_pkg::MatchHdrBits + 8 + 8 * Lanes * (NumCams - 1),
+  localparam int unsigned GcW =
+      sm_pkg::MatchHdrBits + sm_limits_pkg::SampleBits * (1 + Lanes * (NumCams - 1)),
   localparam int unsigned SadW = sm_pkg::MatchHdrBits + sm_limits_pkg::SadBits * Lanes,
   localparam int unsigned SsadW = sm_pkg::MatchHdrBits + sm_limits_pkg::SsadBits * Lanes,
   localparam int unsigned MfW = $bits(sm_pkg::mf_beat_t),

@@ -84,7 +84,7 @@ module sm_min_find #(
   logic [SsadW-1:0] pre2_d, pre2_q;     // min SSAD(0 .. d0 - 2), None if empty
   logic [DBits-1:0] cfgd_d, cfgd_q;
   logic [DBits-1:0] d_eff;
-  logic [2:0] hdr;
+  logic [sm_pkg::MatchHdrBits-1:0] hdr;
   logic [Lanes-1:0] lane_ok;
   logic [SsadW*(Lanes+1)-1:0] vm;       // lane values, None where ignored and at [Lanes]
   logic [SsadW*(Lanes+1)-1:0] pre;      // pre[k] = min SSAD(0 .. d0 + k - 2)

@@ -117,7 +117,7 @@ module sm_ssad #(
   logic [SadW*Lanes-1:0] sad1_d, sad1_q;
   logic realcol1_d, realcol1_q, first1_d, first1_q, hzero1_d, hzero1_q;
   logic dlzero1_d, dlzero1_q, hszero1_d, hszero1_q, out1_d, out1_q;
-  logic [2:0] hdr1_d, hdr1_q;
+  logic [sm_pkg::MatchHdrBits-1:0] hdr1_d, hdr1_q;
   logic [CsABits-1:0] csa1_d, csa1_q;
   logic [HiABits-1:0] hia1_d, hia1_q;
   logic [DlABits-1:0] dla1_d, dla1_q;

@@ -7,12 +7,18 @@
 #include <string>
 
 #include "rtl_units_wrapper.hpp"
+#include "sm/board/kinds.hpp"
 
 namespace sm::board {
 
 std::unique_ptr<Unit> make_rtl_unit(const Board& b, const Slot& s, const FrameData& data, int rows,
                                     int y_offset) {
   const std::string w = "slots." + s.name + ".impl = 'rtl': ";
+  if (!kind_info(s.kind).rtl) {
+    throw std::invalid_argument(w + "only " +
+                                kind_names([](const KindInfo& k) { return k.rtl; }, " and ") +
+                                " have an RTL wrapper");
+  }
   if (s.kind == Kind::Front) {
 #ifdef SM_BOARD_HAVE_FRONT_RTL
     return rtl_detail::make_front_unit(b, s, data);
@@ -20,9 +26,7 @@ std::unique_ptr<Unit> make_rtl_unit(const Board& b, const Slot& s, const FrameDa
     throw std::invalid_argument(w + "this build has no Verilated sm_front (SM_RTL_UNITS)");
 #endif
   }
-  if (s.kind != Kind::Sad && s.kind != Kind::Ssad && s.kind != Kind::MinFind) {
-    throw std::invalid_argument(w + "only front, sad, ssad and min_find have an RTL wrapper");
-  }
+  // The other kinds with a wrapper (kind table: rtl) are the matching units.
 #ifdef SM_BOARD_HAVE_MATCH_RTL
   return rtl_detail::make_match_unit(b, s, data, rows, y_offset);
 #else

@@ -148,7 +148,7 @@ class DigitizerModel : public Unit {
 /// \brief LoG convolvers and compressors of all cameras in lock step and their join (sm_front:
 /// per camera sm_log_conv -> sm_compress, joined into one codes beat), cycle for cycle: the
 /// LoG's 2-beat input register, its c0 vertical control (input and output positions, the
-/// one-frame-ahead flag, credits for its R + 8 beat output FIFO), the c1 .. c5 valid pipeline with
+/// one-frame-ahead flag, credits for its R + beats::kLogFifoSlack beat output FIFO), the c1 .. c5 valid pipeline with
 /// the c2 horizontal control, the output FIFO, the compressor's 2-beat register and the join's
 /// 2-beat register. Without stalls output (x, y) leaves 9 cycles after input
 /// (min(x+R, W-1), min(y+R, H-1)) arrived, one beat per cycle; the vertical flush of a frame
@@ -163,15 +163,15 @@ class FrontModel : public Unit {
 
  private:
   const FrameData& data_;
-  int W_, H_, R_, depth_;  // depth_: the LoG output FIFO, R + 8 beats
+  int W_, H_, R_, depth_;  // depth_: the LoG output FIFO, R + kLogFifoSlack beats
   int in_cnt_ = 0;         // LoG input register
   int xi_ = 0, ji_ = 0, xo_ = 0, yo_ = 0, inflight_ = 0;  // c0
   bool in_ahead_ = false;
   bool v1_ = false, v3_ = false, v4_ = false, v5_ = false;
   int na_ = 0, hx_ = 0;  // c2: columns of the line in, next output column
   bool h_ahead_ = false;
-  int fifo_cnt_ = 0;  // LoG output FIFO
-  int comp_cnt_ = 0;  // compressor output register
+  int fifo_cnt_ = 0;     // LoG output FIFO
+  int comp_cnt_ = 0;     // compressor output register
   int ox_ = 0, oy_ = 0;  // next output
   std::uint32_t frame_ = 0;
   Reg2 reg_;  // join register

@@ -28,7 +28,7 @@ std::unique_ptr<Unit> make_rtl_unit(const Board& b, const Slot& s, const FrameDa
                                     int y_offset);
 
 /// One clock cycle of a Verilated model (ports clk_i, eval()) whose other inputs stay as they are:
-/// clk low and settle, clk high and settle. For the wrappers of this file and of the tests.
+/// clk low and settle, clk high and settle. For the board's wrappers (rtl_units_*.cpp) and the tests.
 template <typename M>
 void rtl_edge(M& m) {
   m.clk_i = 0;
