@@ -52,7 +52,7 @@ module sm_chain #(
   `SM_ASSERT_INIT(num_cams_range, NumCams >= 2 && NumCams <= 6, "NumCams must be 2..6")
 
   localparam int unsigned CodeBits = sm_limits_pkg::CodeBits;
-  localparam int unsigned CodesBits = $bits(sm_pkg::mark_t) + CodeBits * NumCams;
+  localparam int unsigned CodesBits = sm_pkg::MarkBits + CodeBits * NumCams;
   localparam int unsigned GreyBeatBits = $bits(sm_pkg::grey_beat_t);
   localparam int unsigned GcBits =
       sm_pkg::MatchHdrBits + sm_limits_pkg::SampleBits * (1 + Lanes * (NumCams - 1));

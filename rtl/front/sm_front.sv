@@ -39,7 +39,7 @@ module sm_front #(
   localparam int unsigned GreyBeatBits = $bits(sm_pkg::grey_beat_t),
   localparam int unsigned RespBeatBits = $bits(sm_pkg::resp_beat_t),
   localparam int unsigned CodeBeatBits = $bits(sm_pkg::code_beat_t),
-  localparam int unsigned CodesBits = $bits(sm_pkg::mark_t) + CodeBits * NumCams
+  localparam int unsigned CodesBits = sm_pkg::MarkBits + CodeBits * NumCams
 ) (
   input  logic                            clk_i,
   input  logic                            rst_ni,

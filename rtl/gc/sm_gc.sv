@@ -84,7 +84,7 @@ module sm_gc #(
   localparam int unsigned BaseNodes = MaxGw * MaxGh,
   localparam int unsigned CamNodes = MaxSegs * BaseNodes,
   localparam int unsigned LdAddrBits = Compact != 0 ? $clog2(4 * CamNodes) : TblAddrBits,
-  localparam int unsigned InBits = $bits(sm_pkg::mark_t) + CodeBits * NumCams,
+  localparam int unsigned InBits = sm_pkg::MarkBits + CodeBits * NumCams,
   localparam int unsigned OutBits =
       sm_pkg::MatchHdrBits + SampleBits + SampleBits * Lanes * (NumCams - 1)
 ) (

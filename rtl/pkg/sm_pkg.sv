@@ -42,7 +42,9 @@ package sm_pkg;
     logic [17:0] second;
   } mf_beat_t;  // 82 bits
 
-  /// Header {sof, eol, eop} in the top bits of the matching streams' flat beats (GC, SAD, SSAD).
+  /// Width of mark_t (for widths computed outside a typed context).
+  localparam int MarkBits = 2;
+  /// Header {sof, eol, eop} in the top bits of the matching streams' flat beats.
   localparam int MatchHdrBits = 3;
   /// Output FIFO depth of sm_gc with full tables (compact mode adds Extra).
   localparam int GcFifoDepth = 6;

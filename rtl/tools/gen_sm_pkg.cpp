@@ -52,19 +52,17 @@ int main(int argc, char** argv) {
   put_struct(os, b::kRespBeat);
   put_struct(os, b::kCodeBeat);
   put_struct(os, b::kMfBeat);
-  os << "  /// Header {sof, eol, eop} in the top bits of the matching streams' flat beats (GC, "
-        "SAD, "
-        "SSAD).\n"
-        "  localparam int MatchHdrBits = "
-     << b::kMatchHdrBits
-     << ";\n"
-        "  /// Output FIFO depth of sm_gc with full tables (compact mode adds Extra).\n"
-        "  localparam int GcFifoDepth = "
-     << b::kGcFifoDepth
-     << ";\n"
-        "  /// sm_log_conv's output FIFO holds R + LogFifoSlack beats.\n"
-        "  localparam int LogFifoSlack = "
-     << b::kLogFifoSlack << ";\n";
+  const auto put_param = [&os](const char* doc, const char* name, int value) {
+    os << "  /// " << doc << "\n  localparam int " << name << " = " << value << ";\n";
+  };
+  put_param("Width of mark_t (for widths computed outside a typed context).", "MarkBits",
+            b::kMarkBits);
+  put_param("Header {sof, eol, eop} in the top bits of the matching streams' flat beats.",
+            "MatchHdrBits", b::kMatchHdrBits);
+  put_param("Output FIFO depth of sm_gc with full tables (compact mode adds Extra).", "GcFifoDepth",
+            b::kGcFifoDepth);
+  put_param("sm_log_conv's output FIFO holds R + LogFifoSlack beats.", "LogFifoSlack",
+            b::kLogFifoSlack);
   os << "endpackage\n";
   return write_generated(argc, argv, os.str());
 }

@@ -35,36 +35,22 @@ namespace {
 /// parameters of sm_match_bench_p<lanes>): a slot evaluates its own unit only.
 template <int Lanes>
 struct MatchModels;
-template <>
-struct MatchModels<1> {
-  using Sad = Vsm_sad_p1;
-  using Ssad = Vsm_ssad_p1;
-  using MinFind = Vsm_min_find_p1;
-  static constexpr int kCams = 2;
-};
-template <>
-struct MatchModels<3> {
-  using Sad = Vsm_sad_p3;
-  using Ssad = Vsm_ssad_p3;
-  using MinFind = Vsm_min_find_p3;
-  static constexpr int kCams = 4;
-};
-template <>
-struct MatchModels<8> {
-  using Sad = Vsm_sad_p8;
-  using Ssad = Vsm_ssad_p8;
-  using MinFind = Vsm_min_find_p8;
-  static constexpr int kCams = 6;
-};
+/// MatchModels<P> for the Verilated models Vsm_{sad,ssad,min_find}_p<P>, built for `cams` cameras.
+#define SM_MATCH_MODELS(P, cams)       \
+  template <>                          \
+  struct MatchModels<P> {              \
+    using Sad = Vsm_sad_p##P;          \
+    using Ssad = Vsm_ssad_p##P;        \
+    using MinFind = Vsm_min_find_p##P; \
+    static constexpr int kCams = cams; \
+  };
+SM_MATCH_MODELS(1, 2)
+SM_MATCH_MODELS(3, 4)
+SM_MATCH_MODELS(8, 6)
 #ifdef SM_HAVE_P16
-template <>
-struct MatchModels<16> {
-  using Sad = Vsm_sad_p16;
-  using Ssad = Vsm_ssad_p16;
-  using MinFind = Vsm_min_find_p16;
-  static constexpr int kCams = 3;
-};
+SM_MATCH_MODELS(16, 3)
 #endif
+#undef SM_MATCH_MODELS
 
 constexpr int kMaxW = 40, kMaxH = 24, kMaxD = 16;
 /// Lane widths of the SAD and SSAD beats (sm::beats::sad_bits, ssad_bits).

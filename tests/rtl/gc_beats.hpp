@@ -7,8 +7,8 @@
 // of docs/rtl.md "sm_gc: cycles per frame" with its checks, and a probe for the run-time
 // assertions.
 //
-// Models are described by a traits struct T: T::Model (the Verilated sm_gc class), T::kCams,
-// T::kLanes and T::kName. Geometries G are any struct with the fields w, h, d (image width,
+// Models are described by a traits struct T (GcTraits below): T::Model (the Verilated sm_gc
+// class), T::kCams, T::kLanes and T::kName. Geometries G are any struct with the fields w, h, d (image width,
 // height, disparity count); the caller sets the model's cfg_*_i ports for them.
 #pragma once
 
@@ -29,6 +29,14 @@
 #include "sm/golden/pipeline.hpp"
 
 namespace sm::rtl::gc {
+
+/// The traits of a Verilated sm_gc model M built for Cams cameras and Lanes lanes.
+template <typename M, int Cams, int Lanes>
+struct GcTraits {
+  using Model = M;
+  static constexpr int kCams = Cams, kLanes = Lanes;
+  static inline const std::string kName = "n" + std::to_string(Cams) + "_p" + std::to_string(Lanes);
+};
 
 template <typename I>
 std::size_t sz(I v) {

@@ -40,26 +40,10 @@ constexpr int kMaxW = 32;
 constexpr int kMaxH = 24;
 constexpr int kMaxD = 12;
 
-struct N2P1 {
-  using Model = Vsm_gc_n2_p1;
-  static constexpr int kCams = 2, kLanes = 1;
-  static constexpr const char* kName = "n2_p1";
-};
-struct N6P1 {
-  using Model = Vsm_gc_n6_p1;
-  static constexpr int kCams = 6, kLanes = 1;
-  static constexpr const char* kName = "n6_p1";
-};
-struct N3P3 {
-  using Model = Vsm_gc_n3_p3;
-  static constexpr int kCams = 3, kLanes = 3;
-  static constexpr const char* kName = "n3_p3";
-};
-struct N6P8 {
-  using Model = Vsm_gc_n6_p8;
-  static constexpr int kCams = 6, kLanes = 8;
-  static constexpr const char* kName = "n6_p8";
-};
+using N2P1 = GcTraits<Vsm_gc_n2_p1, 2, 1>;
+using N6P1 = GcTraits<Vsm_gc_n6_p1, 6, 1>;
+using N3P3 = GcTraits<Vsm_gc_n3_p3, 3, 3>;
+using N6P8 = GcTraits<Vsm_gc_n6_p8, 6, 8>;
 
 // ---- tables as the memories hold them: one word vector per camera, docs/rtl.md layout
 struct TableImage {

@@ -44,16 +44,8 @@ constexpr int kMaxD = 16;
 // Extra of sm_gc.sv in compact mode: cycles added to its latency and to the buffer free delay.
 constexpr int kExtra = 5;
 
-struct N3P4 {
-  using Model = Vsm_gc_compact_n3_p4;
-  static constexpr int kCams = 3, kLanes = 4;
-  static constexpr const char* kName = "n3_p4";
-};
-struct N2P1 {
-  using Model = Vsm_gc_compact_n2_p1;
-  static constexpr int kCams = 2, kLanes = 1;
-  static constexpr const char* kName = "n2_p1";
-};
+using N3P4 = GcTraits<Vsm_gc_compact_n3_p4, 3, 4>;
+using N2P1 = GcTraits<Vsm_gc_compact_n2_p1, 2, 1>;
 
 std::int32_t rnd(std::mt19937& gen, std::int64_t lo, std::int64_t hi) {
   return static_cast<std::int32_t>(std::uniform_int_distribution<std::int64_t>(lo, hi)(gen));
