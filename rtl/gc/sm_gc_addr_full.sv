@@ -14,28 +14,19 @@
 `include "sm_assert.svh"
 
 module sm_gc_addr_full #(
-  /// Cameras, 2..6 (sm_gc checks the ranges of all parameters).
-  parameter int unsigned NumCams = 6,
-  /// Disparity lanes P per slot, 1..16.
-  parameter int unsigned Lanes = 4,
-  /// Largest frame width, px.
-  parameter int unsigned MaxWidth = 256,
-  /// Largest frame height, px.
-  parameter int unsigned MaxHeight = 256,
-  /// Largest disparity count.
-  parameter int unsigned MaxDisp = 32,
+  /// sm_gc's parameters of the same names (sm_gc documents and checks them).
+  parameter int unsigned NumCams = 6, Lanes = 4, MaxWidth = 256, MaxHeight = 256, MaxDisp = 32,
   /// Width of the table loader's word address, >= the table's (sm_gc passes its own).
   parameter int unsigned LdAddrBits = MaxDisp * MaxWidth * MaxHeight > 1 ?
                                       $clog2(MaxDisp * MaxWidth * MaxHeight) : 1,
-  localparam int unsigned CoordBits = sm_limits_pkg::GcCoordBits,
-  localparam int unsigned WordBits = 2 * CoordBits,
+  localparam int unsigned CoordBits = sm_limits_pkg::GcCoordBits, WordBits = 2 * CoordBits,
   localparam int unsigned WBits = $clog2(sm_limits_pkg::MaxWidth + 1),
-  localparam int unsigned HBits = $clog2(sm_limits_pkg::MaxHeight + 1),
-  localparam int unsigned DBits = $clog2(sm_limits_pkg::MaxDisparities + 1),
-  localparam int unsigned CamBits = $clog2(sm_limits_pkg::MaxCameras),
+                          HBits = $clog2(sm_limits_pkg::MaxHeight + 1),
+                          DBits = $clog2(sm_limits_pkg::MaxDisparities + 1),
+                          CamBits = $clog2(sm_limits_pkg::MaxCameras),
   localparam int unsigned XBits = MaxWidth > 1 ? $clog2(MaxWidth) : 1,
-  localparam int unsigned YBits = MaxHeight > 1 ? $clog2(MaxHeight) : 1,
-  localparam int unsigned NumSamp = 1 + Lanes * (NumCams - 1)
+                          YBits = MaxHeight > 1 ? $clog2(MaxHeight) : 1,
+                          NumSamp = 1 + Lanes * (NumCams - 1)
 ) (
   input  logic                        clk_i,
   input  logic                        rst_ni,

@@ -6,6 +6,7 @@
 //      wired in a C++ loop), the same RTL in the board's SystemC wrappers, and the cycle models.
 // SystemC elaborates once per process, so every SystemC figure is measured in a forked child.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -17,6 +18,8 @@
 
 #include "sm/board/board.hpp"
 #include "sm/board/sc_engine.hpp"
+#include "sm/golden/beats.hpp"
+#include "sm/golden/bit_pack.hpp"
 
 #ifdef SM_BOARD_HAVE_MATCH_RTL
 #include "Vsm_match_bench_p8.h"
@@ -91,15 +94,11 @@ std::unique_ptr<BoardSim> make(const Board& b) {
          "  - {name: link, module: dsp_link}\n";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::string cfg = argc > 1 ? argv[1] : std::string(SM_CONFIGS) + "/default.yaml";
-  install_rtl_units();
-  std::printf("bench_board: simulated cycles per wall-clock second (2-core machine, shared)\n");
+/// The board file cfg on every engine. Each variant runs in its own forked process, kRepeats
+/// times, interleaved so that load changes hit every variant alike; the best run of each is
+/// printed (the machine is shared).
+void bench_engines(const std::string& cfg) {
   {
-    // Each variant runs in its own forked process, kRepeats times, interleaved so that load
-    // changes hit every variant alike; the best run of each is printed (the machine is shared).
     constexpr int kRepeats = 3;
     Board b = load_board(cfg);
     b.frames = std::max(b.frames, 8);
@@ -143,40 +142,45 @@ int main(int argc, char** argv) {
                   v.best / vs.front().best, v.best / vs.back().best);
     }
   }
+}
+
 #ifdef SM_BOARD_HAVE_MATCH_RTL
-  // ---- the matching chain: plain Verilator
+/// The GC beats of one frame of the 6-camera, 8-lane chain board, packed as sm_sad reads them
+/// (sm::beats::gc_bits; the header on top).
+std::vector<std::array<std::uint32_t, 11>> chain_gc_beats(const FrameData& data, int W, int H) {
+  constexpr int P = 8, G = 2, N = 6, S = sm::limits::kSampleBits * P * (N - 1);
+  static_assert(sm::beats::gc_bits(P, N) <= 11 * 32);
+  std::vector<std::array<std::uint32_t, 11>> gcw;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      for (int g = 0; g < G; ++g) {
+        std::array<std::uint32_t, 11> w{};
+        sm::bits::put_match_hdr(w, S + sm::limits::kSampleBits,
+                                {x == 0 && y == 0 && g == 0, g == G - 1 && x == W - 1, g == G - 1});
+        sm::bits::put(w, S, sm::limits::kSampleBits, data.base_sample(x, y));
+        for (int l = 0; l < P; ++l) {
+          for (int c = 1; c < N; ++c) {
+            sm::bits::put(w, sm::limits::kSampleBits * (l * (N - 1) + c - 1),
+                          sm::limits::kSampleBits, data.sample(c, g * P + l, x, y));
+          }
+        }
+        gcw.push_back(w);
+      }
+    }
+  }
+  return gcw;
+}
+
+/// The matching chain's RTL (sm_match_bench_p8) wired in a plain C++ loop, no SystemC.
+void bench_plain_verilator() {
   {
     const int frames = 200;
     Board b = parse_board(chain_board("model", 1));
     const BoardInput in = builtin_input(b);
     FrameData data(make_config(b, in), sm::digitize(in.cams));
     data.prepare();
-    const int W = 40, H = 24, P = 8, G = 2, N = 6;
-    // the GC beats of one frame, packed once
-    std::vector<std::array<std::uint32_t, 11>> gcw;
-    for (int y = 0; y < H; ++y) {
-      for (int x = 0; x < W; ++x) {
-        for (int g = 0; g < G; ++g) {
-          std::array<std::uint32_t, 11> w{};
-          auto put = [&](int lsb, int width, std::uint64_t v) {
-            for (int i = 0; i < width; ++i) {
-              const int bit = lsb + i;
-              if ((v >> i) & 1u) w[bit / 32] |= 1u << (bit % 32);
-            }
-          };
-          const int S = 8 * P * (N - 1);
-          put(S + 10, 1, x == 0 && y == 0 && g == 0);
-          put(S + 9, 1, g == G - 1 && x == W - 1);
-          put(S + 8, 1, g == G - 1);
-          put(S, 8, data.base_sample(x, y));
-          for (int l = 0; l < P; ++l) {
-            for (int c = 1; c < N; ++c)
-              put(8 * (l * (N - 1) + c - 1), 8, data.sample(c, g * P + l, x, y));
-          }
-          gcw.push_back(w);
-        }
-      }
-    }
+    const int W = 40, H = 24;
+    const auto gcw = chain_gc_beats(data, W, H);
     VerilatedContext ctx;
     Vsm_match_bench_p8 m(&ctx, "chain");
     m.ssad_cfg_width_i = W;
@@ -224,6 +228,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(cycles), frames);
     m.final();
   }
+}
+
+/// The same chain as a SystemC board, with the RTL wrappers and with the cycle models.
+void bench_chain_boards() {
   for (const char* impl : {"rtl", "model"}) {
     const std::string text = chain_board(impl, 200);
     forked([&] {
@@ -236,6 +244,19 @@ int main(int argc, char** argv) {
       return run_of(r);
     });
   }
+}
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string cfg = argc > 1 ? argv[1] : std::string(SM_CONFIGS) + "/default.yaml";
+  install_rtl_units();
+  std::printf("bench_board: simulated cycles per wall-clock second (2-core machine, shared)\n");
+  bench_engines(cfg);
+#ifdef SM_BOARD_HAVE_MATCH_RTL
+  bench_plain_verilator();
+  bench_chain_boards();
 #endif
   return 0;
 }

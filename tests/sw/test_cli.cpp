@@ -65,12 +65,7 @@ TEST_CASE("bad input exits with 2, names the field and writes nothing", "[cli][s
   const std::string a = (dir / "a.png").string(), a2 = (dir / "a2.png").string(),
                     b = (dir / "b.png").string(), b_grey = (dir / "b_grey.png").string(),
                     out = (dir / "out").string();
-  struct Case {
-    const char* name;
-    std::string args;
-    const char* message;
-  };
-  const std::vector<Case> cases{
+  const std::vector<sm::test::Refusal> cases{
       {"unreadable image", "run " + a + " " + (dir / "missing.png").string() + " -b 1,0",
        "cannot read image"},
       {"images of different sizes", "run " + a + " " + b + " -b 1,0", "camera 1 is 30x24"},
@@ -89,12 +84,6 @@ TEST_CASE("bad input exits with 2, names the field and writes nothing", "[cli][s
       {"colour ground truth", "run " + a + " " + a2 + " -b 1,0 --ground-truth " + b,
        "is 8-bit with 3 channels: ground truth is one 8- or 16-bit channel"},
   };
-  for (const Case& c : cases) {
-    const Result r = run(c.args + " -o " + out);
-    INFO(c.name << ": " << r.output);
-    CHECK(r.code == 2);
-    CHECK_THAT(r.output, Catch::Contains(c.message));
-    CHECK_FALSE(fs::exists(out));
-  }
+  sm::test::check_refused(cases, out);
   fs::remove_all(dir);
 }

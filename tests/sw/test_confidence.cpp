@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../common/min_find_out.hpp"
 #include "sm/sw/confidence.hpp"
 
 using sm::limits::kSsadNone;
@@ -13,16 +14,7 @@ namespace conf = sm::confidence;
 
 namespace {
 
-sm::MinFindOut mf(std::uint16_t d, std::uint32_t l, std::uint32_t c, std::uint32_t r,
-                  std::uint32_t second) {
-  sm::MinFindOut m;
-  m.disp = d;
-  m.left = l;
-  m.best = c;
-  m.right = r;
-  m.second = second;
-  return m;
-}
+using sm::test::min_find_out;
 
 conf::Options options(std::vector<sm::lut::Baseline> b) {
   conf::Options o;
@@ -53,11 +45,11 @@ TEST_CASE("texture measure: the slope of a ramp along the epipolar direction", "
 
 TEST_CASE("SSAD sharpness and peak ratio by hand", "[confidence][sw]") {
   sm::Image<sm::MinFindOut> m(5, 1);
-  m.at(0, 0) = mf(4, 30, 10, 20, 50);
-  m.at(1, 0) = mf(0, kSsadNone, 10, 25, 40);  // left end of the range
-  m.at(2, 0) = mf(7, 16, 10, kSsadNone, 12);  // right end
-  m.at(3, 0) = mf(3, 9, 0, 9, 6);             // C1 = 0 counts as 1
-  m.at(4, 0) = mf(1, 30, 20, 40, kSsadNone);  // no C2
+  m.at(0, 0) = min_find_out(4, 30, 10, 20, 50);
+  m.at(1, 0) = min_find_out(0, kSsadNone, 10, 25, 40);  // left end of the range
+  m.at(2, 0) = min_find_out(7, 16, 10, kSsadNone, 12);  // right end
+  m.at(3, 0) = min_find_out(3, 9, 0, 9, 6);             // C1 = 0 counts as 1
+  m.at(4, 0) = min_find_out(1, 30, 20, 40, kSsadNone);  // no C2
   const auto s = conf::sharpness(m);
   CHECK(s.at(0, 0) == 30.0f);  // 30 + 20 - 2 * 10
   CHECK(s.at(1, 0) == 30.0f);  // 2 (25 - 10)
@@ -76,7 +68,7 @@ TEST_CASE("combined measure: margin x texture x edge factors", "[confidence][sw]
   o.texture_half = 1.0;
   o.edge_factor = 0.25;
   o.edge_jump = 2;
-  sm::Image<sm::MinFindOut> m(12, 5, mf(5, 200, 100, 200, 300));
+  sm::Image<sm::MinFindOut> m(12, 5, min_find_out(5, 200, 100, 200, 300));
   sm::Image<float> tex(12, 5, 2.0f);  // windowed mean 2: factor 4 / (4 + 1) = 0.8
   // A depth jump: columns 8.. are 3 indices nearer. The near side of the jump is column 8; half
   // a window (1 px) around it is columns 7..9.
@@ -95,7 +87,7 @@ TEST_CASE("combined measure: margin x texture x edge factors", "[confidence][sw]
   o.edge_jump = 4;  // a 3-index step is no jump then
   CHECK(conf::combined(m, tex, o).at(8, 2) == Approx(margin * 0.8));
   // Featureless: C1 = C2 = 0 and no texture give 0, not NaN.
-  sm::Image<sm::MinFindOut> z(3, 3, mf(1, 0, 0, 0, 0));
+  sm::Image<sm::MinFindOut> z(3, 3, min_find_out(1, 0, 0, 0, 0));
   const auto cz = conf::combined(z, sm::Image<float>(3, 3, 0.0f), o);
   CHECK(cz.at(1, 1) == 0.0f);
 }

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
 #include "sm/sw/highway.hpp"
 
 namespace fs = std::filesystem;
@@ -37,30 +38,10 @@ struct Road {
   }
 };
 
-struct CliResult {
-  int code = -1;
-  std::string out, err;
-};
+using CliResult = sm::test::CliStreams;
+using sm::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-CliResult run_cli(const std::string& args) {
-  const std::string stem =
-      (fs::temp_directory_path() / ("sm_detect_honest_" + std::to_string(::getpid()))).string();
-  const std::string cmd =
-      std::string(SM_CLI) + " " + args + " > " + stem + ".out 2> " + stem + ".err";
-  const int status = std::system(cmd.c_str());
-  CliResult r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(stem + ".out"),
-              slurp(stem + ".err")};
-  fs::remove(stem + ".out");
-  fs::remove(stem + ".err");
-  return r;
-}
+CliResult run_cli(const std::string& args) { return sm::test::run_cli_streams(args); }
 
 /// Every file below dir (recursively).
 std::vector<std::string> files_in(const fs::path& dir) {

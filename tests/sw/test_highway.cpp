@@ -327,12 +327,7 @@ TEST_CASE("detect: bad input exits with 2, names the field and writes nothing",
   {  // two images of different sizes
     std::ofstream(dir / "x.txt") << "not an image";
   }
-  struct Case {
-    const char* name;
-    std::string args;
-    const char* message;
-  };
-  const std::vector<Case> cases{
+  const std::vector<sm::test::Refusal> cases{
       {"no input", "detect", "no input"},
       {"unknown scene", "detect --scene city", "--scene = 'city'"},
       {"unknown rig", "detect --scene highway --rig triangle", "rig = 'triangle'"},
@@ -353,12 +348,6 @@ TEST_CASE("detect: bad input exits with 2, names the field and writes nothing",
       {"impossible camera", "detect --scene highway --baseline-m 0",
        "--baseline-m = 0 is out of range [0.01, 10]"},
   };
-  for (const Case& c : cases) {
-    const CliResult r = run_cli(c.args + " -o " + out);
-    INFO(c.name << ": " << r.output);
-    CHECK(r.code == 2);
-    CHECK_THAT(r.output, Catch::Contains(c.message));
-    CHECK_FALSE(fs::exists(out));
-  }
+  sm::test::check_refused(cases, out);
   fs::remove_all(dir);
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "../common/min_find_out.hpp"
 #include "../common/random.hpp"
 #include "sm/sw/obstacle.hpp"
 
@@ -39,20 +40,14 @@ Synthetic road_with_box(double h) {
   return s;
 }
 
-sm::MinFindOut mf(std::uint16_t d, std::uint32_t l, std::uint32_t c, std::uint32_t r) {
-  sm::MinFindOut m;
-  m.disp = d;
-  m.left = l;
-  m.best = c;
-  m.right = r;
-  return m;
-}
+using sm::test::min_find_out;
 
 }  // namespace
 
 TEST_CASE("disparity in px: row base + index + parabola offset", "[obstacle][sw]") {
-  sm::Image<sm::MinFindOut> m(2, 2, mf(3, 10, 0, 30));  // offset -4/16 (tests/sw/test_post.cpp)
-  m.at(1, 1) = mf(3, kSsadNone, 0, 30);                 // range end: no offset
+  sm::Image<sm::MinFindOut> m(2, 2,
+                              min_find_out(3, 10, 0, 30));  // offset -4/16 (tests/sw/test_post.cpp)
+  m.at(1, 1) = min_find_out(3, kSsadNone, 0, 30);           // range end: no offset
   const auto d = ob::disparity_px(m, {0, 32}, true);
   CHECK(d.at(0, 0) == 2.75f);
   CHECK(d.at(0, 1) == 4.75f);  // 32 / 16 = 2 px of row base

@@ -4,35 +4,27 @@
 
 #include <catch2/catch.hpp>
 
+#include "../common/min_find_out.hpp"
 #include "sm/sw/post.hpp"
 
 using sm::limits::kSsadNone;
 
 namespace {
-sm::MinFindOut mf(std::uint16_t d, std::uint32_t l, std::uint32_t c, std::uint32_t r,
-                  std::uint32_t second = kSsadNone) {
-  sm::MinFindOut m;
-  m.disp = d;
-  m.left = l;
-  m.best = c;
-  m.right = r;
-  m.second = second;
-  return m;
-}
+using sm::test::min_find_out;
 }  // namespace
 
 TEST_CASE("parabola sub-pixel offsets worked out by hand", "[subpixel][sw]") {
-  CHECK(sm::post::subpixel_offset16(mf(5, 20, 10, 20)) == 0);  // symmetric
+  CHECK(sm::post::subpixel_offset16(min_find_out(5, 20, 10, 20)) == 0);  // symmetric
   // left 10, best 0, right 30: vertex at (10 - 30) / (2 * 40) = -0.25 px = -4/16
-  CHECK(sm::post::subpixel_offset16(mf(5, 10, 0, 30)) == -4);
-  CHECK(sm::post::subpixel_offset16(mf(5, 30, 0, 10)) == 4);
+  CHECK(sm::post::subpixel_offset16(min_find_out(5, 10, 0, 30)) == -4);
+  CHECK(sm::post::subpixel_offset16(min_find_out(5, 30, 0, 10)) == 4);
   // left == best: vertex half-way towards the left neighbour
-  CHECK(sm::post::subpixel_offset16(mf(5, 7, 7, 19)) == -8);
-  CHECK(sm::post::subpixel_offset16(mf(5, 19, 7, 7)) == 8);
+  CHECK(sm::post::subpixel_offset16(min_find_out(5, 7, 7, 19)) == -8);
+  CHECK(sm::post::subpixel_offset16(min_find_out(5, 19, 7, 7)) == 8);
   // flat: no offset; range ends: no offset
-  CHECK(sm::post::subpixel_offset16(mf(5, 7, 7, 7)) == 0);
-  CHECK(sm::post::subpixel_offset16(mf(0, kSsadNone, 7, 9)) == 0);
-  CHECK(sm::post::subpixel_offset16(mf(9, 9, 7, kSsadNone)) == 0);
+  CHECK(sm::post::subpixel_offset16(min_find_out(5, 7, 7, 7)) == 0);
+  CHECK(sm::post::subpixel_offset16(min_find_out(0, kSsadNone, 7, 9)) == 0);
+  CHECK(sm::post::subpixel_offset16(min_find_out(9, 9, 7, kSsadNone)) == 0);
 }
 
 TEST_CASE("a sampled parabola's vertex is recovered to 1/32 px", "[subpixel][sw]") {
@@ -41,8 +33,8 @@ TEST_CASE("a sampled parabola's vertex is recovered to 1/32 px", "[subpixel][sw]
       return static_cast<std::uint32_t>(std::lround(1000 * (d - v) * (d - v)));
     };
     const int d = static_cast<int>(std::lround(v));
-    const int off =
-        sm::post::subpixel_offset16(mf(static_cast<std::uint16_t>(d), f(d - 1), f(d), f(d + 1)));
+    const int off = sm::post::subpixel_offset16(
+        min_find_out(static_cast<std::uint16_t>(d), f(d - 1), f(d), f(d + 1)));
     INFO("vertex " << v);
     REQUIRE(std::abs(d + off / 16.0 - v) <= 1.0 / 32 + 0.003);
   }
@@ -50,9 +42,9 @@ TEST_CASE("a sampled parabola's vertex is recovered to 1/32 px", "[subpixel][sw]
 
 TEST_CASE("to_disparity16 encodes 1/16 px and applies the uniqueness test", "[subpixel][sw]") {
   sm::Image<sm::MinFindOut> in(3, 1);
-  in.at(0, 0) = mf(4, 10, 0, 30, 50);
-  in.at(1, 0) = mf(2, 110, 100, 120, 115);  // (115 - 100) * 100 = 1500 < 20 * 100
-  in.at(2, 0) = mf(2, 110, 100, 120, 120);  // 2000 >= 2000: kept
+  in.at(0, 0) = min_find_out(4, 10, 0, 30, 50);
+  in.at(1, 0) = min_find_out(2, 110, 100, 120, 115);  // (115 - 100) * 100 = 1500 < 20 * 100
+  in.at(2, 0) = min_find_out(2, 110, 100, 120, 120);  // 2000 >= 2000: kept
   sm::post::DisparityOptions opt;
   opt.min_disparity = 3;
   auto out = sm::post::to_disparity16(in, opt);
