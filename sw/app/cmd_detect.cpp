@@ -19,6 +19,7 @@
 #include "sm/sw/io.hpp"
 #include "sm/sw/obstacle.hpp"
 #include "sm/sw/output.hpp"
+#include "sm/sw/road_profile.hpp"
 #include "sm/sw/text.hpp"
 
 namespace {
@@ -87,6 +88,10 @@ struct DetectCliOptions {
   int frames = 1;
   double speed_mps = 25.0;
   double pitch_jitter_deg = 0.05;
+  double pitch_amplitude_deg = 0.0;
+  double pitch_hz = 1.0;
+  std::vector<double> grades, grades_at;
+  double curve_radius_m = 0.0;  // used only when given (else a straight road)
   double noise = 1.5;
   int supersample = 2;
   bool no_rails = false;
@@ -95,7 +100,8 @@ struct DetectCliOptions {
   // machine
   std::string table = "road";
   int disparities = 48;
-  int below_px = 8;
+  int below_px = 8;  // --adaptive: 16 unless given
+  bool adaptive = false;
   int window = 7;
   bool no_subpixel = false;
   // detector
@@ -157,12 +163,35 @@ json obstacle_json(const sm::highway::TrueObstacle& t) {
               {"bbox", {t.x0, t.y0, t.x1, t.y1}}};
 }
 
-const std::vector<std::string> kSceneOnly{
-    "--rig",         "--kind",        "--range",       "--height", "--obstacle-width", "--lateral",
-    "--obstacle",    "--no-obstacle", "--frames",      "--speed",  "--pitch-jitter",   "--noise",
-    "--supersample", "--no-rails",    "--no-markings", "--seed"};
+const std::vector<std::string> kSceneOnly{"--rig",
+                                          "--kind",
+                                          "--range",
+                                          "--height",
+                                          "--obstacle-width",
+                                          "--lateral",
+                                          "--obstacle",
+                                          "--no-obstacle",
+                                          "--frames",
+                                          "--speed",
+                                          "--pitch-jitter",
+                                          "--noise",
+                                          "--supersample",
+                                          "--no-rails",
+                                          "--no-markings",
+                                          "--seed",
+                                          "--pitch-amplitude",
+                                          "--pitch-hz",
+                                          "--grade",
+                                          "--grade-at",
+                                          "--curve-radius"};
 const std::vector<std::string> kImagesOnly{"--baseline", "--focal-px",  "--cx",
                                            "--cy",       "--downscale", "--min-disparity"};
+
+/// Planes below the road: --below, or its default (8; 16 with --adaptive, which must also absorb
+/// the error of its one-frame prediction).
+int below_of(const DetectCliOptions& o, const Given& given) {
+  return o.adaptive && !given("--below") ? 16 : o.below_px;
+}
 
 /// The words and the checks between options (each number's own range is checked by CLI11).
 void check_combinations(const DetectCliOptions& o, const Given& given) {
@@ -187,11 +216,31 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
     given.refuse({"--kind", "--range", "--height", "--obstacle-width", "--lateral"},
                  "is replaced by --obstacle (which gives every field)");
   }
-  if (o.table == "road") {
+  if (o.grades.size() != o.grades_at.size()) {
+    throw InputError("--grade is given " + std::to_string(o.grades.size()) + " times and " +
+                     "--grade-at " + std::to_string(o.grades_at.size()) +
+                     " times: give one --grade-at per --grade");
+  }
+  for (std::size_t i = 1; i < o.grades_at.size(); ++i) {
+    if (!(o.grades_at[i] > o.grades_at[i - 1])) {
+      throw InputError("--grade-at #" + std::to_string(i + 1) + " = " + num(o.grades_at[i]) +
+                       " must exceed --grade-at #" + std::to_string(i) + " = " +
+                       num(o.grades_at[i - 1]) + " (changes in road order)");
+    }
+  }
+  if (given("--curve-radius") && std::abs(o.curve_radius_m) < 50) {
+    throw InputError("--curve-radius = " + num(o.curve_radius_m) +
+                     " is out of range: |radius| must be at least 50 m");
+  }
+  if (o.adaptive) {
+    given.refuse({"--table", "--min-disparity"},
+                 "contradicts --adaptive (a row-offset table the DSP programs every frame)");
+  }
+  if (o.table == "road" || o.adaptive) {
     given.refuse({"--min-disparity"},
                  "needs --table rectified (the road table starts at the road)");
-    if (o.below_px >= o.disparities) {
-      throw InputError("--below = " + std::to_string(o.below_px) +
+    if (below_of(o, given) >= o.disparities) {
+      throw InputError("--below = " + std::to_string(below_of(o, given)) +
                        (given("--below") ? "" : " (the default)") + " must be less than " +
                        "--disparities = " + std::to_string(o.disparities) +
                        " (the road plane must be one of the planes searched)");
@@ -230,6 +279,7 @@ struct Setup {
   sm::obstacle::RowOptions ropt;
   json input;
   int frames = 1;
+  bool adaptive = false;
 };
 
 void detector_options(const DetectCliOptions& o, const Given& given, Setup& s) {
@@ -252,10 +302,16 @@ void detector_options(const DetectCliOptions& o, const Given& given, Setup& s) {
   s.ropt.validate();
   s.ms.table = sm::highway::parse_table_kind(o.table);
   s.ms.disparities = o.disparities;
-  s.ms.below_px = o.below_px;
+  s.ms.below_px = below_of(o, given);
   s.ms.window = o.window;
   s.ms.subpixel = !o.no_subpixel;
   s.ms.validate();
+}
+
+json grades_json(const std::vector<sm::highway::GradeChange>& grades) {
+  json j = json::array();
+  for (const auto& g : grades) j.push_back({{"at_m", g.at_m}, {"pct", g.pct}});
+  return j;
 }
 
 void scene_setup(const DetectCliOptions& o, Setup& s) {
@@ -269,6 +325,12 @@ void scene_setup(const DetectCliOptions& o, Setup& s) {
   spec.lane_markings = !o.no_markings;
   spec.speed_mps = o.speed_mps;
   spec.pitch_jitter_deg = o.pitch_jitter_deg;
+  spec.pitch_amplitude_deg = o.pitch_amplitude_deg;
+  spec.pitch_hz = o.pitch_hz;
+  for (std::size_t i = 0; i < o.grades.size(); ++i) {
+    spec.grades.push_back({o.grades_at[i], o.grades[i]});
+  }
+  if (o.curve_radius_m != 0.0) spec.curve_radius_m = o.curve_radius_m;
   spec.seed = o.seed;
   if (!o.no_obstacle && o.obstacles.empty()) {
     sm::highway::ObstacleSpec ob;
@@ -290,6 +352,10 @@ void scene_setup(const DetectCliOptions& o, Setup& s) {
              {"frames", s.frames},
              {"speed_mps", spec.speed_mps},
              {"pitch_jitter_deg", spec.pitch_jitter_deg},
+             {"pitch_amplitude_deg", spec.pitch_amplitude_deg},
+             {"pitch_hz", spec.pitch_hz},
+             {"grades", grades_json(spec.grades)},
+             {"curve_radius_m", spec.curve_radius_m ? json(*spec.curve_radius_m) : json(nullptr)},
              {"noise_sigma", spec.rig.noise_sigma},
              {"guard_rails", spec.guard_rails},
              {"lane_markings", spec.lane_markings},
@@ -337,7 +403,8 @@ sm::obstacle::Geometry image_setup(const DetectCliOptions& o, const Given& given
 /// \brief Totals over the frames of a run.
 struct Totals {
   int blind = 0, visible = 0, detected = 0, false_obstacles = 0, structure = 0, duplicates = 0;
-  int clear = 0;  ///< frames not blind and without a false obstacle
+  int clear = 0;         ///< frames not blind and without a false obstacle
+  int profile_lost = 0;  ///< --adaptive: frames whose road profile was not found
   double abs_range_error = 0.0, max_range_error = 0.0, post_ms = 0.0;
 };
 
@@ -372,13 +439,40 @@ void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s
   }
 }
 
+/// The DSP's loop after a frame: the road profile read from it and the offsets programmed for the
+/// next one, into the frame's JSON (`adaptive`) and the totals.
+void adaptive_update(sm::road::RoadTracker& tracker, const sm::highway::Processed& p,
+                     const sm::obstacle::Geometry& nominal, json& adaptive, Totals& t) {
+  const sm::road::Profile& prof = tracker.update(p.disparity, p.confidence.combined);
+  constexpr double kDeg = 180 / 3.14159265358979323846;
+  adaptive["profile_found"] = prof.found;
+  adaptive["rows_measured"] = prof.rows_measured;
+  adaptive["rows_on_lowest_plane"] = prof.rows_clipped;
+  adaptive["horizon_row"] = prof.found ? json(prof.horizon_row) : json(nullptr);
+  adaptive["pitch_deg"] =
+      prof.found ? json(std::atan((prof.horizon_row - nominal.cy) / nominal.focal_px) * kDeg)
+                 : json(nullptr);
+  if (!prof.found) adaptive["reason"] = prof.reason;
+  adaptive["next_offsets"] = sm::road::to_string(tracker.state());
+  t.profile_lost += !prof.found;
+}
+
 /// One frame: process, score (scene), print, stage its pictures; returns its JSON.
-json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Machine& machine,
-               int f, sm::io::OutputTransaction& out, Totals& t) {
+json run_frame(const DetectCliOptions& o, const Setup& s, sm::highway::Machine& machine,
+               sm::road::RoadTracker* tracker, int f, sm::io::OutputTransaction& out, Totals& t) {
   sm::highway::Frame frame;
   if (s.use_scene) frame = sm::highway::render_frame(s.spec, f);
+  json adaptive;
+  sm::obstacle::Geometry geo;
+  if (tracker != nullptr) {
+    machine.program_rows(tracker->offsets());
+    geo = tracker->geometry();
+    adaptive = {{"offsets", sm::road::to_string(tracker->state())}};
+  }
   const sm::highway::Processed p =
-      machine.process(s.use_scene ? frame.views.images : s.cams, s.dopt, s.ropt, o.method);
+      machine.process(s.use_scene ? frame.views.images : s.cams, s.dopt, s.ropt, o.method,
+                      tracker != nullptr ? &geo : nullptr);
+  if (tracker != nullptr) adaptive_update(*tracker, p, machine.geometry(), adaptive, t);
   const sm::obstacle::Detection& det = p.detection;
   t.post_ms += p.post_ms;
   sm::highway::FrameScore sc;
@@ -395,6 +489,7 @@ json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Mac
   out.add_png(stem + "_free_space.png", sm::obstacle::free_space_image(p.base, det));
   json fj = sm::obstacle::to_json(det);
   fj["frame"] = f;
+  if (tracker != nullptr) fj["adaptive"] = adaptive;
   fj["timings_ms"] = {{"pipeline", p.pipeline_ms}, {"post", p.post_ms}};
   fj["outputs"] = {{"obstacles", stem + "_obstacles.png"},
                    {"confidence", stem + "_confidence.png"},
@@ -428,6 +523,7 @@ json run_frame(const DetectCliOptions& o, const Setup& s, const sm::highway::Mac
 json summary(const Setup& s, const Totals& t) {
   const double frames = s.frames;
   json j{{"frames", s.frames}, {"blind_frames", t.blind}, {"mean_post_ms", t.post_ms / frames}};
+  if (s.adaptive) j["profile_lost_frames"] = t.profile_lost;
   if (!s.use_scene) return j;
   j["visible"] = t.visible;
   j["detected"] = t.detected;
@@ -472,6 +568,7 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
   check_combinations(o, given);
   Setup s;
   s.use_scene = given("--scene");
+  s.adaptive = o.adaptive;
   detector_options(o, given, s);
   std::vector<sm::lut::Baseline> baselines;
   sm::obstacle::Geometry geo;
@@ -480,10 +577,10 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
   } else {
     geo = image_setup(o, given, s, baselines);
   }
-  const sm::highway::Machine machine =
-      s.use_scene ? sm::highway::Machine(s.spec.rig, s.ms)
-                  : sm::highway::Machine(s.cams[0].width(), s.cams[0].height(), baselines, geo,
-                                         s.ms, o.min_disparity);
+  sm::highway::Machine machine = s.use_scene
+                                     ? sm::highway::Machine(s.spec.rig, s.ms)
+                                     : sm::highway::Machine(s.cams[0].width(), s.cams[0].height(),
+                                                            baselines, geo, s.ms, o.min_disparity);
 
   // ---- compute every frame, staging each file; all are renamed only when all are written (an
   // error or exception rolls back: the staged files and the directories made are removed)
@@ -496,15 +593,28 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
               o.table.c_str(), s.ms.disparities, s.ms.window, o.method.c_str());
   json frames_json = json::array();
   Totals t;
-  for (int f = 0; f < s.frames; ++f) frames_json.push_back(run_frame(o, s, machine, f, out, t));
+  std::unique_ptr<sm::road::RoadTracker> tracker;
+  if (o.adaptive) {
+    sm::road::TrackerOptions to;
+    to.planes = s.ms.disparities;
+    to.below_px = s.ms.below_px;
+    to.profile.min_confidence = o.min_confidence;
+    tracker = std::make_unique<sm::road::RoadTracker>(machine.geometry(),
+                                                      machine.config().params.height, to);
+  }
+  for (int f = 0; f < s.frames; ++f) {
+    frames_json.push_back(run_frame(o, s, machine, tracker.get(), f, out, t));
+  }
   json report{
       {"tool", "stereomachine detect"},
       {"input", s.input},
       {"machine",
-       {{"table", o.table},
+       {{"table", o.adaptive ? "row offsets (adaptive)" : o.table},
+        {"adaptive", o.adaptive},
         {"disparities", s.ms.disparities},
-        {"below_px",
-         s.ms.table == sm::highway::TableKind::kRoadPlane ? json(s.ms.below_px) : json(nullptr)},
+        {"below_px", s.ms.table == sm::highway::TableKind::kRoadPlane || o.adaptive
+                         ? json(s.ms.below_px)
+                         : json(nullptr)},
         {"window", s.ms.window},
         {"subpixel", s.ms.subpixel},
         {"min_disparity", o.min_disparity}}},
@@ -578,6 +688,22 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
   number(sub, "--speed", r.speed_mps, "scene: vehicle speed (30 frames/s)", {0, 100}, "m/s");
   number(sub, "--pitch-jitter", r.pitch_jitter_deg, "scene: s.d. of the random per-frame pitch",
          {0, 2}, "degrees");
+  number(sub, "--pitch-amplitude", r.pitch_amplitude_deg,
+         "scene: amplitude of a sinusoidal pitch motion (nose up > 0), on top of the jitter",
+         {0, 5}, "degrees");
+  number(sub, "--pitch-hz", r.pitch_hz, "scene: frequency of the pitch motion", {0.01, 10}, "Hz");
+  sub.add_option("--grade", r.grades,
+                 "scene: the road climbs PCT % (negative: descends) from the matching --grade-at "
+                 "on (repeat: a crest is a rise then a fall), -10..10")
+      ->check(sm::cli::in_range(-10, 10));
+  sub.add_option("--grade-at", r.grades_at,
+                 "scene: where the matching --grade starts, m along the road from the vehicle's "
+                 "start (increasing), 0..10000")
+      ->check(sm::cli::in_range(0, 10000));
+  sub.add_option("--curve-radius", r.curve_radius_m,
+                 "scene: radius of a curve the road follows, m (> 0 right, < 0 left, |R| >= 50; "
+                 "default: straight)")
+      ->check(sm::cli::in_range(-1e6, 1e6));
   number(sub, "--noise", r.noise, "scene: sensor noise", {0, 50}, "grey levels");
   number(sub, "--supersample", r.supersample, "scene: rays per pixel per axis", {1, 8});
   sub.add_flag("--no-rails", r.no_rails, "scene: no guard rails");
@@ -590,6 +716,11 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
   number(sub, "--below", r.below_px, "road table: planes below the road plane, < --disparities",
          {0, 255});
   number(sub, "-w,--window", r.window, "odd SSAD window side", {1, 13});
+  sub.add_flag("--adaptive", r.adaptive,
+               "the DSP reads the road profile (v-disparity) of every frame and programs the next "
+               "frame's row offsets (plane k at row y searches offset(y) + k) from it, the pitch "
+               "predicted one frame ahead; --below planes stay under the predicted road (default "
+               "16)");
   sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
   word(sub, "--method", r.method,
        "detector: 'plane' (Hough ground plane, Williamson (1997)) or 'rows' (row accumulation, "

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,25 @@ void SceneSpec::validate(int frames) const {
   check_range("speed_mps", speed_mps, 0, 100);
   check_range("frame_rate", frame_rate, 1, 1000);
   check_range("pitch_jitter_deg", pitch_jitter_deg, 0, 2);
+  check_range("pitch_amplitude_deg", pitch_amplitude_deg, 0, 5);
+  check_range("pitch_hz", pitch_hz, 0.01, 10);
+  for (std::size_t i = 0; i < grades.size(); ++i) {
+    const std::string g = "grade " + std::to_string(i) + " ";
+    check_range(g + "at_m", grades[i].at_m, 0, 10000);
+    check_range(g + "pct", grades[i].pct, -10, 10);
+    if (i > 0 && !(grades[i].at_m > grades[i - 1].at_m)) {
+      throw std::invalid_argument(
+          g + "at_m = " + num(grades[i].at_m) +
+          " must exceed the previous change's at_m = " + num(grades[i - 1].at_m));
+    }
+  }
+  if (curve_radius_m) {
+    const double r = *curve_radius_m;
+    if (!(std::abs(r) >= 50 && std::abs(r) <= 1e6)) {
+      throw std::invalid_argument("curve_radius_m = " + num(r) +
+                                  " is out of range: |radius| must be in [50, 1e6] m");
+    }
+  }
   check_range("frames", frames, 1, 100000);
   const double travelled = (frames - 1) * speed_mps / frame_rate;
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
@@ -90,44 +110,86 @@ void SceneSpec::validate(int frames) const {
   }
 }
 
-render::Scene make_scene(const SceneSpec& spec) {
-  const double h = spec.rig.camera_height_m;
-  render::Scene s;
-  s.sky = 200.0;
+double road_grade_pct(const SceneSpec& spec, double z) {
+  double pct = 0.0;
+  for (const GradeChange& g : spec.grades) {
+    if (z >= g.at_m) pct = g.pct;
+  }
+  return pct;
+}
+
+double road_rise_m(const SceneSpec& spec, double z) {
+  double rise = 0.0;
+  for (std::size_t i = 0; i < spec.grades.size(); ++i) {
+    const double a = spec.grades[i].at_m;
+    const double b =
+        i + 1 < spec.grades.size() ? spec.grades[i + 1].at_m : std::numeric_limits<double>::max();
+    if (z > a) rise += spec.grades[i].pct / 100 * (std::min(z, b) - a);
+  }
+  return rise;
+}
+
+namespace {
+
+/// The road's geometry seen from the vehicle at travelled_m: height (y, down) and lateral bend of
+/// the lane centre at z.
+struct RoadShape {
+  const SceneSpec& spec;
+  double z_v;
+  double bend;  ///< 1 / radius, 0 on a straight road
+  double y(double z) const { return spec.rig.camera_height_m - road_rise_m(spec, z); }
+  double x(double z) const { return bend * (z - z_v) * (z - z_v) / 2; }
+  bool straight_level() const { return bend == 0 && spec.grades.empty(); }
+};
+
+/// The road: one plane piece per grade, every piece with the lane lines.
+void add_road(const RoadShape& road, render::Scene& s) {
+  const SceneSpec& spec = road.spec;
   // Asphalt: fine grain (2 cm) to patches (2.5 m), coarser octaves weigh 0.65 of the finer one.
-  render::Plane road;
-  road.point = Vector3d(0, h, 0);
-  road.normal = Vector3d(0, -1, 0);
-  road.texture =
+  render::Plane piece;
+  piece.texture =
       render::Texture{spec.seed * 7u + 1u, 0.02, 8, 100.0, 45.0, Rgb{255, 255, 255}, 0.65};
   if (spec.lane_markings) {
     const double half = spec.lane_width_m / 2;
-    for (double x : {-half, half}) {  // dashed lane lines: 3 m paint, 9 m gap
+    for (double x : {-half, half, -3 * half, 3 * half}) {
+      const bool edge = std::abs(x) > half;  // solid edge lines, dashed lane lines (3 m, 9 m gap)
       render::Marking m;
-      m.x0 = x - 0.075;
-      m.x1 = x + 0.075;
+      m.x0 = x - (edge ? 0.1 : 0.075);
+      m.x1 = x + (edge ? 0.1 : 0.075);
       m.z0 = -100;
       m.z1 = 1e5;
-      m.dash = 3.0;
-      m.gap = 9.0;
-      road.markings.push_back(m);
-    }
-    for (double x : {-3 * half, 3 * half}) {  // solid edge lines
-      render::Marking m;
-      m.x0 = x - 0.1;
-      m.x1 = x + 0.1;
-      m.z0 = -100;
-      m.z1 = 1e5;
-      road.markings.push_back(m);
+      m.dash = edge ? 0.0 : 3.0;
+      m.gap = edge ? 0.0 : 9.0;
+      m.bend = road.bend;
+      m.bend_z0 = road.z_v;
+      piece.markings.push_back(m);
     }
   }
-  s.planes.push_back(road);
-  if (spec.guard_rails) {
-    const double x_in = 1.5 * spec.lane_width_m + 1.0;
-    const render::Texture steel{spec.seed * 7u + 3u, 0.05, 4, 150.0, 35.0, Rgb{255, 255, 255}, 0.5};
-    for (int side = -1; side <= 1; side += 2) {
-      render::Box beam;  // W-beam 0.5..0.8 m above the road
-      const double xa = side * x_in, xb = side * (x_in + 0.1);
+  std::vector<double> starts{-std::numeric_limits<double>::infinity()};
+  for (const GradeChange& g : spec.grades) starts.push_back(g.at_m);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const double z0 = std::isfinite(starts[i]) ? starts[i] : 0.0;
+    const double slope = road_grade_pct(spec, z0) / 100;
+    piece.point = Vector3d(0, road.y(z0), z0);
+    piece.normal = Vector3d(0, -1, -slope).normalized();
+    piece.z_min = starts[i];
+    piece.z_max = i + 1 < starts.size() ? starts[i + 1] : std::numeric_limits<double>::infinity();
+    s.planes.push_back(piece);
+  }
+}
+
+/// Guard rails: a W-beam 0.5..0.8 m above the road with posts every 2 m on each side; on a
+/// curved or graded road beams of straight pieces (0.5 m near the vehicle, growing to 10 m)
+/// following the road, without posts.
+void add_rails(const RoadShape& road, render::Scene& s) {
+  const SceneSpec& spec = road.spec;
+  const double h = spec.rig.camera_height_m;
+  const double x_in = 1.5 * spec.lane_width_m + 1.0;
+  const render::Texture steel{spec.seed * 7u + 3u, 0.05, 4, 150.0, 35.0, Rgb{255, 255, 255}, 0.5};
+  for (int side = -1; side <= 1; side += 2) {
+    const double xa = side * x_in, xb = side * (x_in + 0.1);
+    if (road.straight_level()) {
+      render::Box beam;
       beam.lo = Vector3d(std::min(xa, xb), h - 0.8, -50);
       beam.hi = Vector3d(std::max(xa, xb), h - 0.5, 5000);
       beam.texture = steel;
@@ -143,23 +205,46 @@ render::Scene make_scene(const SceneSpec& spec) {
       post.repeat_count = 2000;
       post.repeat_z = 2.0;
       s.boxes.push_back(post);
+      continue;
+    }
+    for (double z = road.z_v - 20; z < road.z_v + 1000;) {
+      const double len = std::clamp(0.5 + 0.02 * std::abs(z - road.z_v), 0.5, 10.0);
+      const double zc = z + len / 2, dx = road.x(zc);
+      render::Box beam;
+      beam.lo = Vector3d(std::min(xa, xb) + dx, road.y(zc) - 0.8, z);
+      beam.hi = Vector3d(std::max(xa, xb) + dx, road.y(zc) - 0.5, z + len);
+      beam.texture = steel;
+      beam.id = kRailId;
+      s.boxes.push_back(beam);
+      z += len;
     }
   }
+}
+
+}  // namespace
+
+render::Scene make_scene(const SceneSpec& spec, double travelled_m) {
+  const RoadShape road{spec, travelled_m, spec.curve_radius_m ? 1.0 / *spec.curve_radius_m : 0.0};
+  render::Scene s;
+  s.sky = 200.0;
+  add_road(road, s);
+  if (spec.guard_rails) add_rails(road, s);
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     const ObstacleSpec& o = spec.obstacles[i];
     const auto id = static_cast<std::uint16_t>(i + 1);
     const std::uint32_t tseed = spec.seed * 7u + 101u * static_cast<std::uint32_t>(i + 1);
+    const double lateral = o.lateral_m + road.x(o.range_m), ground = road.y(o.range_m);
     if (o.kind == ObstacleKind::kBox) {  // debris: a textured crate
       render::Box b;
       const double depth = std::clamp(o.width_m, 0.1, 0.5);
-      b.lo = Vector3d(o.lateral_m - o.width_m / 2, h - o.height_m, o.range_m);
-      b.hi = Vector3d(o.lateral_m + o.width_m / 2, h, o.range_m + depth);
+      b.lo = Vector3d(lateral - o.width_m / 2, ground - o.height_m, o.range_m);
+      b.hi = Vector3d(lateral + o.width_m / 2, ground, o.range_m + depth);
       b.texture = render::Texture{tseed, 0.02, 4, 130.0, 60.0, Rgb{235, 200, 160}, 0.5};
       b.id = id;
       s.boxes.push_back(b);
     } else {  // traffic cone: orange, smooth, with a white collar
       render::Cone c;
-      c.base = Vector3d(o.lateral_m, h, o.range_m + o.width_m / 2);
+      c.base = Vector3d(lateral, ground, o.range_m + o.width_m / 2);
       c.base_radius = o.width_m / 2;
       c.top_radius = 0.15 * o.width_m / 2;
       c.height = o.height_m;
@@ -181,6 +266,10 @@ Frame render_frame(const SceneSpec& spec, int frame) {
     std::normal_distribution<double> pitch(0.0, spec.pitch_jitter_deg);
     f.pitch_deg = pitch(rng);
   }
+  constexpr double kPi = 3.14159265358979323846;
+  f.pitch_deg +=
+      spec.pitch_amplitude_deg * std::sin(2 * kPi * spec.pitch_hz * frame / spec.frame_rate);
+  f.grade_pct = road_grade_pct(spec, f.travelled_m);
   render::Rig& rig = f.rig;
   rig.width = spec.rig.width;
   rig.height = spec.rig.height;
@@ -190,10 +279,11 @@ Frame render_frame(const SceneSpec& spec, int frame) {
   rig.supersample = spec.rig.supersample;
   rig.noise_sigma = spec.rig.noise_sigma;
   rig.noise_seed = spec.seed * 2654435761u + static_cast<std::uint32_t>(frame) * 40503u + 5u;
-  rig.position = Vector3d(0, 0, f.travelled_m);
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  rig.orientation = Eigen::AngleAxisd(f.pitch_deg * kDeg, Vector3d::UnitX()).toRotationMatrix();
-  f.views = render::render(make_scene(spec), rig);
+  rig.position = Vector3d(0, -road_rise_m(spec, f.travelled_m), f.travelled_m);
+  // The vehicle stands on the road under it: nose up on a climb, plus its own pitch motion.
+  const double pitch = f.pitch_deg * kPi / 180 + std::atan(f.grade_pct / 100);
+  rig.orientation = Eigen::AngleAxisd(pitch, Vector3d::UnitX()).toRotationMatrix();
+  f.views = render::render(make_scene(spec, f.travelled_m), rig);
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     TrueObstacle t;
     t.id = static_cast<std::uint16_t>(i + 1);
@@ -223,9 +313,20 @@ Frame render_frame(const SceneSpec& spec, int frame) {
 }
 
 namespace {
+void check_baselines(const std::vector<lut::Baseline>& baselines);
+}
 
-RoadTable table_with_rows(int w, int hgt, const std::vector<lut::Baseline>& baselines,
-                          int disparities, std::vector<std::int32_t> base16) {
+RoadTable row_offset_table(int w, int hgt, const std::vector<lut::Baseline>& baselines,
+                           int disparities, std::vector<std::int32_t> base16) {
+  check_baselines(baselines);
+  if (base16.size() != static_cast<std::size_t>(std::max(hgt, 0))) {
+    throw std::invalid_argument("row offsets = " + std::to_string(base16.size()) + " for " +
+                                std::to_string(hgt) + " rows");
+  }
+  for (std::size_t y = 0; y < base16.size(); ++y) {
+    check_range("row offset of row " + std::to_string(y) + " (1/16 px)", base16[y], 0,
+                limits::kSubpix * (2048.0 - disparities));
+  }
   RoadTable out;
   out.table = GcTable(w, hgt, static_cast<int>(baselines.size()) + 1, disparities);  // checks sizes
   const int m = limits::kGcMargin * limits::kSubpix;
@@ -249,6 +350,8 @@ RoadTable table_with_rows(int w, int hgt, const std::vector<lut::Baseline>& base
   out.row_base16 = std::move(base16);
   return out;
 }
+
+namespace {
 
 void check_baselines(const std::vector<lut::Baseline>& baselines) {
   check_range("cameras", static_cast<double>(baselines.size() + 1), limits::kMinCameras,
@@ -276,9 +379,9 @@ RoadTable road_plane_table(int width, int height, const std::vector<lut::Baselin
   for (int y = 0; y < height; ++y) {
     const double g = baseline_m * (y - cy) / camera_height_m;
     base16[static_cast<std::size_t>(y)] = static_cast<std::int32_t>(
-        std::lround(limits::kSubpix * std::clamp(g - below_px, 0.0, 2048.0)));
+        std::lround(limits::kSubpix * std::clamp(g - below_px, 0.0, 2048.0 - disparities)));
   }
-  return table_with_rows(width, height, baselines, disparities, std::move(base16));
+  return row_offset_table(width, height, baselines, disparities, std::move(base16));
 }
 
 RoadTable road_plane_table(const RigSpec& rig, int disparities, int below_px) {
@@ -293,7 +396,7 @@ RoadTable rectified_road_table(int width, int height, const std::vector<lut::Bas
   check_range("table disparities", disparities, limits::kMinDisparities, limits::kMaxDisparities);
   check_range("min_disparity", min_disparity, 0, 1024);
   check_range("table height", height, 1, limits::kMaxHeight);
-  return table_with_rows(
+  return row_offset_table(
       width, height, baselines, disparities,
       std::vector<std::int32_t>(static_cast<std::size_t>(height), limits::kSubpix * min_disparity));
 }
@@ -360,6 +463,15 @@ Machine::Machine(int width, int height, const std::vector<lut::Baseline>& baseli
           : rectified_road_table(width, height, baselines_, spec_.disparities, min_disparity);
   config_ = PipelineConfig::make(p, std::move(t.table));
   row_base16_ = std::move(t.row_base16);
+  width_ = width;
+  height_ = height;
+}
+
+void Machine::program_rows(std::vector<std::int32_t> row_base16) {
+  RoadTable t =
+      row_offset_table(width_, height_, baselines_, spec_.disparities, std::move(row_base16));
+  config_ = PipelineConfig::make(config_.params, std::move(t.table));
+  row_base16_ = std::move(t.row_base16);
 }
 
 confidence::Options Machine::confidence_options() const {
@@ -373,7 +485,8 @@ confidence::Options Machine::confidence_options() const {
 
 Processed Machine::process(const std::vector<RgbImage>& cameras,
                            const obstacle::DetectOptions& plane_opt,
-                           const obstacle::RowOptions& row_opt, const std::string& method) const {
+                           const obstacle::RowOptions& row_opt, const std::string& method,
+                           const obstacle::Geometry* geometry) const {
   if (method != "plane" && method != "rows") {
     throw std::invalid_argument("method = '" + method + "' is not one of plane, rows");
   }
@@ -391,10 +504,10 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
   const confidence::Options co = confidence_options();
   out.confidence.texture = confidence::texture(out.base, co);
   out.confidence.combined = confidence::combined(out.mf, out.confidence.texture, co);
-  out.detection =
-      method == "plane"
-          ? obstacle::detect(out.disparity, out.confidence.combined, geometry_, plane_opt)
-          : obstacle::detect_rows(out.disparity, out.confidence.combined, geometry_, row_opt);
+  const obstacle::Geometry& geo = geometry != nullptr ? *geometry : geometry_;
+  out.detection = method == "plane"
+                      ? obstacle::detect(out.disparity, out.confidence.combined, geo, plane_opt)
+                      : obstacle::detect_rows(out.disparity, out.confidence.combined, geo, row_opt);
   const auto t2 = Clock::now();
   out.confidence.sharpness = confidence::sharpness(out.mf);
   out.confidence.peak_ratio = confidence::peak_ratio(out.mf);

@@ -157,14 +157,45 @@ void intersect_cone(const Cone& c, const Vector3d& o, const Vector3d& dir, Hit& 
   }
 }
 
-void intersect(const Scene& s, const Vector3d& o, const Vector3d& dir, Hit& hit) {
+/// Consecutive boxes of a scene grouped under one envelope (a rail of many short pieces is tested
+/// as a few envelopes): boxes [first, last) lie inside [lo, hi].
+struct BoxChunk {
+  std::size_t first = 0, last = 0;
+  Vector3d lo, hi;
+};
+
+std::vector<BoxChunk> chunk_boxes(const std::vector<Box>& boxes) {
+  constexpr std::size_t kChunk = 16;
+  std::vector<BoxChunk> out;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Box& b = boxes[i];
+    const Vector3d hi = b.hi + Vector3d(0, 0, b.repeat_z * (b.repeat_count - 1));
+    if (out.empty() || out.back().last - out.back().first == kChunk) {
+      out.push_back({i, i, b.lo, hi});
+    }
+    BoxChunk& c = out.back();
+    c.last = i + 1;
+    c.lo = c.lo.cwiseMin(b.lo);
+    c.hi = c.hi.cwiseMax(hi);
+  }
+  return out;
+}
+
+void intersect(const Scene& s, const std::vector<BoxChunk>& chunks, const Vector3d& o,
+               const Vector3d& dir, Hit& hit) {
   for (const Plane& pl : s.planes) {
     const double den = dir.dot(pl.normal);
     if (std::abs(den) < 1e-12) continue;
     const double t = (pl.point - o).dot(pl.normal) / den;
-    if (t > 1e-9 && t < hit.t) hit = Hit{t, &pl.texture, &pl, nullptr, 0};
+    if (!(t > 1e-9 && t < hit.t)) continue;
+    const double z = o.z() + t * dir.z();
+    if (z >= pl.z_min && z < pl.z_max) hit = Hit{t, &pl.texture, &pl, nullptr, 0};
   }
-  for (const Box& b : s.boxes) intersect_box(b, o, dir, hit);
+  for (const BoxChunk& c : chunks) {
+    double t0 = 0.0, t1 = 0.0;
+    if (c.last - c.first > 1 && !(slab(c.lo, c.hi, o, dir, t0, t1) && t0 < hit.t)) continue;
+    for (std::size_t i = c.first; i < c.last; ++i) intersect_box(s.boxes[i], o, dir, hit);
+  }
   for (const Cone& c : s.cones) intersect_cone(c, o, dir, hit);
 }
 
@@ -174,7 +205,9 @@ void shade(const Hit& hit, const Vector3d& p, double rgb[3]) {
   const double g = texture_grey(tex, p);
   if (hit.plane != nullptr) {
     for (const Marking& m : hit.plane->markings) {
-      if (p.x() < m.x0 || p.x() > m.x1 || p.z() < m.z0 || p.z() > m.z1) continue;
+      const double dz = p.z() - m.bend_z0;
+      const double x = p.x() - m.bend * dz * dz / 2;
+      if (x < m.x0 || x > m.x1 || p.z() < m.z0 || p.z() > m.z1) continue;
       if (m.dash > 0 && std::fmod(p.z() - m.z0, m.dash + m.gap) >= m.dash) continue;
       const double paint = m.grey + m.texture_keep * (g - tex.mean);
       for (int i = 0; i < 3; ++i) rgb[i] += paint;
@@ -215,6 +248,10 @@ void Scene::validate() const {
   for (std::size_t i = 0; i < planes.size(); ++i) {
     const std::string what = "plane " + std::to_string(i);
     if (!(planes[i].normal.norm() > 0)) throw std::invalid_argument(what + " normal is zero");
+    if (!(planes[i].z_min < planes[i].z_max)) {
+      throw std::invalid_argument(what + " z_min = " + std::to_string(planes[i].z_min) +
+                                  " is not below z_max = " + std::to_string(planes[i].z_max));
+    }
     check_texture(planes[i].texture, what);
     for (std::size_t j = 0; j < planes[i].markings.size(); ++j) {
       const Marking& m = planes[i].markings[j];
@@ -224,6 +261,10 @@ void Scene::validate() const {
             mw + " needs x0 < x1 and z0 < z1 (x0 = " + std::to_string(m.x0) +
             ", x1 = " + std::to_string(m.x1) + ", z0 = " + std::to_string(m.z0) +
             ", z1 = " + std::to_string(m.z1) + ")");
+      }
+      if (!std::isfinite(m.bend) || !std::isfinite(m.bend_z0)) {
+        throw std::invalid_argument(mw + " bend = " + std::to_string(m.bend) +
+                                    ", bend_z0 = " + std::to_string(m.bend_z0) + " must be finite");
       }
       if (m.dash < 0 || m.gap < 0) {
         throw std::invalid_argument(mw + " dash = " + std::to_string(m.dash) +
@@ -294,6 +335,7 @@ void Rig::validate() const {
 Rendered render(const Scene& scene, const Rig& rig) {
   rig.validate();
   scene.validate();
+  const std::vector<BoxChunk> chunks = chunk_boxes(scene.boxes);
   const double cx = (rig.width - 1) / 2.0;
   const double cy = (rig.height - 1) / 2.0;
   Rendered out;
@@ -318,7 +360,7 @@ Rendered render(const Scene& scene, const Rig& rig) {
             const Vector3d dir =
                 rot * Vector3d((u - cx) / rig.focal_px, (v - cy) / rig.focal_px, 1.0);
             Hit hit;
-            intersect(scene, o, dir, hit);
+            intersect(scene, chunks, o, dir, hit);
             if (hit.texture == nullptr) {
               for (double& c : rgb) c += scene.sky;
               continue;
@@ -342,7 +384,7 @@ Rendered render(const Scene& scene, const Rig& rig) {
     for (int x = 0; x < rig.width; ++x) {
       const Vector3d dir = rot * Vector3d((x - cx) / rig.focal_px, (y - cy) / rig.focal_px, 1.0);
       Hit hit;
-      intersect(scene, rig.position, dir, hit);
+      intersect(scene, chunks, rig.position, dir, hit);
       if (hit.texture == nullptr) continue;
       out.ids.at(x, y) = hit.id;
       // The camera-frame ray has z = 1 and the rotation keeps lengths: t is the depth z.

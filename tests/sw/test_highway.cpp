@@ -15,6 +15,7 @@
 #include <string>
 
 #include "cli_run.hpp"
+#include "small_scene.hpp"
 #include "sm/sw/highway.hpp"
 
 namespace fs = std::filesystem;
@@ -27,17 +28,7 @@ using sm::test::run_cli;
 
 namespace {
 
-/// A small exact rig: 160 x 120 px on the 6.4 mm sensor, so f = 35 * 160 / 6.4 = 875 px,
-/// cx = 79.5, cy = 59.5; one ray per pixel, no noise, no pitch.
-sm::highway::SceneSpec small_scene() {
-  sm::highway::SceneSpec s;
-  s.rig.width = 160;
-  s.rig.height = 120;
-  s.rig.supersample = 1;
-  s.rig.noise_sigma = 0;
-  s.pitch_jitter_deg = 0;
-  return s;
-}
+using sm::test::small_scene;
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ struct ObstacleSpec {
 /// Label of guard-rail pixels in Rendered::ids (obstacles are labelled 1..N in spec order).
 inline constexpr std::uint16_t kRailId = 1000;
 
+/// \brief From distance at_m along the road on (m from the vehicle's start), the road climbs
+/// pct % (negative: descends), until the next change. A crest is a rise then a fall, a sag the
+/// reverse.
+struct GradeChange {
+  double at_m = 100.0;  ///< 0..10000 m, strictly increasing over a scene's list
+  double pct = 0.0;     ///< -10..10 %
+};
+
 /// \brief A whole test drive.
 struct SceneSpec {
   RigSpec rig;
@@ -76,7 +85,15 @@ struct SceneSpec {
   double speed_mps = 25.0;        ///< vehicle speed, 0..100 m/s (90 km/h)
   double frame_rate = 30.0;       ///< frames/s of the sequence, 1..1000
   double pitch_jitter_deg = 0.0;  ///< s.d. of a random per-frame rig pitch (vehicle bounce), 0..2
-  std::uint32_t seed = 1;         ///< road texture, obstacle textures, noise and pitch
+  /// Pitch motion of the vehicle: amplitude sin(2 pi hz t) degrees, nose up > 0, on top of the
+  /// jitter; amplitude 0..5 deg, hz 0.01..10.
+  double pitch_amplitude_deg = 0.0;
+  double pitch_hz = 1.0;
+  std::vector<GradeChange> grades;  ///< the vertical profile (empty: level road)
+  /// Radius of a curve of constant radius that the road (and the vehicle) follows, m, to the
+  /// right when > 0; |radius| >= 50 m. Not given: a straight road.
+  std::optional<double> curve_radius_m;
+  std::uint32_t seed = 1;  ///< road texture, obstacle textures, noise and pitch
 
   /// Checks the rig and every obstacle (naming obstacle index, field and value); also rejects an
   /// obstacle whose range the vehicle passes within `frames` frames.
@@ -96,12 +113,23 @@ struct Frame {
   render::Rendered views;               ///< images (base first), gt16, ids
   std::vector<TrueObstacle> obstacles;  ///< in spec order
   double travelled_m = 0.0;             ///< vehicle position along the road
-  double pitch_deg = 0.0;               ///< rig pitch of this frame
-  render::Rig rig;                      ///< the rig as rendered
+  double pitch_deg = 0.0;  ///< rig pitch against the road under the vehicle (jitter + motion)
+  double grade_pct = 0.0;  ///< grade of the road under the vehicle
+  render::Rig rig;         ///< the rig as rendered
 };
 
-/// The scene (world coordinates: x right, y down, z along the road, road at y = camera height).
-render::Scene make_scene(const SceneSpec& spec);
+/// Height of the road above its start at distance z along it (m; the grades' integral).
+double road_rise_m(const SceneSpec& spec, double z);
+/// Grade of the road at distance z, % (the change at z itself applies).
+double road_grade_pct(const SceneSpec& spec, double z);
+
+/// The scene with the vehicle at distance travelled_m (world coordinates: x right, y down, z along
+/// the road; the road starts level at y = camera height). The road is one plane piece per grade;
+/// on a curve the lane lines, rails and obstacles bend away from the vehicle's heading by
+/// (z - travelled_m)^2 / (2 radius) (a curve of constant radius looks the same from every point
+/// of it). Guard rails on a curved or graded road are beams of short straight pieces, without
+/// posts.
+render::Scene make_scene(const SceneSpec& spec, double travelled_m = 0.0);
 /// Renders frame k (0-based): the vehicle has moved k speed / frame_rate along the road.
 Frame render_frame(const SceneSpec& spec, int frame);
 
@@ -120,6 +148,11 @@ RoadTable road_plane_table(const RigSpec& rig, int disparities, int below_px);
 RoadTable road_plane_table(int width, int height, const std::vector<lut::Baseline>& baselines,
                            double baseline_m, double camera_height_m, double cy, int disparities,
                            int below_px);
+
+/// One rectified table plus a row-offset memory: at row y plane k searches base16[y] / 16 + k px
+/// (base16: one offset per row, 1/16 px). The two road tables above are two choices of base16.
+RoadTable row_offset_table(int width, int height, const std::vector<lut::Baseline>& baselines,
+                           int disparities, std::vector<std::int32_t> base16);
 
 /// A plain rectified table (every row base min_disparity), in the same form.
 RoadTable rectified_road_table(const RigSpec& rig, int disparities);
@@ -173,10 +206,15 @@ class Machine {
   const obstacle::Geometry& geometry() const { return geometry_; }
   const std::vector<lut::Baseline>& baselines() const { return baselines_; }
   confidence::Options confidence_options() const;
+  /// Writes the row-offset memory for the next frame (the DSP between frames): one offset per
+  /// row, 1/16 px, each 0..16 (2048 - disparities); rebuilds the table as row_offset_table.
+  void program_rows(std::vector<std::int32_t> row_base16);
   /// Runs the pipeline on the camera images (base first) and post-processes with `method`
   /// ("plane" or "rows").
+  /// `geometry` (optional) replaces the rig's for the detector (a pitch-corrected horizon).
   Processed process(const std::vector<RgbImage>& cameras, const obstacle::DetectOptions& plane_opt,
-                    const obstacle::RowOptions& row_opt, const std::string& method) const;
+                    const obstacle::RowOptions& row_opt, const std::string& method,
+                    const obstacle::Geometry* geometry = nullptr) const;
 
  private:
   MachineSpec spec_;
@@ -184,6 +222,7 @@ class Machine {
   std::vector<lut::Baseline> baselines_;
   PipelineConfig config_;
   std::vector<std::int32_t> row_base16_;
+  int width_ = 0, height_ = 0;
 };
 
 /// \brief Detections of one frame against its ground truth, strictly: a detection meets a true

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,24 +26,31 @@ struct Texture {
   double gain = 0.5;  ///< weight of each coarser octave relative to the finer one (0.5: 1/f)
 };
 
-/// \brief Paint on a plane: the hit points with x in [x0, x1] and z in [z0, z1] (m, base-camera
-/// coordinates) take grey `grey` (plus `texture_keep` of the plane's own texture deviation). With
-/// dash > 0 only the first `dash` m of every `dash + gap` m along z (from z0) is painted.
+/// \brief Paint on a plane: the hit points with x - bend (z - bend_z0)^2 / 2 in [x0, x1] and z in
+/// [z0, z1] (m, scene coordinates) take grey `grey` (plus `texture_keep` of the plane's own
+/// texture deviation). With dash > 0 only the first `dash` m of every `dash + gap` m along z (from
+/// z0) is painted. bend != 0 draws the line along a curve of radius 1 / bend (to the right for
+/// bend > 0) whose tangent at z = bend_z0 is the z axis (the parabola of the circle).
 struct Marking {
   double x0 = -0.075;
   double x1 = 0.075;
   double z0 = 0.0;
   double z1 = 1e9;
-  double dash = 0.0;  ///< m, 0 = solid line
-  double gap = 0.0;   ///< m
+  double dash = 0.0;     ///< m, 0 = solid line
+  double gap = 0.0;      ///< m
+  double bend = 0.0;     ///< 1/m, curvature of the line (0: straight)
+  double bend_z0 = 0.0;  ///< m, where the curved line runs along z
   double grey = 220.0;
   double texture_keep = 0.3;  ///< fraction of the plane texture's deviation kept on the paint
 };
 
-/// \brief An infinite plane through point with normal.
+/// \brief A plane through point with normal; only the part with scene z in [z_min, z_max) is
+/// there (the default: all of it), so a road of several grades is a row of plane pieces.
 struct Plane {
   Eigen::Vector3d point{0, 0, 10};
   Eigen::Vector3d normal{0, 0, -1};
+  double z_min = -std::numeric_limits<double>::infinity();  ///< m
+  double z_max = std::numeric_limits<double>::infinity();   ///< m, > z_min
   Texture texture;
   std::vector<Marking> markings;  ///< painted on top of the texture (lane lines)
 };

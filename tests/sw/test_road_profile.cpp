@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: MIT
+// Roads that are not level and a vehicle that pitches: the scene's grades and curves against the
+// geometry worked out by hand, the v-disparity road profile on synthetic disparity maps, the
+// DSP's row-offset loop, and the loop end to end on a pitching vehicle where the fixed road table
+// goes blind.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../common/random.hpp"
+#include "cli_run.hpp"
+#include "small_scene.hpp"
+#include "sm/sw/highway.hpp"
+#include "sm/sw/road_profile.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The small exact scene without guard rails.
+sm::highway::SceneSpec small_scene() {
+  sm::highway::SceneSpec s = sm::test::small_scene();
+  s.guard_rails = false;
+  return s;
+}
+
+/// A level road seen with its horizon at row `horizon`: d = 0.5 (y - horizon) below it, with
+/// uniform noise of +-noise px; confidence 1 where there is road.
+struct Road {
+  sm::Image<float> disp, conf;
+  Road(int w, int h, double horizon, double noise, std::mt19937& g)
+      : disp(w, h, sm::obstacle::kNoDisparity), conf(w, h, 0.0f) {
+    std::uniform_real_distribution<double> n(-noise, noise);
+    for (int y = 0; y < h; ++y) {
+      const double d = 0.5 * (y - horizon);
+      if (d <= 0.5) continue;
+      for (int x = 0; x < w; ++x) {
+        disp.at(x, y) = static_cast<float>(d + n(g));
+        conf.at(x, y) = 1.0f;
+      }
+    }
+  }
+};
+
+sm::obstacle::Geometry geometry(int w, int h, double focal) {
+  sm::obstacle::Geometry g;
+  g.focal_px = focal;
+  g.cx = (w - 1) / 2.0;
+  g.cy = (h - 1) / 2.0;
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("grades: the road's height and grade along it", "[road][sw]") {
+  sm::highway::SceneSpec s = small_scene();
+  s.grades = {{100, 3}, {200, -2}};
+  CHECK(sm::highway::road_rise_m(s, 50) == 0.0);
+  CHECK(sm::highway::road_rise_m(s, 150) == Approx(1.5));
+  CHECK(sm::highway::road_rise_m(s, 250) == Approx(3.0 - 1.0));
+  CHECK(sm::highway::road_grade_pct(s, 99.9) == 0.0);
+  CHECK(sm::highway::road_grade_pct(s, 100) == 3.0);
+  CHECK(sm::highway::road_grade_pct(s, 300) == -2.0);
+  s.grades = {{100, 3}, {100, 1}};
+  REQUIRE_THROWS_WITH(s.validate(), Catch::Contains("grade 1 at_m = 100 must exceed"));
+  s.grades = {{100, 12}};
+  REQUIRE_THROWS_WITH(s.validate(), Catch::Contains("grade 0 pct = 12 is out of range"));
+  s.grades.clear();
+  s.curve_radius_m = 20.0;
+  REQUIRE_THROWS_WITH(s.validate(), Catch::Contains("curve_radius_m = 20"));
+}
+
+TEST_CASE("a climb ahead: the road beyond the change is where the geometry puts it", "[road][sw]") {
+  // The road climbs 4 % from z0 = 40 m: at depth z > z0 it is r = 0.04 (z - z0) higher, so the row
+  // that sees it is y = cy + f (h - r) / z. Row 80: z solves 875 (2 - 0.04 (z - 40)) = 20.5 z.
+  sm::highway::SceneSpec s = small_scene();
+  s.grades = {{40, 4}};
+  const sm::highway::Frame f = sm::highway::render_frame(s, 0);
+  const double z = 875 * (2 + 0.04 * 40) / (20.5 + 875 * 0.04);
+  REQUIRE(z > 40);
+  CHECK(f.views.gt16.at(80, 80) == std::lround(16 * 875.0 / z));
+  // Before the change the road is level: row 110 sees z = 875 * 2 / 50.5 = 34.7 m.
+  CHECK(f.views.gt16.at(80, 110) == std::lround(16 * 50.5 / 2));
+  // On the climb itself the vehicle pitches up by atan(0.04) and sees a level road again.
+  s.speed_mps = 25.0;  // frame 60 at z = 50 m
+  const sm::highway::Frame g = sm::highway::render_frame(s, 60);
+  CHECK(g.grade_pct == 4.0);
+  CHECK(g.views.gt16.at(80, 110) == f.views.gt16.at(80, 110));
+}
+
+TEST_CASE("a curve: lane lines and obstacles bend by z^2 / 2R", "[road][sw]") {
+  sm::highway::SceneSpec s = small_scene();
+  s.obstacles = {{sm::highway::ObstacleKind::kBox, 40.0, 1.0, 1.0, 0.0}};
+  s.lane_markings = false;
+  const sm::highway::Frame straight = sm::highway::render_frame(s, 0);
+  s.curve_radius_m = 400.0;  // the box's centre moves 40^2 / 800 = 2 m to the right
+  const sm::highway::Frame bent = sm::highway::render_frame(s, 0);
+  const auto& a = straight.obstacles[0];
+  const auto& b = bent.obstacles[0];
+  REQUIRE(a.pixels > 0);
+  REQUIRE(b.pixels > 0);
+  // 2 m at 40 m is 875 * 2 / 40 = 43.75 px.
+  CHECK((b.x0 + b.x1) / 2.0 - (a.x0 + a.x1) / 2.0 == Approx(43.75).margin(1.5));
+}
+
+TEST_CASE(
+    "render: a bent marking is painted at x = bend z^2 / 2, a plane piece only in its z range",
+    "[road][render][sw]") {
+  // Ground plane 2 m below the camera, plain grey 100; a 0.2 m line bent with radius 400 m. The
+  // pixel that sees (x, z) = (2, 40) is (79.5 + 875 * 2 / 40, 59.5 + 875 * 2 / 40) = (123.25,
+  // 103.25); the one that sees (0, 40) is (79.5, 103.25).
+  sm::render::Scene sc;
+  sm::render::Plane ground;
+  ground.point = Eigen::Vector3d(0, 2, 0);
+  ground.normal = Eigen::Vector3d(0, -1, 0);
+  ground.texture.mean = 100;
+  ground.texture.contrast = 0;
+  sm::render::Marking m;
+  m.x0 = -0.1;
+  m.x1 = 0.1;
+  m.grey = 220;
+  m.bend = 1.0 / 400;
+  ground.markings.push_back(m);
+  sc.planes.push_back(ground);
+  sm::render::Rig rig;
+  rig.width = 160;
+  rig.height = 120;
+  rig.focal_px = 875;
+  rig.supersample = 1;
+  rig.noise_sigma = 0;
+  rig.cameras = {{1, 0}};
+  sm::render::Rendered r = sm::render::render(sc, rig);
+  CHECK(r.images[0].at(123, 103).r == 220);
+  CHECK(r.images[0].at(79, 103).r == 100);
+  sc.planes[0].markings[0].bend = 0;
+  r = sm::render::render(sc, rig);
+  CHECK(r.images[0].at(123, 103).r == 100);
+  CHECK(r.images[0].at(79, 103).r == 220);
+  // The piece ends at z = 30 m: rows that see the plane farther see the sky.
+  sc.planes[0].z_max = 30.0;
+  r = sm::render::render(sc, rig);
+  CHECK(r.gt16.at(79, 103) == 0);  // z = 40 m: gone
+  CHECK(r.gt16.at(79, 118) != 0);  // z = 875 * 2 / 58.5 = 29.9 m: still there
+  sc.planes[0].z_max = -1.0;
+  sc.planes[0].z_min = 0.0;
+  REQUIRE_THROWS_WITH(sm::render::render(sc, rig), Catch::Contains("z_min = 0"));
+}
+
+TEST_CASE("road profile: the level road's line and horizon, obstacles and noise rejected",
+          "[road][sw]") {
+  auto g = sm::test::rng(11);
+  const int w = 160, h = 120;
+  const double horizon = GENERATE(50.0, 59.5, 71.25);
+  Road r(w, h, horizon, 0.2, g);
+  // An obstacle: a 20 x 12 px block nearer than the road (it must not move the profile).
+  for (int y = 90; y < 102; ++y) {
+    for (int x = 70; x < 90; ++x) r.disp.at(x, y) = 40.0f;
+  }
+  const std::vector<std::int32_t> base(h, 0);
+  const sm::road::Profile p = sm::road::estimate(r.disp, r.conf, base, 64, {});
+  INFO("horizon " << horizon << " " << p.reason);
+  REQUIRE(p.found);
+  CHECK(p.slope == Approx(0.5).margin(0.01));
+  CHECK(p.horizon_row == Approx(horizon).margin(0.5));
+  CHECK(p.rows_measured >= 40);
+  CHECK(std::abs(p.residual[95]) < 0.3);
+}
+
+TEST_CASE("road profile: no confident road, or a road below the planes, is not found",
+          "[road][sw]") {
+  auto g = sm::test::rng(12);
+  Road r(160, 120, 59.5, 0.1, g);
+  const std::vector<std::int32_t> zero(120, 0);
+  SECTION("nothing confident") {
+    const sm::Image<float> none(160, 120, 0.0f);
+    const auto p = sm::road::estimate(r.disp, none, zero, 64, {});
+    CHECK_FALSE(p.found);
+    CHECK_THAT(p.reason, Catch::Contains("road profile not found: 0 rows measured"));
+  }
+  SECTION("every row's peak on its lowest plane") {
+    std::vector<std::int32_t> base(120, 0);
+    for (int y = 0; y < 120; ++y) {
+      base[static_cast<std::size_t>(y)] =
+          static_cast<std::int32_t>(16 * std::max(0.0, 0.5 * (y - 59.5)));
+    }
+    const auto p = sm::road::estimate(r.disp, r.conf, base, 64, {});
+    CHECK_FALSE(p.found);
+    CHECK(p.rows_clipped >= 50);
+  }
+  SECTION("bad sizes") {
+    REQUIRE_THROWS_WITH(sm::road::estimate(r.disp, r.conf, std::vector<std::int32_t>(7, 0), 64, {}),
+                        Catch::Contains("7 row offsets for 120 rows"));
+    REQUIRE_THROWS_WITH(sm::road::estimate(r.disp, sm::Image<float>(10, 10, 1.0f), zero, 64, {}),
+                        Catch::Contains("confidence is 10x10"));
+  }
+}
+
+TEST_CASE("road tracker: a steady pitch rate is predicted one frame ahead", "[road][sw]") {
+  auto g = sm::test::rng(13);
+  const int w = 160, h = 120;
+  sm::road::TrackerOptions opt;
+  opt.planes = 32;
+  opt.below_px = 6;
+  sm::road::RoadTracker tr(geometry(w, h, 875), h, opt);
+  CHECK(tr.state() == sm::road::TrackState::kNominal);
+  // The horizon moves down 4 rows per frame (the nose comes up): after two frames the tracker
+  // expects the next one 4 rows lower, and programs the road below_px planes above plane 0.
+  for (int f = 0; f < 4; ++f) {
+    const double horizon = 50.0 + 4 * f;
+    Road r(w, h, horizon, 0.1, g);
+    tr.update(r.disp, r.conf);
+    REQUIRE(tr.state() == sm::road::TrackState::kTracking);
+    if (f == 0) continue;
+    const double next = horizon + 4;
+    CHECK(tr.geometry().cy == Approx(next).margin(0.3));
+    for (int y : {80, 100, 119}) {
+      const double road = 0.5 * (y - next);
+      CHECK(tr.offsets()[static_cast<std::size_t>(y)] / 16.0 ==
+            Approx(road - opt.below_px).margin(0.25));
+    }
+  }
+  // A frame without road: lost, the level road at the middle plane.
+  const sm::Image<float> none(w, h, 0.0f);
+  Road r(w, h, 59.5, 0.1, g);
+  tr.update(r.disp, none);
+  CHECK(tr.state() == sm::road::TrackState::kLost);
+  CHECK(tr.offsets()[119] / 16.0 == Approx(0.5 * (119 - 59.5) - 16).margin(0.07));
+  CHECK(tr.geometry().cy == 59.5);
+}
+
+TEST_CASE("a pitching vehicle: the fixed road table goes blind, the adaptive loop does not",
+          "[road][sw]") {
+  // 320 x 240 px (f = 1750 px), pitch 2 degrees at 1 Hz: the nose is 0.8 degrees up by frame 3,
+  // moving the level road 1750 tan(0.8 deg) / 2 = 12 px of disparity, beyond the 8 planes kept
+  // below it by the fixed table.
+  sm::highway::SceneSpec s;
+  s.rig.width = 320;
+  s.rig.height = 240;
+  s.rig.supersample = 1;
+  s.pitch_amplitude_deg = 2.0;
+  s.obstacles.clear();
+  const sm::highway::MachineSpec fixed;
+  sm::highway::MachineSpec adaptive;
+  adaptive.below_px = 16;
+  sm::highway::Machine m_fixed(s.rig, fixed), m_adapt(s.rig, adaptive);
+  sm::road::TrackerOptions to;
+  to.planes = adaptive.disparities;
+  to.below_px = adaptive.below_px;
+  sm::road::RoadTracker tracker(m_adapt.geometry(), s.rig.height, to);
+  int blind_fixed = 0, blind_adaptive = 0;
+  for (int f = 0; f < 5; ++f) {
+    const sm::highway::Frame fr = sm::highway::render_frame(s, f);
+    const auto pf = m_fixed.process(fr.views.images, {}, {}, "rows");
+    m_adapt.program_rows(tracker.offsets());
+    const sm::obstacle::Geometry geo = tracker.geometry();
+    const auto pa = m_adapt.process(fr.views.images, {}, {}, "rows", &geo);
+    tracker.update(pa.disparity, pa.confidence.combined);
+    INFO("frame " << f << " pitch " << fr.pitch_deg << " adaptive: " << pa.detection.blind_reason
+                  << " profile: " << tracker.last().reason);
+    blind_fixed += pf.detection.blind();
+    blind_adaptive += pa.detection.blind();
+    CHECK(tracker.last().found);
+  }
+  CHECK(blind_fixed >= 2);
+  CHECK(blind_adaptive == 0);
+}
+
+TEST_CASE("detect: grades, curves and --adaptive refuse bad combinations", "[road][cli][sw]") {
+  const std::string out = (sm::test::fresh_dir("sm_road_cli_") / "out").string();
+  sm::test::check_refused(
+      {{"grade without its place", "detect --scene highway --grade 2", "--grade is given 1 times"},
+       {"grades out of order",
+        "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 50",
+        "--grade-at #2 = 50 must exceed --grade-at #1 = 100"},
+       {"a tight curve", "detect --scene highway --curve-radius 20", "--curve-radius = 20"},
+       {"a steep grade", "detect --scene highway --grade 11 --grade-at 10", "--grade"},
+       {"adaptive with a table", "detect --scene highway --adaptive --table rectified",
+        "--table = 'rectified' contradicts --adaptive"},
+       {"grades on images", "detect a.png b.png -b 1,0 --grade 1 --grade-at 5",
+        "--grade = '1' needs --scene highway"},
+       {"pitch amplitude", "detect --scene highway --pitch-amplitude 6", "--pitch-amplitude = 6"}},
+      out);
+}
