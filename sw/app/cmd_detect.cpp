@@ -765,6 +765,8 @@ const sm::cli::Registrar kDetect(
           "  stereomachine detect --scene highway --obstacle cone,60,0.4,0.3,-1.8 "
           "--obstacle box,100,0.2,0.5,0 --method rows\n"
           "  stereomachine detect --scene highway --no-obstacle --frames 30   (false alarms)\n"
+          "  stereomachine detect --scene highway --frames 30 --method rows --pitch-amplitude 2 "
+          "--adaptive   (the DSP follows the pitch)\n"
           "  stereomachine detect base.png c1.png c2.png -b 0.5,0 -b 1,0 --focal-px 3500 "
           "--camera-height 2 -o out/road\n"
           "Every frame has a status: ok, or blind (the ground plane not found, or less than "
