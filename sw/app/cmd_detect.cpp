@@ -91,6 +91,7 @@ struct DetectCliOptions {
   double pitch_amplitude_deg = 0.0;
   double pitch_hz = 1.0;
   std::vector<double> grades, grades_at;
+  double grade_transition_m = 100.0;
   double curve_radius_m = 0.0;  // used only when given (else a straight road)
   double noise = 1.5;
   int supersample = 2;
@@ -222,10 +223,12 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
                      " times: give one --grade-at per --grade");
   }
   for (std::size_t i = 1; i < o.grades_at.size(); ++i) {
-    if (!(o.grades_at[i] > o.grades_at[i - 1])) {
+    if (!(o.grades_at[i] - o.grades_at[i - 1] >= std::max(o.grade_transition_m, 1e-9))) {
       throw InputError("--grade-at #" + std::to_string(i + 1) + " = " + num(o.grades_at[i]) +
                        " must exceed --grade-at #" + std::to_string(i) + " = " +
-                       num(o.grades_at[i - 1]) + " (changes in road order)");
+                       num(o.grades_at[i - 1]) +
+                       " by at least --grade-transition = " + num(o.grade_transition_m) +
+                       " m (changes in road order, vertical curves " + "apart)");
     }
   }
   if (given("--curve-radius") && std::abs(o.curve_radius_m) < 50) {
@@ -327,6 +330,7 @@ void scene_setup(const DetectCliOptions& o, Setup& s) {
   spec.pitch_jitter_deg = o.pitch_jitter_deg;
   spec.pitch_amplitude_deg = o.pitch_amplitude_deg;
   spec.pitch_hz = o.pitch_hz;
+  spec.grade_transition_m = o.grade_transition_m;
   for (std::size_t i = 0; i < o.grades.size(); ++i) {
     spec.grades.push_back({o.grades_at[i], o.grades[i]});
   }
@@ -355,6 +359,7 @@ void scene_setup(const DetectCliOptions& o, Setup& s) {
              {"pitch_amplitude_deg", spec.pitch_amplitude_deg},
              {"pitch_hz", spec.pitch_hz},
              {"grades", grades_json(spec.grades)},
+             {"grade_transition_m", spec.grade_transition_m},
              {"curve_radius_m", spec.curve_radius_m ? json(*spec.curve_radius_m) : json(nullptr)},
              {"noise_sigma", spec.rig.noise_sigma},
              {"guard_rails", spec.guard_rails},
@@ -700,6 +705,10 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
                  "scene: where the matching --grade starts, m along the road from the vehicle's "
                  "start (increasing), 0..10000")
       ->check(sm::cli::in_range(0, 10000));
+  number(sub, "--grade-transition", r.grade_transition_m,
+         "scene: length of the vertical curve joining two grades, centred on --grade-at (0: a "
+         "kink)",
+         {0, 1000}, "m");
   sub.add_option("--curve-radius", r.curve_radius_m,
                  "scene: radius of a curve the road follows, m (> 0 right, < 0 left, |R| >= 50; "
                  "default: straight)")

@@ -71,14 +71,17 @@ void SceneSpec::validate(int frames) const {
   check_range("pitch_jitter_deg", pitch_jitter_deg, 0, 2);
   check_range("pitch_amplitude_deg", pitch_amplitude_deg, 0, 5);
   check_range("pitch_hz", pitch_hz, 0.01, 10);
+  check_range("grade_transition_m", grade_transition_m, 0, 1000);
   for (std::size_t i = 0; i < grades.size(); ++i) {
     const std::string g = "grade " + std::to_string(i) + " ";
     check_range(g + "at_m", grades[i].at_m, 0, 10000);
     check_range(g + "pct", grades[i].pct, -10, 10);
-    if (i > 0 && !(grades[i].at_m > grades[i - 1].at_m)) {
+    if (i > 0 && !(grades[i].at_m > grades[i - 1].at_m &&
+                   grades[i].at_m - grades[i - 1].at_m >= grade_transition_m)) {
       throw std::invalid_argument(
-          g + "at_m = " + num(grades[i].at_m) +
-          " must exceed the previous change's at_m = " + num(grades[i - 1].at_m));
+          g + "at_m = " + num(grades[i].at_m) + " must exceed the previous change's at_m = " +
+          num(grades[i - 1].at_m) + " by at least grade_transition_m = " + num(grade_transition_m) +
+          " (vertical curves do not overlap)");
     }
   }
   if (curve_radius_m) {
@@ -110,24 +113,54 @@ void SceneSpec::validate(int frames) const {
   }
 }
 
-double road_grade_pct(const SceneSpec& spec, double z) {
-  double pct = 0.0;
+namespace {
+
+/// The grade profile as knots (z, grade %) joined linearly, constant beyond the ends: every
+/// change gives the knots (at - T/2, previous grade) and (at + T/2, its grade).
+std::vector<std::pair<double, double>> grade_knots(const SceneSpec& spec) {
+  std::vector<std::pair<double, double>> k;
+  double prev = 0.0;
+  const double half = spec.grade_transition_m / 2;
   for (const GradeChange& g : spec.grades) {
-    if (z >= g.at_m) pct = g.pct;
+    k.emplace_back(g.at_m - half, prev);
+    k.emplace_back(g.at_m + half, g.pct);
+    prev = g.pct;
   }
-  return pct;
+  return k;
 }
 
-double road_rise_m(const SceneSpec& spec, double z) {
-  double rise = 0.0;
-  for (std::size_t i = 0; i < spec.grades.size(); ++i) {
-    const double a = spec.grades[i].at_m;
-    const double b =
-        i + 1 < spec.grades.size() ? spec.grades[i + 1].at_m : std::numeric_limits<double>::max();
-    if (z > a) rise += spec.grades[i].pct / 100 * (std::min(z, b) - a);
+double grade_at(const std::vector<std::pair<double, double>>& k, double z) {
+  if (k.empty() || z < k.front().first) return 0.0;
+  for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+    const auto [z0, g0] = k[i];
+    const auto [z1, g1] = k[i + 1];
+    if (z >= z0 && z < z1) return z1 > z0 ? g0 + (g1 - g0) * (z - z0) / (z1 - z0) : g1;
   }
-  return rise;
+  return k.back().second;
 }
+
+/// The integral of the grade (as a fraction) from 0 to z: exact trapezoids between the knots.
+double rise_at(const std::vector<std::pair<double, double>>& k, double z) {
+  const double lo = std::min(0.0, z), hi = std::max(0.0, z);
+  std::vector<double> pts{lo, hi};
+  for (const auto& p : k) {
+    if (p.first > lo && p.first < hi) pts.push_back(p.first);
+  }
+  std::sort(pts.begin(), pts.end());
+  double area = 0.0;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double a = pts[i], b = pts[i + 1];
+    if (!(b > a)) continue;
+    area += (b - a) * (grade_at(k, a) + grade_at(k, std::nextafter(b, a))) / 2;
+  }
+  return (z >= 0 ? area : -area) / 100;
+}
+
+}  // namespace
+
+double road_grade_pct(const SceneSpec& spec, double z) { return grade_at(grade_knots(spec), z); }
+
+double road_rise_m(const SceneSpec& spec, double z) { return rise_at(grade_knots(spec), z); }
 
 namespace {
 
@@ -165,15 +198,30 @@ void add_road(const RoadShape& road, render::Scene& s) {
       piece.markings.push_back(m);
     }
   }
-  std::vector<double> starts{-std::numeric_limits<double>::infinity()};
-  for (const GradeChange& g : spec.grades) starts.push_back(g.at_m);
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    const double z0 = std::isfinite(starts[i]) ? starts[i] : 0.0;
-    const double slope = road_grade_pct(spec, z0) / 100;
-    piece.point = Vector3d(0, road.y(z0), z0);
+  // Piece boundaries: the knots of the profile, and every 4 m along the vertical curves.
+  const auto knots = grade_knots(spec);
+  std::vector<double> bounds;
+  for (std::size_t i = 0; i < knots.size(); ++i) {
+    bounds.push_back(knots[i].first);
+    if (i % 2 == 1) continue;  // a vertical curve runs from knot i to knot i + 1
+    const double len = knots[i + 1].first - knots[i].first;
+    const int n = static_cast<int>(std::ceil(len / 4.0));
+    for (int j = 1; j < n; ++j) bounds.push_back(knots[i].first + len * j / n);
+  }
+  bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i <= bounds.size(); ++i) {
+    const double z0 = i == 0 ? -kInf : bounds[i - 1];
+    const double z1 = i == bounds.size() ? kInf : bounds[i];
+    // The chord of the exact profile (the constant grade on the unbounded end pieces).
+    const double anchor = std::isfinite(z0) ? z0 : (std::isfinite(z1) ? z1 : 0.0);
+    const double slope = std::isfinite(z0) && std::isfinite(z1)
+                             ? (road_rise_m(spec, z1) - road_rise_m(spec, z0)) / (z1 - z0)
+                             : road_grade_pct(spec, std::isfinite(z0) ? z0 : z1 - 1.0) / 100;
+    piece.point = Vector3d(0, road.y(anchor), anchor);
     piece.normal = Vector3d(0, -1, -slope).normalized();
-    piece.z_min = starts[i];
-    piece.z_max = i + 1 < starts.size() ? starts[i + 1] : std::numeric_limits<double>::infinity();
+    piece.z_min = z0;
+    piece.z_max = z1;
     s.planes.push_back(piece);
   }
 }

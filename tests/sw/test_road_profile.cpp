@@ -56,12 +56,24 @@ sm::obstacle::Geometry geometry(int w, int h, double focal) {
 TEST_CASE("grades: the road's height and grade along it", "[road][sw]") {
   sm::highway::SceneSpec s = small_scene();
   s.grades = {{100, 3}, {200, -2}};
+  s.grade_transition_m = 0;  // kinks
   CHECK(sm::highway::road_rise_m(s, 50) == 0.0);
   CHECK(sm::highway::road_rise_m(s, 150) == Approx(1.5));
   CHECK(sm::highway::road_rise_m(s, 250) == Approx(3.0 - 1.0));
   CHECK(sm::highway::road_grade_pct(s, 99.9) == 0.0);
   CHECK(sm::highway::road_grade_pct(s, 100) == 3.0);
   CHECK(sm::highway::road_grade_pct(s, 300) == -2.0);
+  // Vertical curves of 40 m: the grade changes linearly from 80 to 120 m, so the rise at 120 m is
+  // the integral 0.03 * 40 / 2 = 0.6 m and at 150 m 0.6 + 0.03 * 30 = 1.5 m (as with the kink).
+  s.grade_transition_m = 40;
+  CHECK(sm::highway::road_grade_pct(s, 100) == Approx(1.5));
+  CHECK(sm::highway::road_rise_m(s, 120) == Approx(0.6));
+  CHECK(sm::highway::road_rise_m(s, 150) == Approx(1.5));
+  CHECK(sm::highway::road_rise_m(s, -10) == 0.0);
+  s.grade_transition_m = 150;
+  REQUIRE_THROWS_WITH(s.validate(), Catch::Contains("grade 1 at_m = 200 must exceed") &&
+                                        Catch::Contains("by at least grade_transition_m = 150"));
+  s.grade_transition_m = 0;
   s.grades = {{100, 3}, {100, 1}};
   REQUIRE_THROWS_WITH(s.validate(), Catch::Contains("grade 1 at_m = 100 must exceed"));
   s.grades = {{100, 12}};
@@ -76,6 +88,7 @@ TEST_CASE("a climb ahead: the road beyond the change is where the geometry puts 
   // that sees it is y = cy + f (h - r) / z. Row 80: z solves 875 (2 - 0.04 (z - 40)) = 20.5 z.
   sm::highway::SceneSpec s = small_scene();
   s.grades = {{40, 4}};
+  s.grade_transition_m = 0;
   const sm::highway::Frame f = sm::highway::render_frame(s, 0);
   const double z = 875 * (2 + 0.04 * 40) / (20.5 + 875 * 0.04);
   REQUIRE(z > 40);
@@ -273,6 +286,9 @@ TEST_CASE("detect: grades, curves and --adaptive refuse bad combinations", "[roa
        {"grades out of order",
         "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 50",
         "--grade-at #2 = 50 must exceed --grade-at #1 = 100"},
+       {"vertical curves that overlap",
+        "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 150",
+        "by at least --grade-transition = 100 m"},
        {"a tight curve", "detect --scene highway --curve-radius 20", "--curve-radius = 20"},
        {"a steep grade", "detect --scene highway --grade 11 --grade-at 10", "--grade"},
        {"adaptive with a table", "detect --scene highway --adaptive --table rectified",

@@ -67,9 +67,9 @@ struct ObstacleSpec {
 /// Label of guard-rail pixels in Rendered::ids (obstacles are labelled 1..N in spec order).
 inline constexpr std::uint16_t kRailId = 1000;
 
-/// \brief From distance at_m along the road on (m from the vehicle's start), the road climbs
-/// pct % (negative: descends), until the next change. A crest is a rise then a fall, a sag the
-/// reverse.
+/// \brief Around distance at_m along the road (m from the vehicle's start) the road's grade
+/// changes to pct % (negative: descends), kept until the next change. A crest is a rise then a
+/// fall, a sag the reverse.
 struct GradeChange {
   double at_m = 100.0;  ///< 0..10000 m, strictly increasing over a scene's list
   double pct = 0.0;     ///< -10..10 %
@@ -90,6 +90,9 @@ struct SceneSpec {
   double pitch_amplitude_deg = 0.0;
   double pitch_hz = 1.0;
   std::vector<GradeChange> grades;  ///< the vertical profile (empty: level road)
+  /// Length of the vertical curve that joins two grades, centred on the change's at_m (the grade
+  /// changes linearly along it), 0..1000 m; 0: a kink. Changes must be at least this far apart.
+  double grade_transition_m = 100.0;
   /// Radius of a curve of constant radius that the road (and the vehicle) follows, m, to the
   /// right when > 0; |radius| >= 50 m. Not given: a straight road.
   std::optional<double> curve_radius_m;
@@ -120,11 +123,13 @@ struct Frame {
 
 /// Height of the road above its start at distance z along it (m; the grades' integral).
 double road_rise_m(const SceneSpec& spec, double z);
-/// Grade of the road at distance z, % (the change at z itself applies).
+/// Grade of the road at distance z, %: linear along each vertical curve (SceneSpec::
+/// grade_transition_m), constant between them (with no transition the change at z applies).
 double road_grade_pct(const SceneSpec& spec, double z);
 
 /// The scene with the vehicle at distance travelled_m (world coordinates: x right, y down, z along
-/// the road; the road starts level at y = camera height). The road is one plane piece per grade;
+/// the road; the road starts level at y = camera height). The road is one plane piece per grade
+/// and pieces of at most 4 m along each vertical curve (chords of the exact profile);
 /// on a curve the lane lines, rails and obstacles bend away from the vehicle's heading by
 /// (z - travelled_m)^2 / (2 radius) (a curve of constant radius looks the same from every point
 /// of it). Guard rails on a curved or graded road are beams of short straight pieces, without
