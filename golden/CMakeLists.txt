@@ -8,6 +8,9 @@ add_library(sm_golden
   src/gc.cpp
   src/match.cpp
   src/pipeline.cpp
-  src/compact.cpp)
+  src/compact.cpp
+  src/table_source.cpp)
 target_include_directories(sm_golden PUBLIC include)
 target_link_libraries(sm_golden PRIVATE sm_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(sm_golden PUBLIC Threads::Threads)

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Host software: image I/O (OpenCV), table generation, post-processing, renderer, CLI.
 # Sources are globbed: a new module is a new file in src/, a new sub-command a new app/cmd_*.cpp.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

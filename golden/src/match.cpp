@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <string>
+#include <thread>
 
 #include "check.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/table_source.hpp"
 
 namespace sm {
 
@@ -91,91 +94,35 @@ MinFindOut MinFindStream::finish() const {
 
 namespace {
 
-/// Samples one table row of one camera. Rows whose entries are an exact pure shift
-/// (x16 = x16[0] + 16 x, y16 constant: every rectified rig) take a vectorisable path; any other row
-/// takes the per-pixel path. Both compute gc_sample() exactly (tests compare them).
-class RowSampler {
- public:
-  RowSampler(const GreyImage& codes) : w_(codes.width()), h_(codes.height()), pw_(w_ + 1) {
-    // One replicated column and row, so the right/lower neighbour needs no clamp.
-    padded_.resize(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 1));
-    for (int y = 0; y <= h_; ++y) {
-      const std::uint8_t* src = codes.row(std::min(y, h_ - 1));
-      std::uint8_t* dst =
-          padded_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(pw_);
-      std::copy(src, src + w_, dst);
-      dst[w_] = src[w_ - 1];
-    }
-  }
+/// The "no such value" sentinel of the match stage's value type: 65535 for 16-bit sums (above
+/// every real SSAD when ssad_fits_16() holds), kSsadNone for 32-bit sums.
+template <typename T>
+constexpr T none_of() {
+  return sizeof(T) == 2 ? T(0xFFFF) : T(kNone);
+}
+template <typename T>
+std::uint32_t widen(T v) {
+  return v == none_of<T>() ? kNone : std::uint32_t{v};
+}
 
-  void sample(const GcEntry* __restrict e, std::uint8_t* __restrict out) const {
-    const int x0 = e[0].x16;
-    const int y0 = e[0].y16;
-    // Compare the entries, read as packed 32-bit words, with the pure shift (vectorises).
-    static_assert(sizeof(GcEntry) == 4, "GcEntry must pack into 32 bits");
-    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "x16 must be the low half-word");
-    const std::uint32_t yword = static_cast<std::uint32_t>(y0 & 0xFFFF) << 16;
-    std::uint32_t diff = 0;
-    for (int x = 0; x < w_; ++x) {
-      std::uint32_t word;
-      std::memcpy(&word, &e[x], sizeof word);
-      diff |= word ^ (static_cast<std::uint32_t>((x0 + 16 * x) & 0xFFFF) | yword);
-    }
-    if (diff != 0) {
-      for (int x = 0; x < w_; ++x) out[x] = one(e[x].x16, e[x].y16);
-      return;
-    }
-    // In-image span: 0 <= x0 + 16 x <= xmax, i.e. x in [lo, hi).
-    const int xmax = (w_ - 1) * limits::kSubpix;
-    const int lo = std::clamp(x0 >= 0 ? 0 : (-x0 + 15) / 16, 0, w_);
-    const int hi = std::clamp(x0 > xmax ? 0 : (xmax - x0) / 16 + 1, lo, w_);
-    for (int x = 0; x < lo; ++x) out[x] = one(x0 + 16 * x, y0);
-    for (int x = hi; x < w_; ++x) out[x] = one(x0 + 16 * x, y0);
-    if (hi <= lo) return;
-    const int ys = std::clamp(y0, 0, (h_ - 1) * limits::kSubpix);
-    const int fx = x0 & (limits::kSubpix - 1);
-    const int fy = ys & (limits::kSubpix - 1);
-    const std::uint8_t* __restrict q0 =
-        padded_.data() +
-        static_cast<std::size_t>(ys >> limits::kSubpixBits) * static_cast<std::size_t>(pw_) +
-        (x0 >> limits::kSubpixBits);
-    const std::uint8_t* __restrict q1 = q0 + pw_;
-    for (int x = lo; x < hi; ++x) {
-      const int top = 16 * q0[x] + fx * (q0[x + 1] - q0[x]);
-      const int bot = 16 * q1[x] + fx * (q1[x + 1] - q1[x]);
-      out[x] = static_cast<std::uint8_t>((16 * top + fy * (bot - top) + 8) >> 4);
-    }
-  }
-
- private:
-  std::uint8_t one(int x16, int y16) const {
-    const int xs = std::clamp(x16, 0, (w_ - 1) * limits::kSubpix);
-    const int ys = std::clamp(y16, 0, (h_ - 1) * limits::kSubpix);
-    const int fx = xs & (limits::kSubpix - 1);
-    const int fy = ys & (limits::kSubpix - 1);
-    const std::uint8_t* q =
-        padded_.data() + (ys >> limits::kSubpixBits) * pw_ + (xs >> limits::kSubpixBits);
-    const int top = 16 * q[0] + fx * (q[1] - q[0]);
-    const int bot = 16 * q[pw_] + fx * (q[pw_ + 1] - q[pw_]);
-    return static_cast<std::uint8_t>((16 * top + fy * (bot - top) + 8) >> 4);
-  }
-
-  int w_, h_, pw_;
-  std::vector<std::uint8_t> padded_;
-};
+/// True when every SSAD of (cameras, window) is below 65535: sums fit 16-bit lanes.
+bool ssad_fits_16(int cameras, int window) {
+  return (cameras - 1) * 15 * limits::kSubpix * window * window < 0xFFFF;
+}
 
 /// v[x] = cs[x] + ... + cs[x + K - 1], with K a compile-time constant so that the sum stays in
 /// registers (one instantiation per legal window).
-template <int K>
-void box_sum_k(const std::uint32_t* __restrict cs, std::uint32_t* __restrict v, std::size_t n) {
+template <int K, typename T>
+void box_sum_k(const T* __restrict cs, T* __restrict v, std::size_t n) {
   for (std::size_t x = 0; x < n; ++x) {
-    std::uint32_t s = 0;
-    for (int k = 0; k < K; ++k) s += cs[x + static_cast<std::size_t>(k)];
+    T s = 0;
+    for (int k = 0; k < K; ++k) s = static_cast<T>(s + cs[x + static_cast<std::size_t>(k)]);
     v[x] = s;
   }
 }
 
-void box_sum(int window, const std::uint32_t* cs, std::uint32_t* v, std::size_t n) {
+template <typename T>
+void box_sum(int window, const T* cs, T* v, std::size_t n) {
   switch (window) {
     case 1: box_sum_k<1>(cs, v, n); break;
     case 3: box_sum_k<3>(cs, v, n); break;
@@ -190,42 +137,49 @@ void box_sum(int window, const std::uint32_t* cs, std::uint32_t* v, std::size_t 
 }
 
 /// Streaming min-finder state for one row of pixels (structure of arrays, see MinFindStream).
+template <typename T>
 struct MinFindRow {
+  static constexpr T kNoneT = none_of<T>();
   explicit MinFindRow(std::size_t n)
       : best(n), disp(n), left(n), right(n), before(n), after(n), pre2(n), prev(n) {}
-  std::vector<std::uint32_t> best, disp, left, right, before, after, pre2, prev;
+  std::vector<T> best, disp, left, right, before, after, pre2, prev;
 
-  void first(const std::uint32_t* __restrict v) {
+  void first(const T* __restrict v) {
     const std::size_t n = best.size();
     for (std::size_t i = 0; i < n; ++i) {
       best[i] = v[i];
       prev[i] = v[i];
       disp[i] = 0;
-      left[i] = right[i] = before[i] = after[i] = pre2[i] = kNone;
+      left[i] = right[i] = before[i] = after[i] = pre2[i] = kNoneT;
     }
   }
 
-  void push(std::uint32_t d, const std::uint32_t* __restrict v) {
-    const std::size_t n = best.size();
-    std::uint32_t* __restrict b = best.data();
-    std::uint32_t* __restrict bd = disp.data();
-    std::uint32_t* __restrict l = left.data();
-    std::uint32_t* __restrict r = right.data();
-    std::uint32_t* __restrict bf = before.data();
-    std::uint32_t* __restrict af = after.data();
-    std::uint32_t* __restrict p2 = pre2.data();
-    std::uint32_t* __restrict pv = prev.data();
+  void push(T d, const T* __restrict v) {
+    push_all(best.size(), d, v, best.data(), disp.data(), left.data(), right.data(), before.data(),
+             after.data(), pre2.data(), prev.data());
+  }
+
+  /// One disparity into every pixel's state (restrict parameters, kept by not inlining: the loop
+  /// vectorises).
+  __attribute__((noinline)) static void push_all(std::size_t n, T d, const T* __restrict v,
+                                                 T* __restrict b, T* __restrict bd, T* __restrict l,
+                                                 T* __restrict r, T* __restrict bf,
+                                                 T* __restrict af, T* __restrict p2,
+                                                 T* __restrict pv) {
+    const T dm1 = static_cast<T>(d - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t x = v[i];
-      const bool nb = x < b[i];
-      const bool adj = d == bd[i] + 1;
-      l[i] = nb ? pv[i] : l[i];
-      r[i] = nb ? kNone : (adj ? x : r[i]);
-      bf[i] = nb ? p2[i] : bf[i];
-      af[i] = nb ? kNone : (adj ? af[i] : std::min(af[i], x));
-      bd[i] = nb ? d : bd[i];
-      b[i] = nb ? x : b[i];
-      p2[i] = std::min(p2[i], pv[i]);
+      // Every operand as a value (no conditional references): the loop vectorises.
+      const T x = v[i], bi = b[i], bdi = bd[i], pvi = pv[i], p2i = p2[i], afi = af[i];
+      const bool nb = x < bi;
+      const bool adj = bdi == dm1;
+      const T af_min = x < afi ? x : afi;
+      l[i] = nb ? pvi : l[i];
+      r[i] = nb ? kNoneT : (adj ? x : r[i]);
+      bf[i] = nb ? p2i : bf[i];
+      af[i] = nb ? kNoneT : (adj ? afi : af_min);
+      bd[i] = nb ? d : bdi;
+      b[i] = nb ? x : bi;
+      p2[i] = pvi < p2i ? pvi : p2i;
       pv[i] = x;
     }
   }
@@ -233,17 +187,13 @@ struct MinFindRow {
   void store(MinFindOut* out) const {
     for (std::size_t i = 0; i < best.size(); ++i) {
       out[i].disp = static_cast<std::uint16_t>(disp[i]);
-      out[i].best = best[i];
-      out[i].left = left[i];
-      out[i].right = right[i];
-      out[i].second = std::min(before[i], after[i]);
+      out[i].best = widen(best[i]);
+      out[i].left = widen(left[i]);
+      out[i].right = widen(right[i]);
+      out[i].second = widen(std::min(before[i], after[i]));
     }
   }
 };
-
-}  // namespace
-
-namespace {
 
 /// One code image per configured camera, each of the configured size.
 void check_codes(const PipelineParams& p, const std::vector<GreyImage>& codes) {
@@ -256,84 +206,182 @@ void check_codes(const PipelineParams& p, const std::vector<GreyImage>& codes) {
   }
 }
 
-}  // namespace
+/// The source's shape must be the configuration's.
+void check_source(const PipelineParams& p, const GcSource& s) {
+  if (s.width() != p.width || s.height() != p.height) {
+    throw std::invalid_argument("table size " + std::to_string(s.width()) + "x" +
+                                std::to_string(s.height()) + " does not match the image size " +
+                                std::to_string(p.width) + "x" + std::to_string(p.height));
+  }
+  detail::check_range("table cameras", s.num_cameras(), p.num_cameras, p.num_cameras);
+  detail::check_range("table disparities", s.disparities(), p.disparities, p.disparities);
+}
 
-Image<MinFindOut> match(const PipelineConfig& config, const std::vector<GreyImage>& codes) {
-  const PipelineParams& p = config.params;
-  check_codes(p, codes);
-  const int w = p.width;
-  const int h = p.height;
-  const int nd = p.disparities;
-  const int nc = p.num_cameras;
-  const int r = p.window / 2;
-  const std::size_t wz = static_cast<std::size_t>(w);
-  std::vector<RowSampler> samplers(codes.begin(), codes.end());
+/// \brief What every band of the match stage shares (read only).
+struct MatchShared {
+  const PipelineParams& p;
+  const GcSource& source;
+  const std::vector<RowSampler>& samplers;
+  const GreyImage& base;  ///< base samples, every row
+};
 
-  // Base samples (camera 0, one plane for every disparity).
-  GreyImage base(w, h);
-  for (int y = 0; y < h; ++y) samplers[0].sample(config.table.row(0, 0, y), base.row(y));
+/// \brief The match stage over base rows [y0, y1): a ring of the last `window` SAD rows of every
+/// plane, running column sums over them (r zero columns each side, so the horizontal window needs
+/// no border test: SAD counts as 0 outside the image), the window sum and the streaming min-finder.
+template <typename T>
+class MatchBand {
+ public:
+  MatchBand(const MatchShared& s) : s_(s), state_(static_cast<std::size_t>(s.p.width)) {
+    const PipelineParams& p = s.p;
+    wz_ = static_cast<std::size_t>(p.width);
+    r_ = p.window / 2;
+    cw_ = wz_ + 2 * static_cast<std::size_t>(r_);
+    plane_ = static_cast<std::size_t>(p.disparities) * wz_;
+    ring_.assign(static_cast<std::size_t>(p.window) * plane_, 0);
+    colsum_.assign(static_cast<std::size_t>(p.disparities) * cw_, 0);
+    sad_.resize(wz_);
+    tmp_.resize(wz_);
+    v_.resize(wz_);
+    scratch_.resize(static_cast<std::size_t>(p.num_cameras));
+  }
 
-  // Ring of SAD rows: slot = row % ring_rows, each slot nd x w.
-  const int ring_rows = p.window + 1;
-  const std::size_t plane = static_cast<std::size_t>(nd) * wz;
-  std::vector<std::uint16_t> ring(static_cast<std::size_t>(ring_rows) * plane);
-  std::vector<std::uint8_t> tmp(wz);
-  auto sad_row = [&](int y) -> const std::uint16_t* {
-    std::uint16_t* slot = ring.data() + static_cast<std::size_t>(y % ring_rows) * plane;
-    const std::uint8_t* __restrict b = base.row(y);
-    for (int d = 0; d < nd; ++d) {
-      std::uint16_t* __restrict s = slot + static_cast<std::size_t>(d) * wz;
-      std::fill(s, s + w, std::uint16_t{0});
-      for (int c = 1; c < nc; ++c) {
-        std::uint8_t* __restrict t = tmp.data();
-        samplers[static_cast<std::size_t>(c)].sample(config.table.row(c, d, y), t);
-        for (std::size_t x = 0; x < wz; ++x) {
+  void run(int y0, int y1, Image<MinFindOut>& out) {
+    const int h = s_.p.height;
+    for (int y = std::max(0, y0 - r_); y <= std::min(h - 1, y0 + r_); ++y) slide(-1, y);
+    for (int y = y0; y < y1; ++y) {
+      const int nd = s_.p.disparities;
+      for (int d = 0; d < nd; ++d) {
+        box_sum(s_.p.window, colsum_.data() + static_cast<std::size_t>(d) * cw_, v_.data(), wz_);
+        if (d == 0) {
+          state_.first(v_.data());
+        } else {
+          state_.push(static_cast<T>(d), v_.data());
+        }
+      }
+      state_.store(out.row(y));
+      if (y + 1 < y1) slide(y - r_ >= 0 ? y - r_ : -1, y + r_ + 1 < h ? y + r_ + 1 : -1);
+    }
+  }
+
+ private:
+  /// The SAD row of plane d at base row y into sad_.
+  void sad_row(int d, int y) {
+    const std::uint8_t* __restrict b = s_.base.row(y);
+    std::uint16_t* __restrict s = sad_.data();
+    for (int c = 1; c < s_.p.num_cameras; ++c) {
+      GcScratch& sc = scratch_[static_cast<std::size_t>(c)];
+      std::uint8_t* __restrict t = tmp_.data();
+      s_.samplers[static_cast<std::size_t>(c)].sample(s_.source.row(c, d, y, sc), t);
+      if (c == 1) {
+        for (std::size_t x = 0; x < wz_; ++x) {
+          s[x] = static_cast<std::uint16_t>(std::abs(int{t[x]} - int{b[x]}));
+        }
+      } else {
+        for (std::size_t x = 0; x < wz_; ++x) {
           s[x] = static_cast<std::uint16_t>(s[x] + std::abs(int{t[x]} - int{b[x]}));
         }
       }
     }
-    return slot;
-  };
+  }
 
-  // Column sums over the window rows, with r zero columns on each side of every disparity row so
-  // that the horizontal window sum needs no border test (SAD counts as 0 outside the image).
-  const std::size_t cw = wz + 2 * static_cast<std::size_t>(r);
-  std::vector<std::uint32_t> colsum(static_cast<std::size_t>(nd) * cw, 0);
-  auto accumulate = [&](const std::uint16_t* s, bool add) {
+  /// Drops SAD row `drop` from the column sums and adds row `add` (either -1: none); the new row
+  /// takes the dropped row's ring slot (they are `window` rows apart).
+  void slide(int drop, int add) {
+    const int nd = s_.p.disparities;
+    const int win = s_.p.window;
     for (int d = 0; d < nd; ++d) {
-      std::uint32_t* __restrict cs = colsum.data() + static_cast<std::size_t>(d) * cw + r;
-      const std::uint16_t* __restrict sr = s + static_cast<std::size_t>(d) * wz;
-      if (add) {
-        for (std::size_t x = 0; x < wz; ++x) cs[x] += sr[x];
-      } else {
-        for (std::size_t x = 0; x < wz; ++x) cs[x] -= sr[x];
+      T* __restrict cs = colsum_.data() + static_cast<std::size_t>(d) * cw_ + r_;
+      if (drop >= 0) {
+        std::uint16_t* __restrict old = slot(drop % win, d);
+        if (add >= 0) {
+          sad_row(d, add);
+          const std::uint16_t* __restrict nw = sad_.data();
+          for (std::size_t x = 0; x < wz_; ++x) {
+            cs[x] = static_cast<T>(cs[x] + nw[x] - old[x]);  // modular: the sum stays exact
+            old[x] = nw[x];
+          }
+        } else {
+          for (std::size_t x = 0; x < wz_; ++x) cs[x] = static_cast<T>(cs[x] - old[x]);
+        }
+      } else if (add >= 0) {
+        sad_row(d, add);
+        std::uint16_t* __restrict nw = slot(add % win, d);
+        std::copy(sad_.begin(), sad_.end(), nw);
+        for (std::size_t x = 0; x < wz_; ++x) cs[x] = static_cast<T>(cs[x] + nw[x]);
       }
     }
-  };
-  for (int y = 0; y <= std::min(r, h - 1); ++y) accumulate(sad_row(y), true);
+  }
 
-  std::vector<std::uint32_t> row_ssad(wz);
-  MinFindRow state(wz);
-  Image<MinFindOut> out(w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int d = 0; d < nd; ++d) {
-      const std::uint32_t* __restrict cs = colsum.data() + static_cast<std::size_t>(d) * cw;
-      std::uint32_t* __restrict v = row_ssad.data();
-      box_sum(p.window, cs, v, wz);
-      if (d == 0) {
-        state.first(v);
-      } else {
-        state.push(static_cast<std::uint32_t>(d), v);
-      }
+  std::uint16_t* slot(int k, int d) {
+    return ring_.data() + static_cast<std::size_t>(k) * plane_ + static_cast<std::size_t>(d) * wz_;
+  }
+
+  const MatchShared& s_;
+  std::size_t wz_ = 0, cw_ = 0, plane_ = 0;
+  int r_ = 0;
+  std::vector<std::uint16_t> ring_, sad_;
+  std::vector<std::uint8_t> tmp_;
+  std::vector<T> colsum_, v_;
+  std::vector<GcScratch> scratch_;
+  MinFindRow<T> state_;
+};
+
+/// Runs fn(band) for band = 0..n-1, band 0 on this thread; rethrows the first exception.
+template <typename Fn>
+void parallel_bands(int n, const Fn& fn) {
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+  auto guarded = [&](int i) {
+    try {
+      fn(i);
+    } catch (...) {
+      errors[static_cast<std::size_t>(i)] = std::current_exception();
     }
-    state.store(out.row(y));
-    // Slide the window down one row: drop row y - r, add row y + r + 1.
-    if (y - r >= 0) {
-      accumulate(ring.data() + static_cast<std::size_t>((y - r) % ring_rows) * plane, false);
-    }
-    if (y + r + 1 < h) accumulate(sad_row(y + r + 1), true);
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < n; ++i) pool.emplace_back(guarded, i);
+  guarded(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+template <typename T>
+void match_bands(const MatchShared& s, int threads, Image<MinFindOut>& out) {
+  const int h = s.p.height;
+  const int n = std::min(threads, h);
+  parallel_bands(n, [&](int i) {
+    MatchBand<T> band(s);
+    band.run(static_cast<int>(std::int64_t{h} * i / n),
+             static_cast<int>(std::int64_t{h} * (i + 1) / n), out);
+  });
+}
+
+}  // namespace
+
+Image<MinFindOut> match(const PipelineParams& p, const GcSource& source,
+                        const std::vector<GreyImage>& codes, int threads) {
+  p.validate();
+  check_threads(threads);
+  check_codes(p, codes);
+  check_source(p, source);
+  const std::vector<RowSampler> samplers(codes.begin(), codes.end());
+  // Base samples (camera 0, one plane for every disparity).
+  GreyImage base(p.width, p.height);
+  GcScratch scratch;
+  for (int y = 0; y < p.height; ++y) samplers[0].sample(source.row(0, 0, y, scratch), base.row(y));
+  const MatchShared shared{p, source, samplers, base};
+  Image<MinFindOut> out(p.width, p.height);
+  if (ssad_fits_16(p.num_cameras, p.window)) {
+    match_bands<std::uint16_t>(shared, threads, out);
+  } else {
+    match_bands<std::uint32_t>(shared, threads, out);
   }
   return out;
+}
+
+Image<MinFindOut> match(const PipelineConfig& config, const std::vector<GreyImage>& codes) {
+  return match(config.params, FullTableSource(&config.table), codes, 1);
 }
 
 }  // namespace sm

@@ -25,12 +25,18 @@ void PipelineParams::validate() const {
 
 PipelineConfig PipelineConfig::make(const PipelineParams& params, GcTable table) {
   params.validate();
+  PipelineConfig config = make_front(params);
+  config.table = std::move(table);
+  config.validate();
+  return config;
+}
+
+PipelineConfig PipelineConfig::make_front(const PipelineParams& params) {
+  params.validate();
   PipelineConfig config;
   config.params = params;
   config.kernel = make_log_kernel(params.log_size, params.log_sigma);
   config.compress = make_compress_table(params.compress_scale);
-  config.table = std::move(table);
-  config.validate();
   return config;
 }
 

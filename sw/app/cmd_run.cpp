@@ -2,6 +2,9 @@
 // stereomachine run: the golden pipeline on N camera images (base first) or, with no images, on the
 // built-in synthetic scene; writes the disparity PNGs and a JSON report (docs/formats.md).
 #include <chrono>
+#include <future>
+#include <memory>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -13,12 +16,14 @@
 #include "command.hpp"
 #include "sm/golden/limits.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/table_source.hpp"
 #include "sm/sw/eval.hpp"
 #include "sm/sw/io.hpp"
 #include "sm/sw/lut.hpp"
 #include "sm/sw/output.hpp"
 #include "sm/sw/post.hpp"
 #include "sm/sw/render.hpp"
+#include "sm/sw/sequence.hpp"
 
 namespace {
 
@@ -32,6 +37,16 @@ sm::Image<std::uint16_t> downscale_gt(const sm::Image<std::uint16_t>& gt, int f)
   sm::Image<std::uint16_t> out(gt.width() / f, gt.height() / f);
   for (int y = 0; y < out.height(); ++y) {
     for (int x = 0; x < out.width(); ++x) out.at(x, y) = gt.at(x * f + f / 2, y * f + f / 2);
+  }
+  return out;
+}
+
+/// A CV_16UC1 ground-truth frame as an image.
+sm::Image<std::uint16_t> to_gt(const cv::Mat& m) {
+  sm::Image<std::uint16_t> out(m.cols, m.rows);
+  for (int y = 0; y < m.rows; ++y) {
+    const std::uint16_t* src = m.ptr<std::uint16_t>(y);
+    std::copy(src, src + m.cols, out.row(y));
   }
   return out;
 }
@@ -60,7 +75,28 @@ struct RunOptions {
   double gt_scale = 1.0;
   std::string out_dir = "out";
   std::string prefix = "run";
+  std::vector<std::string> sequence;  ///< --sequence values (empty: one frame)
+  std::string table = "bounded";      ///< bounded | full
+  int threads = 1;
+  bool progress = true;
 };
+
+/// The geometry-compensation rows of a rectified run: bounded (shifts from the baselines, the
+/// default) or the materialised full table (`--table full`, the reference).
+std::unique_ptr<sm::GcSource> make_source(const RunOptions& o, const sm::PipelineParams& p,
+                                          const std::vector<sm::lut::Baseline>& baselines) {
+  if (o.table == "full") {
+    return std::make_unique<sm::FullTableSource>(
+        sm::lut::rectified_table(p.width, p.height, baselines, p.disparities, o.min_disparity));
+  }
+  return std::make_unique<sm::ShiftSource>(
+      sm::lut::rectified_source(p.width, p.height, baselines, p.disparities, o.min_disparity));
+}
+
+/// How the golden model ran (not what it computed).
+json execution_json(const RunOptions& o, const sm::GcSource& source) {
+  return json{{"table", o.table}, {"table_bytes", source.bytes()}, {"threads", o.threads}};
+}
 
 /// \brief The checked inputs of a run: images (base first), baselines, ground truth.
 struct RunInputs {
@@ -138,6 +174,14 @@ RunFiles write_outputs(const RunOptions& o, const sm::PipelineParams& p, const s
   return RunFiles{f_disp, f_col, f_rep};
 }
 
+sm::post::DisparityOptions disparity_options(const RunOptions& o) {
+  sm::post::DisparityOptions dopt;
+  dopt.min_disparity = o.min_disparity;
+  dopt.subpixel = o.subpixel;
+  dopt.uniqueness = o.uniqueness;
+  return dopt;
+}
+
 int cmd_run(const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
@@ -153,23 +197,16 @@ int cmd_run(const RunOptions& o) {
   p.width = cams[0].width();
   p.height = cams[0].height();
   p.validate();
-  if (o.uniqueness < 0 || o.uniqueness > 1000) {
-    throw InputError("uniqueness = " + std::to_string(o.uniqueness) + " is out of range [0, 1000]");
-  }
 
   // ---- compute
   const auto t_table = Clock::now();
-  sm::PipelineConfig config = sm::PipelineConfig::make(
-      p, sm::lut::rectified_table(p.width, p.height, baselines, p.disparities, o.min_disparity));
+  const sm::PipelineConfig config = sm::PipelineConfig::make_front(p);
+  const std::unique_ptr<sm::GcSource> source = make_source(o, p, baselines);
   const auto t_run = Clock::now();
   sm::PipelineTrace trace;
-  const sm::Image<sm::MinFindOut> mf = sm::run_pipeline(config, cams, &trace);
-  sm::post::DisparityOptions dopt;
-  dopt.min_disparity = o.min_disparity;
-  dopt.subpixel = o.subpixel;
-  dopt.uniqueness = o.uniqueness;
+  const sm::Image<sm::MinFindOut> mf = sm::run_pipeline(config, *source, cams, o.threads, &trace);
   const auto t_post = Clock::now();
-  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(mf, dopt);
+  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(mf, disparity_options(o));
   const auto t_end = Clock::now();
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
 
@@ -188,7 +225,8 @@ int cmd_run(const RunOptions& o) {
                 {"match", trace.match_ms},
                 {"post", ms(t_post, t_end)},
                 {"total", ms(t_start, t_end)}}},
-              {"golden_mpds_per_s", pds / (ms(t_run, t_post) * 1e3)}};
+              {"golden_mpds_per_s", pds / (ms(t_run, t_post) * 1e3)},
+              {"execution", execution_json(o, *source)}};
   sm::eval::Scores scores;
   if (!gt.empty()) {
     scores = sm::eval::score(disp, gt, gt_scale);
@@ -209,6 +247,172 @@ int cmd_run(const RunOptions& o) {
                 100 * scores.bad1, 100 * scores.bad2, 100 * scores.density, scores.mae);
   }
   std::printf("  wrote %s, %s, %s\n", files.disp.c_str(), files.col.c_str(), files.rep.c_str());
+  return 0;
+}
+
+// ---------------------------------------------------------------- sequences
+
+/// \brief A sequence run's set-up, built once: parameters, front-end tables and table source.
+struct SequenceSetup {
+  sm::PipelineParams params;
+  sm::PipelineConfig config;
+  std::unique_ptr<sm::GcSource> source;
+  std::vector<sm::lut::Baseline> baselines;
+};
+
+/// Opens the sequence, checks the camera count and baselines, reads frame 0 (its size fixes the
+/// configuration) and builds the set-up. Every failure is an error before anything is written.
+SequenceSetup setup_sequence(const RunOptions& o, sm::seq::Sequence& seq,
+                             std::optional<sm::seq::Frame>& first) {
+  const int n = seq.cameras();
+  if (n < 2 || n > 6) {
+    throw InputError("cameras = " + std::to_string(n) + " (--sequence) is out of range [2, 6]");
+  }
+  if (o.baselines.size() != static_cast<std::size_t>(n - 1)) {
+    throw InputError("--baseline: expected " + std::to_string(n - 1) +
+                     " (one per non-base camera) but got " + std::to_string(o.baselines.size()));
+  }
+  SequenceSetup s;
+  for (std::size_t i = 0; i < o.baselines.size(); ++i) {
+    s.baselines.push_back(sm::cli::parse_baseline(o.baselines[i], i));
+  }
+  first = seq.next();
+  if (!first) throw InputError("--sequence has no frame");
+  s.params = o.params;
+  s.params.num_cameras = n;
+  s.params.width = first->images[0].cols / o.downscale;
+  s.params.height = first->images[0].rows / o.downscale;
+  s.params.validate();
+  s.config = sm::PipelineConfig::make_front(s.params);
+  s.source = make_source(o, s.params, s.baselines);
+  return s;
+}
+
+/// The camera images of one frame as the pipeline takes them (downscaled).
+std::vector<sm::RgbImage> frame_images(const sm::seq::Frame& f, int downscale) {
+  std::vector<sm::RgbImage> cams;
+  for (const cv::Mat& m : f.images) {
+    cams.push_back(sm::io::downscale(sm::io::rgb_from_mat(m), downscale));
+  }
+  return cams;
+}
+
+/// \brief The per-frame files and figures of a sequence run.
+struct FrameResult {
+  json record;
+  fs::path disp, col;
+};
+
+/// Computes one frame and writes its two PNGs (staged, committed together).
+FrameResult run_frame(const RunOptions& o, const SequenceSetup& s, const sm::seq::Frame& f,
+                      sm::seq::GroundTruth* gt) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  const auto t0 = Clock::now();
+  const std::vector<sm::RgbImage> cams = frame_images(f, o.downscale);
+  sm::Image<std::uint16_t> truth;
+  if (gt != nullptr) {
+    truth = downscale_gt(to_gt(gt->frame(f.index)), o.downscale);
+    if (!truth.same_size(cams[0])) {
+      throw InputError("ground truth frame " + std::to_string(f.index) + " = '" + gt->name() +
+                       "' is " + std::to_string(truth.width()) + "x" +
+                       std::to_string(truth.height()) + " but the base camera is " +
+                       std::to_string(cams[0].width()) + "x" + std::to_string(cams[0].height()));
+    }
+  }
+  const auto t1 = Clock::now();
+  const sm::Image<sm::MinFindOut> mf = sm::run_pipeline(s.config, *s.source, cams, o.threads);
+  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(mf, disparity_options(o));
+  const auto t2 = Clock::now();
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "_%06d", f.index);
+  FrameResult r;
+  r.disp = fs::path(o.out_dir) / (o.prefix + stem + "_disparity16.png");
+  r.col = fs::path(o.out_dir) / (o.prefix + stem + "_disparity_color.png");
+  sm::io::OutputTransaction out;
+  out.add_png(r.disp.string(), sm::io::to_mat(disp));
+  out.add_png(r.col.string(),
+              sm::io::colorize_disparity(
+                  disp, sm::limits::kSubpix * (o.min_disparity + s.params.disparities - 1)));
+  out.commit();
+  const auto t3 = Clock::now();
+  const double pds = double(s.params.width) * s.params.height * s.params.disparities;
+  r.record =
+      json{{"frame", f.index},
+           {"inputs", f.names},
+           {"outputs", {{"disparity16", r.disp.string()}, {"color", r.col.string()}}},
+           {"timings_ms",
+            {{"prepare", ms(t0, t1)}, {"pipeline_and_post", ms(t1, t2)}, {"write", ms(t2, t3)}}},
+           {"golden_mpds_per_s", pds / (ms(t1, t2) * 1e3)}};
+  if (gt != nullptr) {
+    r.record["ground_truth"] = gt->name();
+    r.record["scores"] = scores_json(sm::eval::score(disp, truth, o.gt_scale * o.downscale));
+  }
+  return r;
+}
+
+/// `run --sequence`: set-up once, then every frame read, computed and written in turn (the next
+/// frame is read while this one is computed); the report with per-frame and total figures last.
+int cmd_run_sequence(const RunOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  const auto t_start = Clock::now();
+  if (!o.images.empty())
+    throw InputError("--sequence given with camera images: give one or the other");
+  std::unique_ptr<sm::seq::Sequence> seq = sm::seq::open(o.sequence);
+  std::optional<sm::seq::Frame> frame;
+  const SequenceSetup s = setup_sequence(o, *seq, frame);
+  std::unique_ptr<sm::seq::GroundTruth> gt;
+  if (!o.ground_truth.empty()) gt = std::make_unique<sm::seq::GroundTruth>(o.ground_truth);
+  const auto t_setup = Clock::now();
+  json frames = json::array();
+  const std::optional<int> total = seq->size();
+  while (frame) {
+    auto next = std::async(std::launch::async, [&seq] { return seq->next(); });
+    FrameResult r;
+    try {
+      r = run_frame(o, s, *frame, gt.get());
+    } catch (...) {
+      try {
+        next.get();  // let the reader finish before the sequence goes away
+      } catch (...) {
+      }
+      throw;
+    }
+    frames.push_back(std::move(r.record));
+    if (o.progress) sm::seq::progress(static_cast<int>(frames.size()), total);
+    frame = next.get();
+  }
+  if (o.progress) std::fprintf(stderr, "\n");
+  const auto t_end = Clock::now();
+  const int n = static_cast<int>(frames.size());
+  const double pds = double(s.params.width) * s.params.height * s.params.disparities * n;
+  const fs::path f_rep = fs::path(o.out_dir) / (o.prefix + "_report.json");
+  json report{{"tool", "stereomachine run --sequence"},
+              {"sequence", o.sequence},
+              {"params", params_json(s.params)},
+              {"min_disparity", o.min_disparity},
+              {"subpixel", o.subpixel},
+              {"uniqueness", o.uniqueness},
+              {"downscale", o.downscale},
+              {"execution", execution_json(o, *s.source)},
+              {"frames", frames},
+              {"total",
+               {{"frames", n},
+                {"setup_ms", ms(t_start, t_setup)},
+                {"total_ms", ms(t_start, t_end)},
+                {"ms_per_frame", ms(t_start, t_end) / n},
+                {"frames_per_s", n / (ms(t_start, t_end) / 1e3)},
+                {"golden_mpds_per_s_overall", pds / (ms(t_start, t_end) * 1e3)}}}};
+  sm::io::write_text_atomic(f_rep.string(), report.dump(2) + "\n");
+  std::printf(
+      "stereomachine run --sequence: %d frames, %d cameras, %dx%d, %d disparities, "
+      "window %d, %s table, %d thread%s\n",
+      n, s.params.num_cameras, s.params.width, s.params.height, s.params.disparities,
+      s.params.window, o.table.c_str(), o.threads, o.threads == 1 ? "" : "s");
+  std::printf("  set-up %.1f ms, %.1f ms per frame overall (%.2f frames/s)\n", ms(t_start, t_setup),
+              ms(t_start, t_end) / n, n / (ms(t_start, t_end) / 1e3));
+  std::printf("  wrote %d x 2 PNGs and %s\n", n, f_rep.c_str());
   return 0;
 }
 
@@ -272,7 +476,23 @@ const sm::cli::Registrar kRun(
       sub.add_option("--prefix", ro.prefix, "output file prefix")
           ->check(non_empty())
           ->capture_default_str();
-      return [o] { return cmd_run(*o); };
+      sub.add_option("--sequence", ro.sequence,
+                     "many frames instead of images: one list file (.txt/.lst: a line per frame, "
+                     "the images of every camera, base first), or per camera (base first) a "
+                     "printf pattern (cam0_%04d.png) or a video file; writes "
+                     "PREFIX_NNNNNN_disparity16.png, PREFIX_NNNNNN_disparity_color.png per frame "
+                     "and one PREFIX_report.json (docs/formats.md)")
+          ->check(non_empty());
+      sub.add_option("--table", ro.table,
+                     "geometry table form: bounded (entries computed from the baselines, row by "
+                     "row) or full (the materialised table, the reference)")
+          ->check(CLI::IsMember({"bounded", "full"}))
+          ->capture_default_str();
+      sub.add_option("--threads", ro.threads, "threads of the golden model (rows), 1..256")
+          ->check(in_range(1, sm::kMaxThreads))
+          ->capture_default_str();
+      sub.add_flag("!--no-progress", ro.progress, "no progress bar on stderr (sequences)");
+      return [o] { return o->sequence.empty() ? cmd_run(*o) : cmd_run_sequence(*o); };
     });
 
 }  // namespace

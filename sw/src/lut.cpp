@@ -9,36 +9,32 @@
 
 namespace sm::lut {
 
-GcTable rectified_table(int width, int height, const std::vector<Baseline>& baselines,
-                        int disparities, int min_disparity) {
+ShiftSource rectified_source(int width, int height, const std::vector<Baseline>& baselines,
+                             int disparities, int min_disparity) {
   const int cameras = static_cast<int>(baselines.size()) + 1;
   if (min_disparity < 0 || min_disparity > 1024) {
     throw std::invalid_argument("min_disparity = " + std::to_string(min_disparity) +
                                 " is out of range [0, 1024]");
   }
-  GcTable table(width, height, cameras, disparities);  // validates sizes; camera 0 = identity
-  const int m = limits::kGcMargin * limits::kSubpix;
-  const int xlo = -m;
-  const int xhi = std::min(32767, (width - 1) * limits::kSubpix + m);
-  const int ylo = -m;
-  const int yhi = std::min(32767, (height - 1) * limits::kSubpix + m);
+  GcTable probe(1, 1, cameras, disparities);  // validates the counts as the full table does
+  (void)probe;
+  std::vector<std::int32_t> dx16, dy16;
   for (int c = 1; c < cameras; ++c) {
     const Baseline b = baselines[static_cast<std::size_t>(c - 1)];
     for (int k = 0; k < disparities; ++k) {
       const double disp16 = static_cast<double>(limits::kSubpix) * (min_disparity + k);
-      const long dx = std::lround(b.bx * disp16);
-      const long dy = std::lround(b.by * disp16);
-      for (int y = 0; y < height; ++y) {
-        GcEntry* e = table.row(c, k, y);
-        const long ys = std::clamp<long>(long{y} * limits::kSubpix - dy, ylo, yhi);
-        for (int x = 0; x < width; ++x) {
-          const long xs = std::clamp<long>(long{x} * limits::kSubpix - dx, xlo, xhi);
-          e[x] = GcEntry{static_cast<std::int16_t>(xs), static_cast<std::int16_t>(ys)};
-        }
-      }
+      // Offsets beyond 2^20 / 16 px leave every sample on the same image edge: bounded there.
+      const double lim = double{std::int32_t{1} << 20};
+      dx16.push_back(static_cast<std::int32_t>(std::lround(std::clamp(b.bx * disp16, -lim, lim))));
+      dy16.push_back(static_cast<std::int32_t>(std::lround(std::clamp(b.by * disp16, -lim, lim))));
     }
   }
-  return table;
+  return ShiftSource(width, height, cameras, disparities, std::move(dx16), std::move(dy16));
+}
+
+GcTable rectified_table(int width, int height, const std::vector<Baseline>& baselines,
+                        int disparities, int min_disparity) {
+  return rectified_source(width, height, baselines, disparities, min_disparity).materialise();
 }
 
 std::int16_t to_entry16(double v, int size, bool* saturated) {

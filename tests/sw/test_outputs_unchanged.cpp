@@ -42,10 +42,11 @@ std::string pixel_hash(const fs::path& png) {
   return text;
 }
 
-/// The report without what changes from run to run (wall time, speed, paths).
+/// The report without what changes from run to run (wall time, speed, paths) and without how the
+/// golden model ran (`execution`: table form and threads, which must not change a figure).
 json stable_figures(json j) {
-  for (const char* k :
-       {"outputs", "simulation", "timings_ms", "golden_mpds_per_s", "source", "ground_truth"}) {
+  for (const char* k : {"outputs", "simulation", "timings_ms", "golden_mpds_per_s", "source",
+                        "ground_truth", "execution"}) {
     j.erase(k);
   }
   if (j.contains("inputs")) {

@@ -190,6 +190,9 @@ struct PipelineConfig {
   /// Builds kernel and compressor table from params and adopts table; validates all of it
   /// (table size must equal params' size, cameras and disparities).
   static PipelineConfig make(const PipelineParams& params, GcTable table);
+  /// Kernel and compressor table only (validated), for runs whose table comes from a GcSource
+  /// (sm/golden/table_source.hpp); `table` stays empty.
+  static PipelineConfig make_front(const PipelineParams& params);
   void validate() const;
 };
 

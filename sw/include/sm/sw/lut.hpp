@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/table_source.hpp"
 
 namespace sm::lut {
 
@@ -25,6 +26,12 @@ struct Baseline {
 /// image before sampling, so saturation never changes a sample (a test proves it).
 GcTable rectified_table(int width, int height, const std::vector<Baseline>& baselines,
                         int disparities, int min_disparity = 0);
+
+/// The same rig as a bounded source: per camera and plane the shift (round(bx * 16 (min_disparity
+/// + k)), likewise y); its rows give the samples of rectified_table's rows exactly (a test proves
+/// it), in O(cameras x disparities) memory.
+ShiftSource rectified_source(int width, int height, const std::vector<Baseline>& baselines,
+                             int disparities, int min_disparity = 0);
 
 /// \brief A real-valued geometry-compensation mapping: where base pixel (x, y) at disparity plane k
 /// lands in camera c, in px. Every table generator (calibrated rig, parallel-plane homographies,
