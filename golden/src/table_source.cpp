@@ -23,7 +23,8 @@ GcRow FullTableSource::row(int camera, int d, int y, GcScratch& /*scratch*/) con
 std::uint64_t FullTableSource::bytes() const {
   const std::uint64_t planes =
       1 + std::uint64_t(table_->num_cameras() - 1) * std::uint64_t(table_->disparities());
-  return planes * std::uint64_t(table_->width()) * std::uint64_t(table_->height()) * sizeof(GcEntry);
+  return planes * std::uint64_t(table_->width()) * std::uint64_t(table_->height()) *
+         sizeof(GcEntry);
 }
 
 // ---------------------------------------------------------------- rectified shifts
@@ -40,7 +41,8 @@ ShiftSource::ShiftSource(int width, int height, int cameras, int disparities,
   detail::check_range("table cameras", cameras, limits::kMinCameras, limits::kMaxCameras);
   detail::check_range("table disparities", disparities, limits::kMinDisparities,
                       limits::kMaxDisparities);
-  const std::size_t n = static_cast<std::size_t>(cameras - 1) * static_cast<std::size_t>(disparities);
+  const std::size_t n =
+      static_cast<std::size_t>(cameras - 1) * static_cast<std::size_t>(disparities);
   detail::check_range("shift offsets", dx16_.size(), n, n);
   detail::check_range("shift offsets", dy16_.size(), n, n);
   constexpr std::int32_t lim = std::int32_t{1} << 20;
@@ -112,12 +114,14 @@ GcRow CompactSource::row(int camera, int d, int y, GcScratch& s) const {
 }
 
 // ---------------------------------------------------------------- row sampler
-RowSampler::RowSampler(const GreyImage& codes) : w_(codes.width()), h_(codes.height()), pw_(w_ + 1) {
+RowSampler::RowSampler(const GreyImage& codes)
+    : w_(codes.width()), h_(codes.height()), pw_(w_ + 1) {
   // One replicated column and row, so the right/lower neighbour needs no clamp.
   padded_.resize(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 1));
   for (int y = 0; y <= h_; ++y) {
     const std::uint8_t* src = codes.row(std::min(y, h_ - 1));
-    std::uint8_t* dst = padded_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(pw_);
+    std::uint8_t* dst =
+        padded_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(pw_);
     std::copy(src, src + w_, dst);
     dst[w_] = src[w_ - 1];
   }

@@ -297,15 +297,15 @@ std::vector<sm::RgbImage> frame_images(const sm::seq::Frame& f, int downscale) {
   return cams;
 }
 
-/// \brief The per-frame files and figures of a sequence run.
+/// \brief One computed frame: its figures and its disparity, not yet written.
 struct FrameResult {
   json record;
-  fs::path disp, col;
+  sm::Image<std::uint16_t> disp;
 };
 
-/// Computes one frame and writes its two PNGs (staged, committed together).
-FrameResult run_frame(const RunOptions& o, const SequenceSetup& s, const sm::seq::Frame& f,
-                      sm::seq::GroundTruth* gt) {
+/// Computes one frame (and scores it against its ground truth).
+FrameResult compute_frame(const RunOptions& o, const SequenceSetup& s, const sm::seq::Frame& f,
+                          sm::seq::GroundTruth* gt) {
   using Clock = std::chrono::steady_clock;
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   const auto t0 = Clock::now();
@@ -321,69 +321,97 @@ FrameResult run_frame(const RunOptions& o, const SequenceSetup& s, const sm::seq
     }
   }
   const auto t1 = Clock::now();
-  const sm::Image<sm::MinFindOut> mf = sm::run_pipeline(s.config, *s.source, cams, o.threads);
-  const sm::Image<std::uint16_t> disp = sm::post::to_disparity16(mf, disparity_options(o));
-  const auto t2 = Clock::now();
-  char stem[32];
-  std::snprintf(stem, sizeof stem, "_%06d", f.index);
   FrameResult r;
-  r.disp = fs::path(o.out_dir) / (o.prefix + stem + "_disparity16.png");
-  r.col = fs::path(o.out_dir) / (o.prefix + stem + "_disparity_color.png");
-  sm::io::OutputTransaction out;
-  out.add_png(r.disp.string(), sm::io::to_mat(disp));
-  out.add_png(r.col.string(),
-              sm::io::colorize_disparity(
-                  disp, sm::limits::kSubpix * (o.min_disparity + s.params.disparities - 1)));
-  out.commit();
-  const auto t3 = Clock::now();
+  r.disp = sm::post::to_disparity16(sm::run_pipeline(s.config, *s.source, cams, o.threads),
+                                    disparity_options(o));
+  const auto t2 = Clock::now();
   const double pds = double(s.params.width) * s.params.height * s.params.disparities;
-  r.record =
-      json{{"frame", f.index},
-           {"inputs", f.names},
-           {"outputs", {{"disparity16", r.disp.string()}, {"color", r.col.string()}}},
-           {"timings_ms",
-            {{"prepare", ms(t0, t1)}, {"pipeline_and_post", ms(t1, t2)}, {"write", ms(t2, t3)}}},
-           {"golden_mpds_per_s", pds / (ms(t1, t2) * 1e3)}};
+  r.record = json{{"frame", f.index},
+                  {"inputs", f.names},
+                  {"timings_ms", {{"prepare", ms(t0, t1)}, {"pipeline_and_post", ms(t1, t2)}}},
+                  {"golden_mpds_per_s", pds / (ms(t1, t2) * 1e3)}};
   if (gt != nullptr) {
     r.record["ground_truth"] = gt->name();
-    r.record["scores"] = scores_json(sm::eval::score(disp, truth, o.gt_scale * o.downscale));
+    r.record["scores"] = scores_json(sm::eval::score(r.disp, truth, o.gt_scale * o.downscale));
   }
   return r;
 }
 
-/// `run --sequence`: set-up once, then every frame read, computed and written in turn (the next
-/// frame is read while this one is computed); the report with per-frame and total figures last.
+/// Writes one frame's two PNGs (staged, committed together) and adds their names to its record.
+void write_frame(const RunOptions& o, const SequenceSetup& s, FrameResult& r) {
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "_%06d", r.record["frame"].get<int>());
+  const fs::path disp = fs::path(o.out_dir) / (o.prefix + stem + "_disparity16.png");
+  const fs::path col = fs::path(o.out_dir) / (o.prefix + stem + "_disparity_color.png");
+  sm::io::OutputTransaction out;
+  out.add_png(disp.string(), sm::io::to_mat(r.disp));
+  out.add_png(col.string(),
+              sm::io::colorize_disparity(
+                  r.disp, sm::limits::kSubpix * (o.min_disparity + s.params.disparities - 1)));
+  out.commit();
+  r.record["outputs"] = {{"disparity16", disp.string()}, {"color", col.string()}};
+}
+
+/// Waits for a pending task (if any) and returns its value; a failure rethrows.
+template <typename T>
+T settle(std::future<T>& f) {
+  return f.valid() ? f.get() : T{};
+}
+
+/// The frames one after the other: frame i + 1 is read and frame i - 1 written while frame i is
+/// computed (2 helper threads besides --threads); returns the records of the frames written.
+json run_frames(const RunOptions& o, const SequenceSetup& s, sm::seq::Sequence& seq,
+                std::optional<sm::seq::Frame> frame, sm::seq::GroundTruth* gt) {
+  json frames = json::array();
+  const std::optional<int> total = seq.size();
+  std::future<json> writing;
+  std::future<std::optional<sm::seq::Frame>> reading;
+  try {
+    while (frame) {
+      reading = std::async(std::launch::async, [&seq] { return seq.next(); });
+      auto r = std::make_shared<FrameResult>(compute_frame(o, s, *frame, gt));
+      if (writing.valid()) frames.push_back(writing.get());
+      writing = std::async(std::launch::async, [&o, &s, r] {
+        write_frame(o, s, *r);
+        return r->record;
+      });
+      frame = reading.get();
+      // After the reader has finished: the image decoder watches stderr while it reads.
+      if (o.progress) sm::seq::progress(static_cast<int>(frames.size()) + 1, total);
+    }
+    if (writing.valid()) frames.push_back(writing.get());
+  } catch (...) {
+    try {  // the helpers finish (a frame being written is completed) before the error goes up
+      settle(reading);
+    } catch (...) {
+    }
+    try {
+      settle(writing);
+    } catch (...) {
+    }
+    if (o.progress) std::fprintf(stderr, "\n");
+    throw;
+  }
+  if (o.progress) std::fprintf(stderr, "\n");
+  return frames;
+}
+
+/// `run --sequence`: set-up once, then every frame read, computed and written; the report with
+/// per-frame and total figures last.
 int cmd_run_sequence(const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   const auto t_start = Clock::now();
-  if (!o.images.empty())
+  if (!o.images.empty()) {
     throw InputError("--sequence given with camera images: give one or the other");
+  }
   std::unique_ptr<sm::seq::Sequence> seq = sm::seq::open(o.sequence);
   std::optional<sm::seq::Frame> frame;
   const SequenceSetup s = setup_sequence(o, *seq, frame);
   std::unique_ptr<sm::seq::GroundTruth> gt;
   if (!o.ground_truth.empty()) gt = std::make_unique<sm::seq::GroundTruth>(o.ground_truth);
   const auto t_setup = Clock::now();
-  json frames = json::array();
-  const std::optional<int> total = seq->size();
-  while (frame) {
-    auto next = std::async(std::launch::async, [&seq] { return seq->next(); });
-    FrameResult r;
-    try {
-      r = run_frame(o, s, *frame, gt.get());
-    } catch (...) {
-      try {
-        next.get();  // let the reader finish before the sequence goes away
-      } catch (...) {
-      }
-      throw;
-    }
-    frames.push_back(std::move(r.record));
-    if (o.progress) sm::seq::progress(static_cast<int>(frames.size()), total);
-    frame = next.get();
-  }
-  if (o.progress) std::fprintf(stderr, "\n");
+  const json frames = run_frames(o, s, *seq, std::move(frame), gt.get());
   const auto t_end = Clock::now();
   const int n = static_cast<int>(frames.size());
   const double pds = double(s.params.width) * s.params.height * s.params.disparities * n;

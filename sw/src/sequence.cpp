@@ -53,15 +53,15 @@ std::string format_pattern(const std::string& p, int index) {
 /// Files pattern % (first + index); the pattern's first frame is 0 when that file exists, else 1.
 class PatternStream : public Stream {
  public:
-  PatternStream(std::string pattern, Reader reader)
+  PatternStream(std::string pattern, Reader reader, const std::string& field)
       : pattern_(std::move(pattern)), reader_(std::move(reader)) {
     if (!valid_pattern(pattern_)) {
-      throw std::runtime_error("--sequence = '" + pattern_ +
+      throw std::runtime_error(field + " = '" + pattern_ +
                                "' is not a pattern with one integer field (e.g. cam0_%04d.png)");
     }
     first_ = fs::exists(format_pattern(pattern_, 0)) ? 0 : 1;
     if (!fs::exists(format_pattern(pattern_, first_))) {
-      throw std::runtime_error("--sequence = '" + pattern_ + "': neither '" +
+      throw std::runtime_error(field + " = '" + pattern_ + "': neither '" +
                                format_pattern(pattern_, 0) + "' nor '" +
                                format_pattern(pattern_, 1) + "' exists");
     }
@@ -86,9 +86,10 @@ class PatternStream : public Stream {
 /// The frames of a video file, 8-bit BGR (or the first channel for ground truth).
 class VideoStream : public Stream {
  public:
-  VideoStream(const std::string& path, bool grey) : path_(path), grey_(grey) {
+  VideoStream(const std::string& path, bool grey, const std::string& field)
+      : path_(path), grey_(grey) {
     if (!fs::is_regular_file(path) || !cap_.open(path) || !cap_.isOpened()) {
-      throw std::runtime_error("--sequence = '" + path + "' is not a video OpenCV can read");
+      throw std::runtime_error(field + " = '" + path + "' is not a video OpenCV can read");
     }
   }
   std::optional<cv::Mat> read(int index, const std::string& role, std::string& name) override {
@@ -152,10 +153,11 @@ class PerCamera : public Sequence {
 /// and lines starting with '#' are skipped; relative paths are relative to the list's directory.
 class ListSequence : public Sequence {
  public:
-  ListSequence(const std::string& path, Reader reader) : reader_(std::move(reader)) {
+  ListSequence(const std::string& path, Reader reader, const std::string& field)
+      : reader_(std::move(reader)) {
     std::ifstream in(path);
     if (!fs::is_regular_file(path) || !in) {
-      throw std::runtime_error("--sequence = '" + path + "' is not a readable list file");
+      throw std::runtime_error(field + " = '" + path + "' is not a readable list file");
     }
     const fs::path dir = fs::path(path).parent_path();
     std::string line;
@@ -168,13 +170,13 @@ class ListSequence : public Sequence {
       std::vector<std::string> files;
       for (std::string f; ls >> f;) files.push_back((dir / f).lexically_normal().string());
       if (!lines_.empty() && files.size() != lines_[0].size()) {
-        throw std::runtime_error("--sequence = '" + path + "' line " + std::to_string(number) +
+        throw std::runtime_error(field + " = '" + path + "' line " + std::to_string(number) +
                                  " has " + std::to_string(files.size()) + " files but the first " +
                                  "frame has " + std::to_string(lines_[0].size()));
       }
       lines_.push_back(std::move(files));
     }
-    if (lines_.empty()) throw std::runtime_error("--sequence = '" + path + "' lists no frame");
+    if (lines_.empty()) throw std::runtime_error(field + " = '" + path + "' lists no frame");
   }
   int cameras() const override { return static_cast<int>(lines_[0].size()); }
   std::optional<int> size() const override { return static_cast<int>(lines_.size()); }
@@ -185,7 +187,8 @@ class ListSequence : public Sequence {
     const std::vector<std::string>& files = lines_[next_];
     for (std::size_t c = 0; c < files.size(); ++c) {
       const std::string role = frame_role(static_cast<int>(c), f.index);
-      if (!fs::exists(files[c])) throw std::runtime_error(role + " = '" + files[c] + "' is missing");
+      if (!fs::exists(files[c]))
+        throw std::runtime_error(role + " = '" + files[c] + "' is missing");
       f.images.push_back(reader_(files[c], role));
       f.names.push_back(files[c]);
     }
@@ -212,11 +215,10 @@ class SizeChecked : public Sequence {
     for (std::size_t c = 0; c < f->images.size(); ++c) {
       const cv::Size s = f->images[c].size();
       if (s != size_) {
-        throw std::runtime_error(frame_role(static_cast<int>(c), f->index) + " = '" +
-                                 f->names[c] + "' is " + std::to_string(s.width) + "x" +
+        throw std::runtime_error(frame_role(static_cast<int>(c), f->index) + " = '" + f->names[c] +
+                                 "' is " + std::to_string(s.width) + "x" +
                                  std::to_string(s.height) + " but frame 0 of camera 0 is " +
-                                 std::to_string(size_.width) + "x" +
-                                 std::to_string(size_.height));
+                                 std::to_string(size_.width) + "x" + std::to_string(size_.height));
       }
     }
     return f;
@@ -228,8 +230,9 @@ class SizeChecked : public Sequence {
 };
 
 std::unique_ptr<Stream> stream(const std::string& spec, const Reader& reader, bool grey) {
-  if (kind_of(spec) == Kind::kPattern) return std::make_unique<PatternStream>(spec, reader);
-  return std::make_unique<VideoStream>(spec, grey);
+  const std::string field = grey ? "--ground-truth" : "--sequence";
+  if (kind_of(spec) == Kind::kPattern) return std::make_unique<PatternStream>(spec, reader, field);
+  return std::make_unique<VideoStream>(spec, grey, field);
 }
 
 const Reader kCamera = [](const std::string& path, const std::string& role) {
@@ -251,7 +254,8 @@ Kind kind_of(const std::string& spec) {
 
 std::unique_ptr<Sequence> open(const std::vector<std::string>& specs) {
   if (specs.size() == 1 && kind_of(specs[0]) == Kind::kList) {
-    return std::make_unique<SizeChecked>(std::make_unique<ListSequence>(specs[0], kCamera));
+    return std::make_unique<SizeChecked>(
+        std::make_unique<ListSequence>(specs[0], kCamera, "--sequence"));
   }
   std::vector<std::unique_ptr<Stream>> streams;
   for (const std::string& s : specs) {
@@ -266,7 +270,7 @@ std::unique_ptr<Sequence> open(const std::vector<std::string>& specs) {
 
 GroundTruth::GroundTruth(const std::string& spec) {
   if (kind_of(spec) == Kind::kList) {
-    src_ = std::make_unique<ListSequence>(spec, kTruth);
+    src_ = std::make_unique<ListSequence>(spec, kTruth, "--ground-truth");
     if (src_->cameras() != 1) {
       throw std::runtime_error("--ground-truth = '" + spec + "' must list one file per line");
     }

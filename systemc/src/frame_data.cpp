@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <thread>
+
+#include "sm/golden/table_source.hpp"
 
 namespace sm::board {
 
@@ -38,7 +41,9 @@ MinFindOut merge_subranges(const std::vector<const MfExt*>& p, const std::vector
 FrameData::FrameData(const PipelineConfig& config, const std::vector<GreyImage>& grey)
     : config_(config), grey_(grey) {
   PipelineTrace trace;
-  golden_ = run_pipeline(config_, grey_, &trace);
+  // The golden frame on every core (the result does not depend on the thread count).
+  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
+  golden_ = run_pipeline(config_, FullTableSource(&config_.table), grey_, threads, &trace);
   codes_ = trace.codes;
   base_ = gc_remap(codes_[0], config_.table, 0, 0);
 }

@@ -4,60 +4,11 @@
 #include <catch2/catch.hpp>
 
 #include "../common/random.hpp"
+#include "../common/units.hpp"
 #include "sm/golden/pipeline.hpp"
 
-namespace {
-
-/// The match stage by composition of the unit functions: the specification.
-sm::Image<sm::MinFindOut> match_by_units(const sm::PipelineConfig& cfg,
-                                         const std::vector<sm::GreyImage>& codes) {
-  const auto& p = cfg.params;
-  const sm::GreyImage base = sm::gc_remap(codes[0], cfg.table, 0, 0);
-  std::vector<sm::Image<std::uint32_t>> planes;
-  for (int d = 0; d < p.disparities; ++d) {
-    std::vector<sm::GreyImage> samples;
-    for (int c = 1; c < p.num_cameras; ++c) {
-      samples.push_back(sm::gc_remap(codes[static_cast<std::size_t>(c)], cfg.table, c, d));
-    }
-    planes.push_back(sm::ssad(sm::sad(base, samples), p.window));
-  }
-  sm::Image<sm::MinFindOut> out(p.width, p.height);
-  std::vector<std::uint32_t> v(static_cast<std::size_t>(p.disparities));
-  for (int y = 0; y < p.height; ++y) {
-    for (int x = 0; x < p.width; ++x) {
-      for (int d = 0; d < p.disparities; ++d)
-        v[static_cast<std::size_t>(d)] = planes[static_cast<std::size_t>(d)].at(x, y);
-      out.at(x, y) = sm::min_find(v.data(), p.disparities);
-    }
-  }
-  return out;
-}
-
-void require_equal(const sm::Image<sm::MinFindOut>& expect, const sm::Image<sm::MinFindOut>& got) {
-  REQUIRE(expect.same_size(got));
-  std::size_t count = 0;
-  int fx = -1, fy = -1;
-  for (int y = 0; y < got.height(); ++y) {
-    for (int x = 0; x < got.width(); ++x) {
-      if (expect.at(x, y) != got.at(x, y)) {
-        if (count++ == 0) {
-          fx = x;
-          fy = y;
-        }
-      }
-    }
-  }
-  if (count > 0) {
-    const auto& e = expect.at(fx, fy);
-    const auto& a = got.at(fx, fy);
-    FAIL(count << " mismatches, first at (" << fx << ", " << fy << "): expected d " << e.disp
-               << " C1 " << e.best << " L " << e.left << " R " << e.right << " C2 " << e.second
-               << ", got d " << a.disp << " C1 " << a.best << " L " << a.left << " R " << a.right
-               << " C2 " << a.second);
-  }
-}
-
-}  // namespace
+using sm::test::match_by_units;
+using sm::test::require_equal;
 
 TEST_CASE("match equals the composition of gc_remap, sad, ssad and min_find",
           "[pipeline][golden]") {
@@ -69,12 +20,7 @@ TEST_CASE("match equals the composition of gc_remap, sad, ssad and min_find",
   auto g = sm::test::rng(
       static_cast<std::uint32_t>(cameras * 1000 + window * 10 + disparities + kind * 7919));
   const int w = 23, h = 15;
-  sm::PipelineParams p;
-  p.num_cameras = cameras;
-  p.width = w;
-  p.height = h;
-  p.window = window;
-  p.disparities = disparities;
+  const sm::PipelineParams p = sm::test::match_params(w, h, cameras, disparities, window);
   sm::GcTable t(w, h, cameras, disparities);
   std::uniform_int_distribution<int> coord(-16 * 30, 16 * (w + 30));
   std::uniform_int_distribution<int> shift(-16 * 12, 16 * 12);
