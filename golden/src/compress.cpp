@@ -44,9 +44,13 @@ std::uint8_t compress_one(std::int32_t response, const CompressTable& table) {
 }
 
 GreyImage compress(const Image<std::int32_t>& response, const CompressTable& table) {
+  // compress_one() per pixel, computed threshold by threshold over the whole image (vectorises).
   GreyImage out(response.width(), response.height());
-  for (std::size_t i = 0; i < response.size(); ++i) {
-    out.data()[i] = compress_one(response.data()[i], table);
+  const std::int32_t* __restrict r = response.data();
+  std::uint8_t* __restrict o = out.data();
+  const std::size_t n = response.size();
+  for (std::int32_t t : table.threshold) {
+    for (std::size_t i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(o[i] + (r[i] >= t));
   }
   return out;
 }

@@ -172,6 +172,10 @@ void RowSampler::sample_shift(int x0, int y0, std::uint8_t* __restrict out) cons
   const std::uint8_t* __restrict q1 = q0 + pw_;
   std::uint8_t* __restrict o = out + lo;
   const int n = hi - lo;
+  if (fx == 0 && fy == 0) {  // a whole pixel: (16 (16 p00) + 8) >> 4 = 16 p00
+    for (int x = 0; x < n; ++x) o[x] = static_cast<std::uint8_t>(q0[x] << limits::kSubpixBits);
+    return;
+  }
   if (fy == 0) {  // one row: the lower neighbour has weight 0
     for (int x = 0; x < n; ++x) {
       o[x] = static_cast<std::uint8_t>((16 * (16 * q0[x] + fx * (q0[x + 1] - q0[x])) + 8) >> 4);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // stereomachine run: the golden pipeline on N camera images (base first) or, with no images, on the
 // built-in synthetic scene; writes the disparity PNGs and a JSON report (docs/formats.md).
+#include <malloc.h>
+
 #include <chrono>
 #include <future>
 #include <memory>
@@ -402,6 +404,10 @@ int cmd_run_sequence(const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   const auto t_start = Clock::now();
+  // Frame buffers are the same size every frame: keep freed ones instead of returning them to the
+  // system and taking page faults on the next frame (glibc).
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   if (!o.images.empty()) {
     throw InputError("--sequence given with camera images: give one or the other");
   }

@@ -21,7 +21,8 @@ inline sm::PipelineParams match_params(int w, int h, int cameras, int disparitie
 }
 
 /// The match stage by composition of the unit functions: the specification.
-inline sm::Image<sm::MinFindOut> match_by_units(const sm::PipelineParams& p, const sm::GcTable& table,
+inline sm::Image<sm::MinFindOut> match_by_units(const sm::PipelineParams& p,
+                                                const sm::GcTable& table,
                                                 const std::vector<sm::GreyImage>& codes) {
   const sm::GreyImage base = sm::gc_remap(codes[0], table, 0, 0);
   std::vector<sm::Image<std::uint32_t>> planes;
@@ -44,7 +45,8 @@ inline sm::Image<sm::MinFindOut> match_by_units(const sm::PipelineParams& p, con
   return out;
 }
 
-inline void require_equal(const sm::Image<sm::MinFindOut>& expect, const sm::Image<sm::MinFindOut>& got) {
+inline void require_equal(const sm::Image<sm::MinFindOut>& expect,
+                          const sm::Image<sm::MinFindOut>& got) {
   REQUIRE(expect.same_size(got));
   std::size_t count = 0;
   int fx = -1, fy = -1;

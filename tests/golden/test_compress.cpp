@@ -2,6 +2,8 @@
 // Compressor: the default curve's thresholds by hand, sign symmetry, saturation, validation.
 #include <catch2/catch.hpp>
 
+#include "../common/random.hpp"
+
 #include "sm/golden/pipeline.hpp"
 
 TEST_CASE("default compressor thresholds follow 8 s atanh(k / 8)", "[compress][golden]") {
@@ -41,6 +43,19 @@ TEST_CASE("compress maps every pixel through the table", "[compress][golden]") {
   CHECK(codes.at(0, 0) == 3);  // -5000 >= 1 - 5865 but < 1 - 4394: 7 - 4
   CHECK(codes.at(1, 0) == 8);
   CHECK(codes.at(2, 0) == 9);
+}
+
+TEST_CASE("compress equals compress_one on every pixel of random responses", "[compress][golden]") {
+  auto g = sm::test::rng(55);
+  const int lim = (1 << (sm::limits::kLogRespBits - 1)) - 1;
+  for (int scale : {1, 37, 700, 32767}) {
+    const auto resp = sm::test::random_image<std::int32_t>(67, 5, -lim - 1, lim, g);
+    const sm::CompressTable t = sm::make_compress_table(scale);
+    const sm::GreyImage codes = sm::compress(resp, t);
+    for (std::size_t i = 0; i < resp.size(); ++i) {
+      REQUIRE(int{codes.data()[i]} == int{sm::compress_one(resp.data()[i], t)});
+    }
+  }
 }
 
 TEST_CASE("compressor tables are validated", "[compress][golden]") {

@@ -71,9 +71,9 @@ TEST_CASE("the row sampler equals gc_sample on shift rows and on explicit rows",
     const int kind = pick(g);  // 0 shift, 1 explicit shift, 2 random entries, 3 far shift
     for (int x = 0; x < w; ++x) {
       const int x16 = kind == 2 ? coord(g) : x0 + 16 * x;
-      entries[static_cast<std::size_t>(x)] = sm::GcEntry{
-          static_cast<std::int16_t>(std::clamp(x16, -32768, 32767)),
-          static_cast<std::int16_t>(kind == 2 ? coord(g) / 8 : y0)};
+      entries[static_cast<std::size_t>(x)] =
+          sm::GcEntry{static_cast<std::int16_t>(std::clamp(x16, -32768, 32767)),
+                      static_cast<std::int16_t>(kind == 2 ? coord(g) / 8 : y0)};
     }
     if (kind == 0 || kind == 3) {
       row.shift = true;
@@ -86,10 +86,10 @@ TEST_CASE("the row sampler equals gc_sample on shift rows and on explicit rows",
     sampler.sample(row, got.data());
     for (int x = 0; x < w; ++x) {
       const sm::GcEntry e =
-          row.shift ? sm::GcEntry{static_cast<std::int16_t>(
-                                      std::clamp(row.x16 + 16 * x, -32768, 32767)),
-                                  static_cast<std::int16_t>(std::clamp(row.y16, -32768, 32767))}
-                    : entries[static_cast<std::size_t>(x)];
+          row.shift
+              ? sm::GcEntry{static_cast<std::int16_t>(std::clamp(row.x16 + 16 * x, -32768, 32767)),
+                            static_cast<std::int16_t>(std::clamp(row.y16, -32768, 32767))}
+              : entries[static_cast<std::size_t>(x)];
       INFO("trial " << trial << " kind " << kind << " size " << w << "x" << h << " x " << x);
       REQUIRE(int{got[static_cast<std::size_t>(x)]} == int{sm::gc_sample(codes, e)});
     }

@@ -131,16 +131,15 @@ TEST_CASE("run --sequence: a list file, patterns and --table full give the singl
   fs::remove_all(dir);
 }
 
-TEST_CASE("run --sequence scores every frame against a ground-truth pattern",
-          "[sequence][cli]") {
+TEST_CASE("run --sequence scores every frame against a ground-truth pattern", "[sequence][cli]") {
   const fs::path dir = sm::test::fresh_dir("sm_seq_gt_");
   write_scene(dir, 64, 48, 2);  // the scores leave an 18 px border out
   const std::string d = dir.string() + "/";
   fs::copy(dir / "gt.png", dir / "gt_0.png");
   fs::copy(dir / "gt.png", dir / "gt_1.png");
-  const auto r = sm::test::run_cli("run --sequence " + d + "c0_%03d.png --sequence " + d +
-                                   "c1_%03d.png --sequence " + d + "c2_%03d.png" + kRig +
-                                   " --ground-truth " + d + "gt_%d.png --gt-scale 16 -o " + d + "o");
+  const auto r = sm::test::run_cli(
+      "run --sequence " + d + "c0_%03d.png --sequence " + d + "c1_%03d.png --sequence " + d +
+      "c2_%03d.png" + kRig + " --ground-truth " + d + "gt_%d.png --gt-scale 16 -o " + d + "o");
   INFO(r.output);
   REQUIRE(r.code == 0);
   std::ifstream is(dir / "o" / "run_report.json");
@@ -163,9 +162,11 @@ TEST_CASE("bad input in a sequence names the frame, exits 2 and keeps only compl
     std::ofstream(dir / "junk.avi") << "not a video";
   }
   SECTION("a missing frame") {
-    const auto r = sm::test::run_cli("run --sequence " + d + "missing.txt" + kRig + " -o " + d + "m");
+    const auto r =
+        sm::test::run_cli("run --sequence " + d + "missing.txt" + kRig + " -o " + d + "m");
     CHECK(r.code == 2);
-    CHECK_THAT(r.output, Catch::Contains("error: camera 1 frame 2 = '" + d + "gone.png' is missing"));
+    CHECK_THAT(r.output,
+               Catch::Contains("error: camera 1 frame 2 = '" + d + "gone.png' is missing"));
     CHECK(pngs_in(dir / "m") ==
           std::vector<std::string>{"run_000000_disparity16.png", "run_000000_disparity_color.png",
                                    "run_000001_disparity16.png", "run_000001_disparity_color.png"});
@@ -177,8 +178,8 @@ TEST_CASE("bad input in a sequence names the frame, exits 2 and keeps only compl
     CHECK(r.code == 2);
     CHECK_THAT(r.output, Catch::Contains("error: camera 2 frame 1 = '" + d +
                                          "other.png' is 40x20 but frame 0 of camera 0 is 40x30"));
-    CHECK(pngs_in(dir / "s") == std::vector<std::string>{"run_000000_disparity16.png",
-                                                         "run_000000_disparity_color.png"});
+    CHECK(pngs_in(dir / "s") ==
+          std::vector<std::string>{"run_000000_disparity16.png", "run_000000_disparity_color.png"});
   }
   SECTION("an unreadable video") {
     const auto r = sm::test::run_cli("run --sequence " + d + "junk.avi --sequence " + d +
@@ -224,8 +225,9 @@ TEST_CASE("run --sequence reads videos, one per camera", "[sequence][cli]") {
     }
     for (int f = 0; f < 2; ++f) v.write(sm::io::to_mat(s.images[static_cast<std::size_t>(c)]));
   }
-  const auto r = sm::test::run_cli("run --sequence " + d + "cam0.avi --sequence " + d +
-                                   "cam1.avi --sequence " + d + "cam2.avi" + kRig + " -o " + d + "o");
+  const auto r =
+      sm::test::run_cli("run --sequence " + d + "cam0.avi --sequence " + d +
+                        "cam1.avi --sequence " + d + "cam2.avi" + kRig + " -o " + d + "o");
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(pngs_in(dir / "o").size() == 5);
