@@ -20,6 +20,7 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -156,13 +157,26 @@ void sequence(const fs::path& cli, int reps) {
                           "' -b 1,0 -b -1,0 -d 64 -w 13 --threads 1 -o '" + (dir / "out").string() +
                           "' > /dev/null 2>&1";
   const double seq = timed_system(cmd) / frames;
+  // The compute share from the run's report: set-up plus every frame's pipeline and post.
+  std::ifstream is(dir / "out" / "run_report.json");
+  const nlohmann::json rep = nlohmann::json::parse(is);
+  double compute_ms = rep["total"]["setup_ms"].get<double>();
+  for (const auto& f : rep["frames"]) {
+    compute_ms += f["timings_ms"]["pipeline_and_post"].get<double>();
+  }
+  const double compute = compute_ms / 1e3 / frames;
   std::printf("3. sequence of %d frames, 3 cameras %dx%d, %d disparities, 1 thread\n", frames, w, h,
               nd);
-  std::printf("   warm pipeline       %8.2f ms/frame\n", warm * 1e3);
-  std::printf("   run --sequence      %8.2f ms/frame (process, table, reading, PNGs and report)\n",
-              seq * 1e3);
-  std::printf("   sequence / warm     %.2f  (speed ratio; target >= 0.9: %s)\n", warm / seq,
-              warm / seq >= 0.9 ? "met" : "NOT met");
+  std::printf("   warm pipeline       %8.2f ms/frame (in process, best of %d)\n", warm * 1e3, reps);
+  std::printf(
+      "   run --sequence      %8.2f ms/frame (the whole command: start, set-up, reading,\n"
+      "                                        PNG writing, report)\n",
+      seq * 1e3);
+  std::printf(
+      "   of which computing  %8.2f ms/frame (set-up + pipeline and post, from its report)\n",
+      compute * 1e3);
+  std::printf("   sequence / warm     %.2f whole command, %.2f computing (target >= 0.9: %s)\n",
+              warm / seq, warm / compute, warm / seq >= 0.9 ? "met" : "NOT met");
   fs::remove_all(dir);
 }
 
