@@ -111,28 +111,58 @@ bool ssad_fits_16(int cameras, int window) {
 }
 
 /// v[x] = cs[x] + ... + cs[x + K - 1], with K a compile-time constant so that the sum stays in
-/// registers (one instantiation per legal window).
+/// registers (one instantiation per legal window). From K = 5 on, pairs first: pair[x] = cs[x] +
+/// cs[x + 1] (n + K - 2 of them, in `pair`), then v[x] = pair[x] + pair[x + 2] + ... +
+/// pair[x + K - 3] + cs[x + K - 1]: K / 2 + 1 additions instead of K - 1, the same sum.
 template <int K, typename T>
-void box_sum_k(const T* __restrict cs, T* __restrict v, std::size_t n) {
-  for (std::size_t x = 0; x < n; ++x) {
-    T s = 0;
-    for (int k = 0; k < K; ++k) s = static_cast<T>(s + cs[x + static_cast<std::size_t>(k)]);
-    v[x] = s;
+__attribute__((noinline)) void box_sum_k(const T* __restrict cs, T* __restrict v,
+                                         T* __restrict pair, std::size_t n) {
+  if constexpr (K < 5) {
+    for (std::size_t x = 0; x < n; ++x) {
+      T s = 0;
+      for (int k = 0; k < K; ++k) s = static_cast<T>(s + cs[x + static_cast<std::size_t>(k)]);
+      v[x] = s;
+    }
+  } else {
+    for (std::size_t x = 0; x + 1 < n + K - 1; ++x) pair[x] = static_cast<T>(cs[x] + cs[x + 1]);
+    for (std::size_t x = 0; x < n; ++x) {
+      T s = cs[x + K - 1];
+      for (int k = 0; k + 1 < K; k += 2)
+        s = static_cast<T>(s + pair[x + static_cast<std::size_t>(k)]);
+      v[x] = s;
+    }
   }
 }
 
+/// The window sums of one row of column sums (cs: n + window - 1 values); pair: scratch of as many.
 template <typename T>
-void box_sum(int window, const T* cs, T* v, std::size_t n) {
+void box_sum(int window, const T* cs, T* v, T* pair, std::size_t n) {
   switch (window) {
-    case 1: box_sum_k<1>(cs, v, n); break;
-    case 3: box_sum_k<3>(cs, v, n); break;
-    case 5: box_sum_k<5>(cs, v, n); break;
-    case 7: box_sum_k<7>(cs, v, n); break;
-    case 9: box_sum_k<9>(cs, v, n); break;
-    case 11: box_sum_k<11>(cs, v, n); break;
-    case 13: box_sum_k<13>(cs, v, n); break;
+    case 1: box_sum_k<1>(cs, v, pair, n); break;
+    case 3: box_sum_k<3>(cs, v, pair, n); break;
+    case 5: box_sum_k<5>(cs, v, pair, n); break;
+    case 7: box_sum_k<7>(cs, v, pair, n); break;
+    case 9: box_sum_k<9>(cs, v, pair, n); break;
+    case 11: box_sum_k<11>(cs, v, pair, n); break;
+    case 13: box_sum_k<13>(cs, v, pair, n); break;
     default:
       throw std::invalid_argument("window = " + std::to_string(window) + " is not odd 1..13");
+  }
+}
+
+/// The last camera's absolute differences added to the others' (partial, or none) give the new SAD
+/// row; it replaces the row `old` in the column sums cs (drop: old is in them) and in the ring.
+template <typename T, bool kPartial, bool kDrop>
+__attribute__((noinline)) void add_sad_row(std::size_t n, const std::uint8_t* __restrict t,
+                                           const std::uint8_t* __restrict b,
+                                           const std::uint16_t* __restrict partial,
+                                           std::uint16_t* __restrict old, T* __restrict cs) {
+  for (std::size_t x = 0; x < n; ++x) {
+    const int diff = int{t[x]} - int{b[x]};
+    const auto nv =
+        static_cast<std::uint16_t>((kPartial ? partial[x] : 0) + (diff < 0 ? -diff : diff));
+    cs[x] = static_cast<T>(cs[x] + nv - (kDrop ? old[x] : 0));  // modular: the sum stays exact
+    old[x] = nv;
   }
 }
 
@@ -242,6 +272,7 @@ class MatchBand {
     sad_.resize(wz_);
     tmp_.resize(wz_);
     v_.resize(wz_);
+    pair_.resize(cw_);
     scratch_.resize(static_cast<std::size_t>(p.num_cameras));
   }
 
@@ -251,7 +282,8 @@ class MatchBand {
     for (int y = y0; y < y1; ++y) {
       const int nd = s_.p.disparities;
       for (int d = 0; d < nd; ++d) {
-        box_sum(s_.p.window, colsum_.data() + static_cast<std::size_t>(d) * cw_, v_.data(), wz_);
+        box_sum(s_.p.window, colsum_.data() + static_cast<std::size_t>(d) * cw_, v_.data(),
+                pair_.data(), wz_);
         if (d == 0) {
           state_.first(v_.data());
         } else {
@@ -264,23 +296,30 @@ class MatchBand {
   }
 
  private:
-  /// The SAD row of plane d at base row y into sad_.
-  void sad_row(int d, int y) {
-    const std::uint8_t* __restrict b = s_.base.row(y);
-    std::uint16_t* __restrict s = sad_.data();
-    for (int c = 1; c < s_.p.num_cameras; ++c) {
+  /// The SAD row of plane d at base row y: cameras 1..N-2 summed into sad_, then the last
+  /// camera's differences added while the row enters the column sums and the ring slot `slot`
+  /// (drop: the slot's row leaves the column sums at the same time).
+  void add_row(int d, int y, std::uint16_t* slot, T* cs, bool drop) {
+    const std::uint8_t* b = s_.base.row(y);
+    const int nc = s_.p.num_cameras;
+    std::uint8_t* t = tmp_.data();
+    for (int c = 1; c < nc; ++c) {
       GcScratch& sc = scratch_[static_cast<std::size_t>(c)];
-      std::uint8_t* __restrict t = tmp_.data();
       s_.samplers[static_cast<std::size_t>(c)].sample(s_.source.row(c, d, y, sc), t);
-      if (c == 1) {
+      if (c + 1 < nc) {
+        std::uint16_t* __restrict s = sad_.data();
         for (std::size_t x = 0; x < wz_; ++x) {
-          s[x] = static_cast<std::uint16_t>(std::abs(int{t[x]} - int{b[x]}));
-        }
-      } else {
-        for (std::size_t x = 0; x < wz_; ++x) {
-          s[x] = static_cast<std::uint16_t>(s[x] + std::abs(int{t[x]} - int{b[x]}));
+          const int diff = int{t[x]} - int{b[x]};
+          s[x] = static_cast<std::uint16_t>((c == 1 ? 0 : s[x]) + (diff < 0 ? -diff : diff));
         }
       }
+    }
+    if (nc > 2) {
+      drop ? add_sad_row<T, true, true>(wz_, t, b, sad_.data(), slot, cs)
+           : add_sad_row<T, true, false>(wz_, t, b, sad_.data(), slot, cs);
+    } else {
+      drop ? add_sad_row<T, false, true>(wz_, t, b, nullptr, slot, cs)
+           : add_sad_row<T, false, false>(wz_, t, b, nullptr, slot, cs);
     }
   }
 
@@ -291,23 +330,11 @@ class MatchBand {
     const int win = s_.p.window;
     for (int d = 0; d < nd; ++d) {
       T* __restrict cs = colsum_.data() + static_cast<std::size_t>(d) * cw_ + r_;
-      if (drop >= 0) {
-        std::uint16_t* __restrict old = slot(drop % win, d);
-        if (add >= 0) {
-          sad_row(d, add);
-          const std::uint16_t* __restrict nw = sad_.data();
-          for (std::size_t x = 0; x < wz_; ++x) {
-            cs[x] = static_cast<T>(cs[x] + nw[x] - old[x]);  // modular: the sum stays exact
-            old[x] = nw[x];
-          }
-        } else {
-          for (std::size_t x = 0; x < wz_; ++x) cs[x] = static_cast<T>(cs[x] - old[x]);
-        }
-      } else if (add >= 0) {
-        sad_row(d, add);
-        std::uint16_t* __restrict nw = slot(add % win, d);
-        std::copy(sad_.begin(), sad_.end(), nw);
-        for (std::size_t x = 0; x < wz_; ++x) cs[x] = static_cast<T>(cs[x] + nw[x]);
+      if (add >= 0) {
+        add_row(d, add, slot((drop >= 0 ? drop : add) % win, d), cs, drop >= 0);
+      } else if (drop >= 0) {
+        const std::uint16_t* __restrict old = slot(drop % win, d);
+        for (std::size_t x = 0; x < wz_; ++x) cs[x] = static_cast<T>(cs[x] - old[x]);
       }
     }
   }
@@ -321,7 +348,7 @@ class MatchBand {
   int r_ = 0;
   std::vector<std::uint16_t> ring_, sad_;
   std::vector<std::uint8_t> tmp_;
-  std::vector<T> colsum_, v_;
+  std::vector<T> colsum_, v_, pair_;
   std::vector<GcScratch> scratch_;
   MinFindRow<T> state_;
 };

@@ -157,8 +157,9 @@ void RowSampler::sample_shift(int x0, int y0, std::uint8_t* __restrict out) cons
   const int xmax = (w_ - 1) * limits::kSubpix;
   const int lo = std::clamp(x0 >= 0 ? 0 : (-x0 + 15) / 16, 0, w_);
   const int hi = std::clamp(x0 > xmax ? 0 : (xmax - x0) / 16 + 1, lo, w_);
-  for (int x = 0; x < lo; ++x) out[x] = one(x0 + 16 * x, y0);
-  for (int x = hi; x < w_; ++x) out[x] = one(x0 + 16 * x, y0);
+  // Left of the span every coordinate clamps to column 0, right of it to column w - 1: one sample.
+  if (lo > 0) std::fill(out, out + lo, one(x0, y0));
+  if (hi < w_) std::fill(out + hi, out + w_, one(x0 + 16 * (w_ - 1), y0));
   if (hi <= lo) return;
   const int ys = std::clamp(y0, 0, (h_ - 1) * limits::kSubpix);
   const int fx = x0 & (limits::kSubpix - 1);
