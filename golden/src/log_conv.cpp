@@ -58,6 +58,43 @@ LogKernel make_log_kernel(int size, double sigma) {
   return kernel;
 }
 
+namespace {
+
+/// True when the kernel is mirror-symmetric in x and in y (every make_log_kernel kernel is: its
+/// coefficients depend on x^2 + y^2 only).
+bool mirror_symmetric(const LogKernel& k) {
+  const int n = k.size;
+  for (int ky = 0; ky < n; ++ky) {
+    for (int kx = 0; kx < n; ++kx) {
+      if (k.at(kx, ky) != k.at(n - 1 - kx, ky) || k.at(kx, ky) != k.at(kx, n - 1 - ky)) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// acc[x] += sum over kx of c(kx) s[x + kx] for one kernel row whose coefficients are mirrored
+/// (c(kx) = c(n - 1 - kx)): c (s[x + kx] + s[x + n - 1 - kx]), the same exact integer sum.
+template <typename S>
+__attribute__((noinline)) void mirrored_row(const S* __restrict s, const std::int16_t* row, int n,
+                                            std::int32_t* __restrict acc, int w) {
+  const int r = n / 2;
+  for (int kx = 0; kx < r; ++kx) {
+    const std::int32_t c = row[kx];
+    if (c == 0) continue;
+    const S* a = s + kx;
+    const S* b = s + (n - 1 - kx);
+    for (int x = 0; x < w; ++x) acc[x] += c * (std::int32_t{a[x]} + std::int32_t{b[x]});
+  }
+  const std::int32_t c = row[r];
+  if (c != 0) {
+    for (int x = 0; x < w; ++x) acc[x] += c * std::int32_t{s[x + r]};
+  }
+}
+
+}  // namespace
+
 Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
   const int w = in.width();
   const int h = in.height();
@@ -72,6 +109,30 @@ Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
     for (int px = 0; px < pw; ++px) dst[px] = src[std::clamp(px - r, 0, w - 1)];
   }
   Image<std::int32_t> out(w, h);
+  if (mirror_symmetric(kernel)) {
+    // Rows ky and n - 1 - ky share their coefficients: add the two padded rows first (<= 510),
+    // then each mirrored row once.
+    const int n = kernel.size;
+    std::vector<std::uint16_t> pair(static_cast<std::size_t>(pw));
+    for (int y = 0; y < h; ++y) {
+      std::int32_t* acc = out.row(y);
+      for (int ky = 0; ky <= r; ++ky) {
+        const std::uint8_t* top =
+            padded.data() + static_cast<std::size_t>(y + ky) * static_cast<std::size_t>(pw);
+        const std::int16_t* row = kernel.coef.data() + static_cast<std::size_t>(ky * n);
+        if (ky == r) {
+          mirrored_row(top, row, n, acc, w);
+          continue;
+        }
+        const std::uint8_t* bot =
+            padded.data() + static_cast<std::size_t>(y + n - 1 - ky) * static_cast<std::size_t>(pw);
+        for (int x = 0; x < pw; ++x)
+          pair[static_cast<std::size_t>(x)] = std::uint16_t(top[x] + bot[x]);
+        mirrored_row(pair.data(), row, n, acc, w);
+      }
+    }
+    return out;
+  }
   for (int y = 0; y < h; ++y) {
     std::int32_t* acc = out.row(y);
     for (int ky = 0; ky < kernel.size; ++ky) {

@@ -8,6 +8,7 @@
 //   4. peak memory (ru_maxrss of a child process) of 1280x960, 128 disparities, 5 cameras.
 // Usage: bench_golden [repeats]   (default 5; the CLI is looked up beside this executable)
 //        bench_golden --peak      (the large case alone: the child of step 4)
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -218,6 +219,10 @@ void peak_memory(const char* self) {
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
+  // Keep freed frame buffers for the next frame, as `run --sequence` does (glibc): otherwise every
+  // frame pays page faults for memory the previous one returned to the system.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   if (argc > 1 && std::string(argv[1]) == "--peak") return peak_child();
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const fs::path self = fs::canonical("/proc/self/exe");

@@ -73,6 +73,34 @@ TEST_CASE("LoG borders replicate the edge pixels", "[log][golden]") {
   }
 }
 
+TEST_CASE("log_convolve equals the convolution sum, symmetric and asymmetric kernels",
+          "[log][golden]") {
+  auto g = sm::test::rng(31);
+  for (int size : {3, 7, 11, 15}) {
+    for (bool skew : {false, true}) {
+      sm::LogKernel k = sm::make_log_kernel(size, 1.3);
+      if (skew) k.coef[1] = static_cast<std::int16_t>(k.coef[1] + 3);  // breaks the mirror
+      const int w = 1 + size * 2, h = 2 + size;
+      const sm::GreyImage img = sm::test::random_image<std::uint8_t>(w, h, 0, 255, g);
+      const sm::Image<std::int32_t> got = sm::log_convolve(img, k);
+      const int r = size / 2;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          std::int32_t sum = 0;
+          for (int ky = 0; ky < size; ++ky) {
+            for (int kx = 0; kx < size; ++kx) {
+              sum += k.at(kx, ky) *
+                     img.at(std::clamp(x + kx - r, 0, w - 1), std::clamp(y + ky - r, 0, h - 1));
+            }
+          }
+          INFO("size " << size << " skew " << skew << " at " << x << ", " << y);
+          REQUIRE(got.at(x, y) == sum);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("LoG parameters are validated", "[log][golden]") {
   REQUIRE_THROWS_WITH(sm::make_log_kernel(2, 1.0), Catch::Contains("log_size = 2"));
   REQUIRE_THROWS_WITH(sm::make_log_kernel(17, 1.0), Catch::Contains("log_size = 17"));
