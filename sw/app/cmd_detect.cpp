@@ -201,7 +201,7 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
   check_word("--rig", o.rig, {"line", "L"});
   check_word("--kind", o.kind, {"box", "cone"});
   check_word("--table", o.table, {"rectified", "road"});
-  check_word("--method", o.method, {"plane", "rows"});
+  check_word("--method", o.method, {"plane", "rows", "profile"});
   if (use_scene && !o.images.empty()) throw InputError("give either images or --scene, not both");
   if (!use_scene && o.images.empty()) {
     throw InputError(
@@ -260,8 +260,11 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
     throw InputError("--max-range = " + num(o.max_range_m) +
                      " must exceed --min-range = " + num(o.min_range_m));
   }
-  given.refuse({o.method == "plane" ? "--row-fraction" : "--min-height"},
-               o.method == "plane" ? "needs --method rows" : "needs --method plane");
+  if (o.method == "rows") {
+    given.refuse({"--min-height"}, "needs --method plane or profile");
+  } else {
+    given.refuse({"--row-fraction"}, "needs --method rows");
+  }
   if (o.prefix.find('/') != std::string::npos) {
     throw InputError("--prefix = '" + o.prefix + "' holds a '/' (give the directory with -o)");
   }
@@ -625,7 +628,7 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
         {"min_disparity", o.min_disparity}}},
       {"detector",
        {{"method", o.method},
-        {"min_height_m", o.method == "plane" ? json(o.min_height_m) : json(nullptr)},
+        {"min_height_m", o.method != "rows" ? json(o.min_height_m) : json(nullptr)},
         {"min_confidence", o.min_confidence},
         {"min_range_m", o.min_range_m},
         {"max_range_m", o.max_range_m},
@@ -732,11 +735,12 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
                "16)");
   sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
   word(sub, "--method", r.method,
-       "detector: 'plane' (Hough ground plane, Williamson (1997)) or 'rows' (row accumulation, "
-       "docs/references.md)");
+       "detector: 'plane' (Hough ground plane, Williamson (1997)), 'rows' (row accumulation, "
+       "docs/references.md) or 'profile' (heights over the frame's v-disparity road profile: "
+       "grades)");
   number(sub, "--min-height", r.min_height_m,
-         "plane: obstacle pixels above the road (below 4 m, the highest obstacle)", {0.01, 3.9},
-         "m");
+         "plane, profile: obstacle pixels above the road (below 4 m, the highest obstacle)",
+         {0.01, 3.9}, "m");
   number(sub, "--min-confidence", r.min_confidence,
          "combined confidence below which pixels are not processed", {0, 1});
   number(sub, "--min-range", r.min_range_m, "nearest processed range, < --max-range", {0.1, 1000},

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "sm/golden/limits.hpp"
+#include "sm/sw/road_profile.hpp"
 #include "sm/sw/text.hpp"
 
 namespace sm::highway {
@@ -535,8 +536,8 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
                            const obstacle::DetectOptions& plane_opt,
                            const obstacle::RowOptions& row_opt, const std::string& method,
                            const obstacle::Geometry* geometry) const {
-  if (method != "plane" && method != "rows") {
-    throw std::invalid_argument("method = '" + method + "' is not one of plane, rows");
+  if (method != "plane" && method != "rows" && method != "profile") {
+    throw std::invalid_argument("method = '" + method + "' is not one of plane, rows, profile");
   }
   using Clock = std::chrono::steady_clock;
   auto ms = [](Clock::time_point a, Clock::time_point b) {
@@ -553,9 +554,20 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
   out.confidence.texture = confidence::texture(out.base, co);
   out.confidence.combined = confidence::combined(out.mf, out.confidence.texture, co);
   const obstacle::Geometry& geo = geometry != nullptr ? *geometry : geometry_;
-  out.detection = method == "plane"
-                      ? obstacle::detect(out.disparity, out.confidence.combined, geo, plane_opt)
-                      : obstacle::detect_rows(out.disparity, out.confidence.combined, geo, row_opt);
+  if (method == "profile") {
+    road::ProfileOptions po;
+    po.min_confidence = plane_opt.min_confidence;
+    const road::Profile prof =
+        road::estimate(out.disparity, out.confidence.combined, row_base16_, spec_.disparities, po);
+    out.detection = obstacle::detect_profile(out.disparity, out.confidence.combined, geo,
+                                             prof.road_disparity(), plane_opt);
+    if (!prof.found) out.detection.blind_reason = prof.reason;
+  } else {
+    out.detection =
+        method == "plane"
+            ? obstacle::detect(out.disparity, out.confidence.combined, geo, plane_opt)
+            : obstacle::detect_rows(out.disparity, out.confidence.combined, geo, row_opt);
+  }
   const auto t2 = Clock::now();
   out.confidence.sharpness = confidence::sharpness(out.mf);
   out.confidence.peak_ratio = confidence::peak_ratio(out.mf);

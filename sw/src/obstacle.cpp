@@ -622,4 +622,80 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
   return det;
 }
 
+namespace {
+
+/// An obstacle pixel of the profile detector is also this much nearer than the road at its row:
+/// the road's own sub-pixel noise (a few tenths of a px) stays below it, where the profile is
+/// flat (near a crest) and a small disparity error is a large height.
+constexpr double kProfileStepPx = 1.0;
+
+/// The row y_b (fractional) where the non-decreasing road profile reaches disparity d; beyond the
+/// last road row along the profile's last slope; NaN when the profile has fewer than 2 road rows.
+double base_row(const std::vector<double>& road, int first, double d) {
+  const int h = static_cast<int>(road.size());
+  if (h - first < 2) return std::numeric_limits<double>::quiet_NaN();
+  const auto it = std::lower_bound(road.begin() + first, road.end(), d);
+  if (it == road.end()) {
+    const double slope = std::max(road[h - 1] - road[h - 2], 1e-6);
+    return (h - 1) + (d - road[h - 1]) / slope;
+  }
+  const int y = static_cast<int>(it - road.begin());
+  if (y == first) return y;
+  const double d0 = road[static_cast<std::size_t>(y - 1)], d1 = *it;
+  return (y - 1) + (d1 > d0 ? (d - d0) / (d1 - d0) : 1.0);
+}
+
+}  // namespace
+
+Detection detect_profile(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                         const std::vector<double>& road_disp, const DetectOptions& opt) {
+  check_inputs(disp, conf);
+  geo.validate();
+  opt.validate();
+  const int w = disp.width(), h = disp.height();
+  if (road_disp.size() != static_cast<std::size_t>(h)) {
+    throw std::invalid_argument("road profile: " + std::to_string(road_disp.size()) +
+                                " rows for a disparity image of " + std::to_string(h));
+  }
+  Detection det = empty_detection(disp, "profile");
+  int first = 0;  // the first road row
+  while (first < h && !(road_disp[static_cast<std::size_t>(first)] > 0)) ++first;
+  for (int y = first + 1; y < h; ++y) {
+    if (!(road_disp[static_cast<std::size_t>(y)] >= road_disp[static_cast<std::size_t>(y - 1)])) {
+      throw std::invalid_argument("road profile: row " + std::to_string(y) + " = " +
+                                  num(road_disp[static_cast<std::size_t>(y)]) +
+                                  " px is below row " + std::to_string(y - 1) +
+                                  " (the profile must not decrease down the image)");
+    }
+  }
+  cv::Mat mask(h, w, CV_8U, cv::Scalar(0));
+  if (h - first >= 2) {
+    const double d_far = geo.focal_px * geo.baseline_m / opt.max_range_m;
+    const double d_near = geo.focal_px * geo.baseline_m / opt.min_range_m;
+    for (int y = 0; y < h; ++y) {
+      const float* dr = disp.row(y);
+      const float* cr = conf.row(y);
+      std::uint8_t* pr = det.processed.row(y);
+      float* hr = det.height_m.row(y);
+      std::uint8_t* mr = mask.ptr<std::uint8_t>(y);
+      for (int x = 0; x < w; ++x) {
+        const double d = dr[x];
+        if (!(d >= d_far && d <= d_near) || !(cr[x] >= opt.min_confidence)) continue;
+        pr[x] = 1;
+        const double hm = (base_row(road_disp, first, d) - y) * geo.baseline_m / d;
+        hr[x] = static_cast<float>(hm);
+        const double road = road_disp[static_cast<std::size_t>(y)];
+        const bool nearer = !(road > 0) || d >= road + kProfileStepPx;
+        mr[x] = nearer && hm >= opt.min_height_m && hm <= opt.max_height_m ? 255 : 0;
+      }
+    }
+  } else {
+    det.blind_reason = "road profile not found: no road row";
+  }
+  components(mask, disp, conf, det.height_m, geo, opt.min_pixels, opt.max_lateral_m, det);
+  free_space(disp, geo, opt.min_height_m, det);
+  judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
+  return det;
+}
+
 }  // namespace sm::obstacle

@@ -185,6 +185,17 @@ Profile estimate(const Image<float>& disp, const Image<float>& conf,
   return p;
 }
 
+std::vector<double> Profile::road_disparity() const {
+  std::vector<double> out(disp.size(), kNaN);
+  if (!found) return out;
+  double run = 0.0;
+  for (std::size_t y = 0; y < disp.size(); ++y) {
+    run = std::max(run, slope * (static_cast<double>(y) - horizon_row) + residual[y]);
+    if (run > 0) out[y] = run;
+  }
+  return out;
+}
+
 void TrackerOptions::validate() const {
   check_range("tracker planes", planes, limits::kMinDisparities, limits::kMaxDisparities);
   check_range("tracker below_px", below_px, 0, planes - 1);

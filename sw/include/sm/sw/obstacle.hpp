@@ -170,6 +170,18 @@ struct RowOptions {
 Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                       const RowOptions& opt);
 
+/// Obstacles over a road given by its profile (any grade; the row-by-row road disparity
+/// `road_disp`, non-decreasing down the image, NaN above the road): a pixel of disparity d at row
+/// y stands (y_b - y) B / d above the road, y_b the row where the road has disparity d (the road
+/// under the pixel; beyond the bottom row the profile's last slope carries on). On a level road
+/// this is the plane detector's h (1 - dp / d); on a climb it stays the true height where
+/// h (1 - dp / d) shrinks. Pixels within [min_height_m, max_height_m] and at least 1 px nearer
+/// than the road at their row (above its sub-pixel noise) are obstacle pixels, then
+/// components, free space and sight as detect; opt.hough is unused. Blind when road_disp has no
+/// road row or less than min_road_seen of the road region is processed.
+Detection detect_profile(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                         const std::vector<double>& road_disp, const DetectOptions& opt);
+
 /// \brief What a detection is, when it has been scored against a ground truth.
 enum class DetectionClass {
   kObstacle,   ///< an obstacle (a hit, or not scored)

@@ -38,6 +38,10 @@ struct Profile {
   double horizon_row = 0.0;  ///< where that line reaches disparity 0
   /// disp minus the line where measured (the grades), 0 elsewhere.
   std::vector<double> residual;
+  /// The road disparity of every row for obstacle::detect_profile: the line plus the residual,
+  /// made non-decreasing down the image (a running maximum), NaN where it is not above 0 (above
+  /// the horizon); all NaN when not found.
+  std::vector<double> road_disparity() const;
 };
 
 /// The profile of one frame from its disparity (px, obstacle::kNoDisparity where none) and
