@@ -32,8 +32,17 @@ target_link_libraries(sm_fst PUBLIC ZLIB::ZLIB)
 
 # Board configuration (reading, checks), the table of module kinds, cycle models, board, report,
 # waveforms: no SystemC (the plain clock loop runs them too).
+# The cost data (configs/cost/*.json, docs/cost.md) is built into the program.
+set(SM_COST_DIR ${PROJECT_SOURCE_DIR}/configs/cost)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SM_COST_DIR}/resources.json
+             ${SM_COST_DIR}/devices.json ${SM_COST_DIR}/energy.json src/cost_data.cpp.in)
+file(READ ${SM_COST_DIR}/resources.json SM_COST_RESOURCES)
+file(READ ${SM_COST_DIR}/devices.json SM_COST_DEVICES)
+file(READ ${SM_COST_DIR}/energy.json SM_COST_ENERGY)
+configure_file(src/cost_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/cost_data.cpp @ONLY)
 add_library(sm_board STATIC src/config_parse.cpp src/config_check.cpp src/kinds.cpp
-            src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp src/wave.cpp)
+            src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp src/wave.cpp
+            src/cost.cpp src/cost_lib.cpp ${CMAKE_CURRENT_BINARY_DIR}/cost_data.cpp)
 target_include_directories(sm_board PUBLIC include)
 target_link_libraries(sm_board PUBLIC sm_golden yaml-cpp sm_sw nlohmann_json::nlohmann_json
                       PRIVATE sm_fst sm_warnings)

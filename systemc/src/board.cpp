@@ -399,6 +399,7 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
   r.first_y = sink_->first_y();
   r.wall_s = wall_s;
   r.cycles_per_s = wall_s > 0 ? double(r.cycles) / wall_s : 0;
+  r.cost = board_cost(b, r);
   return r;
 }
 
@@ -494,6 +495,7 @@ nlohmann::json Report::to_json() const {
                   {"link_utilisation", f.link_utilisation}});
   }
   j["fifos"] = fs;
+  j["cost"] = cost.to_json();
   return j;
 }
 
@@ -587,6 +589,7 @@ std::string Report::to_table() const {
                   100 * f.link_utilisation, f.depth_from.c_str());
     os << line;
   }
+  os << cost.to_table();
   return os.str();
 }
 

@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "config_util.hpp"
+#include "sm/board/cost.hpp"
 #include "sm/board/kinds.hpp"
 
 namespace sm::board {
@@ -256,12 +257,15 @@ void expand_matching(const YAML::Node& m, Board& b) {
 void parse_board_section(const YAML::Node& root, Board& b) {
   const YAML::Node bd = root["board"];
   if (!bd.IsDefined()) fail("board is required (board.clock_mhz at least)");
-  allow_keys(bd, "board", {"clock_mhz", "frames", "watchdog_cycles"});
+  allow_keys(bd, "board", {"clock_mhz", "frames", "watchdog_cycles", "device"});
   b.clock_mhz = required(opt_number(bd, "clock_mhz", "board"), "board.clock_mhz");
   b.frames = opt_int(bd, "frames", "board", kFrames).value_or(3);
   if (const auto n = given(bd, "watchdog_cycles", "board")) {
     b.watchdog_cycles = static_cast<std::uint64_t>(
         in_range("board.watchdog_cycles", to_integer(*n, "board.watchdog_cycles"), kWatchdog));
+  }
+  if (const auto d = opt_text(bd, "device", "board")) {
+    b.device = device_named("board.device", *d).name;
   }
 }
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sm/board/config.hpp"
+#include "sm/board/cost.hpp"
 #include "sm/board/frame_data.hpp"
 #include "sm/board/models.hpp"
 #include "sm/board/wave.hpp"
@@ -77,6 +78,7 @@ struct Report {
   // configuration echo
   double clock_mhz = 0, pixel_clock_mhz = 0;
   int cameras = 0, width = 0, height = 0, disparities = 0, window = 0, chains = 0;
+  CostReport cost;  ///< what the board costs (docs/cost.md)
 
   nlohmann::json to_json() const;
   std::string to_table() const;

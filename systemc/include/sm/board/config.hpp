@@ -67,6 +67,9 @@ struct Board {
   /// periods, >= 1 M cycles), what a board file that does not give the field gets (it cannot
   /// give 0).
   std::uint64_t watchdog_cycles = 0;
+  /// board.device: the FPGA of configs/cost/devices.json the cost report checks (not given: the
+  /// smallest that holds the board, docs/cost.md)
+  std::optional<std::string> device{};
   // cameras
   int cameras = 2;
   int width = 0, height = 0;
