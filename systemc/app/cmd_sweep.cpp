@@ -175,24 +175,55 @@ struct SweepFiles {
 
   explicit SweepFiles(const std::string& xlabel) {
     row(xlabel, "status", "cycles/frame", "frames/s", "Mpds/s", "bound f/s", "limit", "ratio",
-        "bit-exact", "bottleneck / error");
+        "bit-exact", "bottleneck / error", "", {"LUT", "BRAM36", "mJ/frame", "device"});
     csv << "label,status,cycles_per_frame,fps,mpds_per_s,bound_fps,limit,ratio,bit_exact,"
-           "bottleneck,error\n";
+           "bottleneck,error,lut,ff,bram36,dsp,onchip_bits,table_bytes,bandwidth_bytes_s,"
+           "energy_mj_per_frame,power_w,device\n";
+  }
+  /// The cost columns of a report (docs/cost.md): the table's four, then the CSV's ten.
+  static std::vector<std::string> cost_columns(const json& r) {
+    if (!r.contains("cost")) return std::vector<std::string>(14);
+    const json& t = r["cost"]["total"];
+    const json& d = r["cost"]["device"];
+    const std::string dev = d.is_null() ? "none" : d.get<std::string>();
+    const auto v = [&t](const char* k, const char* f) {
+      return t[k].is_null() ? std::string() : num(f, t[k].get<double>());
+    };
+    return {v("lut", "%.0f"),
+            v("bram36", "%.1f"),
+            v("energy_mj_per_frame", "%.4f"),
+            dev,
+            v("lut", "%.0f"),
+            v("ff", "%.0f"),
+            v("bram36", "%.1f"),
+            v("dsp", "%.0f"),
+            v("onchip_bits", "%.0f"),
+            v("table_bytes", "%.0f"),
+            v("bandwidth_bytes_s", "%.6g"),
+            v("energy_mj_per_frame", "%.6g"),
+            v("power_w", "%.6g"),
+            dev};
   }
   void row(const std::string& a, const std::string& st, const std::string& cpf,
            const std::string& fps, const std::string& mpds, const std::string& bound,
            const std::string& limit, const std::string& ratio, const std::string& exact,
-           const std::string& bottleneck, const std::string& error = "") {
+           const std::string& bottleneck, const std::string& error = "",
+           std::vector<std::string> cost = {}) {
     const std::string why = error.empty() ? bottleneck : "error: " + error;
+    cost.resize(14);
     char line[1024];
-    std::snprintf(line, sizeof line, "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s %s\n",
-                  a.c_str(), st.c_str(), cpf.c_str(), fps.c_str(), mpds.c_str(), bound.c_str(),
-                  limit.c_str(), ratio.c_str(), exact.c_str(), why.c_str());
+    std::snprintf(line, sizeof line,
+                  "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s %8s %8s %9s %-9s %s\n", a.c_str(),
+                  st.c_str(), cpf.c_str(), fps.c_str(), mpds.c_str(), bound.c_str(), limit.c_str(),
+                  ratio.c_str(), exact.c_str(), cost[0].c_str(), cost[1].c_str(), cost[2].c_str(),
+                  cost[3].c_str(), why.c_str());
     table << line;
     if (st == "status") return;  // the header
     csv << csv_field(a) << "," << st << "," << cpf << "," << fps << "," << mpds << "," << bound
         << "," << limit << "," << ratio << "," << exact << "," << csv_field(bottleneck) << ","
-        << csv_field(error) << "\n";
+        << csv_field(error);
+    for (std::size_t k = 4; k < cost.size(); ++k) csv << "," << csv_field(cost[k]);
+    csv << "\n";
   }
   /// Records point `r` (its status and, for a failed one, its error) and fills `sp` for the plot.
   void add(json& r, const sm::board::Bound& lowest, sm::board::SweepPoint& sp) {
@@ -216,7 +247,7 @@ struct SweepFiles {
     row(label, r["status"], num("%.0f", r["cycles_per_frame"].get<double>()), num("%.2f", *sp.fps),
         num("%.1f", *sp.mpds), bound, lowest.name, num("%.4f", r["ratio"].get<double>()),
         r["bit_exact"].get<bool>() ? "yes" : "no", r["bottleneck"].get<std::string>(),
-        ok ? "" : r["error"].get<std::string>());
+        ok ? "" : r["error"].get<std::string>(), cost_columns(r));
   }
   static std::string num(const char* f, double v) {
     char b[64];

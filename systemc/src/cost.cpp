@@ -66,9 +66,9 @@ std::string unit_model(const Board& b, const Slot& s, SlotCost& c, Params& p) {
     case Kind::Ssad: {
       p = {{"Lanes", P}, {"MaxWidth", W}, {"MaxHeight", H}, {"MaxDisp", D}};
       const std::uint64_t win = 13, csw = 14, x = std::uint64_t(W) * std::uint64_t(G);
-      add_memory(c, x, csw * P);         // column sums
-      add_memory(c, win * x, 11ULL * P);  // SAD history of the window's rows
-      add_memory(c, win * G, csw * P);   // column-sum delay line
+      add_memory(c, x, csw * P);                   // column sums
+      add_memory(c, win * x, 11ULL * P);           // SAD history of the window's rows
+      add_memory(c, win * G, csw * P);             // column-sum delay line
       add_memory(c, std::uint64_t(G), 18ULL * P);  // horizontal sums
       return "sm_ssad";
     }
@@ -157,7 +157,7 @@ CostReport board_cost(const Board& b, const Report& r) {
   out.device = d ? d->name : "";
   out.total.device = out.fits ? out.device : "";
   out.static_w = d ? d->static_w : 0;
-  if (r.fps) {
+  if (r.fps && d) {
     out.static_mj = out.static_w / *r.fps * 1e3;
     out.power_w = (out.total.energy_mj + out.static_mj) * 1e-3 * *r.fps;
   }
@@ -191,8 +191,9 @@ nlohmann::json CostReport::to_json() const {
   t.erase("kind");
   t.erase("model");
   t.erase("device");
-  t["static_w"] = static_w;
-  t["power_w"] = fps ? nlohmann::json(power_w) : nlohmann::json();
+  // no frame rate (1 frame) or no device (no static power): no power figure
+  t["static_w"] = device.empty() ? nlohmann::json() : nlohmann::json(static_w);
+  t["power_w"] = fps && !device.empty() ? nlohmann::json(power_w) : nlohmann::json();
   return {{"estimate",
            "resources: fitted models of yosys synth_xilinx runs (configs/cost/resources.json); "
            "memories from the parameters; energy: operations counted in the run x per-operation "
@@ -212,10 +213,11 @@ std::string CostReport::to_table() const {
   os << "  slot         LUT       FF   BRAM36    DSP   on-chip Mbit   table MB   table GB/s"
         "   mJ/frame  smallest device\n";
   auto row = [&](const SlotCost& c) {
-    std::snprintf(line, sizeof line, "  %-8s %8.0f %8.0f %8.1f %6.0f %14.3f %10.3f %12.3f %10.4f  %s\n",
-                  c.name.c_str(), c.res.lut, c.res.ff, c.res.bram36, c.res.dsp,
-                  double(c.onchip_bits) / 1e6, double(c.table_bytes) / 1e6,
-                  c.bandwidth_bytes_s / 1e9, c.energy_mj, c.device.empty() ? "none" : c.device.c_str());
+    std::snprintf(
+        line, sizeof line, "  %-8s %8.0f %8.0f %8.1f %6.0f %14.3f %10.3f %12.3f %10.4f  %s\n",
+        c.name.c_str(), c.res.lut, c.res.ff, c.res.bram36, c.res.dsp, double(c.onchip_bits) / 1e6,
+        double(c.table_bytes) / 1e6, c.bandwidth_bytes_s / 1e9, c.energy_mj,
+        c.device.empty() ? "none" : c.device.c_str());
     os << line;
   };
   for (const SlotCost& c : slots) row(c);
@@ -228,15 +230,16 @@ std::string CostReport::to_table() const {
                   fits ? "" : " DOES NOT hold the board", static_w);
     os << line;
   }
-  if (fps) {
+  if (fps && !device.empty()) {
     std::snprintf(line, sizeof line,
                   "  energy per frame %.4f mJ dynamic + %.4f mJ static; power %.3f W at %.2f "
                   "frames/s (estimate)\n",
                   total.energy_mj, static_mj, power_w, *fps);
   } else {
-    std::snprintf(line, sizeof line,
-                  "  energy per frame %.4f mJ dynamic; power: not measured (1 frame)\n",
-                  total.energy_mj);
+    std::snprintf(line, sizeof line, "  energy per frame %.4f mJ dynamic; power: not given (%s)\n",
+                  total.energy_mj,
+                  fps ? "no device, so no static power: name one in board.device"
+                      : "a frame rate needs 2 frames");
   }
   os << line;
   return os.str();

@@ -81,22 +81,22 @@ std::optional<Device> smallest_device(const Resources& r);
 struct SlotCost {
   std::string name, kind, model;  ///< model: the library unit ("-" when the kind has no RTL)
   Resources res;
-  std::uint64_t onchip_bits = 0;   ///< frame stores, line buffers, FIFOs, tables held on chip
-  std::uint64_t table_bytes = 0;   ///< gc: the geometry table it reads
-  double bandwidth_bytes_s = 0;    ///< gc: table bytes read per second at the simulated rate
-  double energy_mj = 0;            ///< dynamic energy per frame, mJ
-  std::string device;              ///< smallest device that holds the slot alone ("" none)
+  std::uint64_t onchip_bits = 0;  ///< frame stores, line buffers, FIFOs, tables held on chip
+  std::uint64_t table_bytes = 0;  ///< gc: the geometry table it reads
+  double bandwidth_bytes_s = 0;   ///< gc: table bytes read per second at the simulated rate
+  double energy_mj = 0;           ///< dynamic energy per frame, mJ
+  std::string device;             ///< smallest device that holds the slot alone ("" none)
 };
 
 struct CostReport {
   std::vector<SlotCost> slots;
   SlotCost total;
-  std::string device;        ///< board.device, or the smallest device that holds the board
+  std::string device;         ///< board.device, or the smallest device that holds the board
   bool device_given = false;  ///< board.device named it
   bool fits = false;          ///< the board fits `device`
-  double static_w = 0;       ///< the device's static power
-  double static_mj = 0;      ///< static energy per frame at the simulated frame rate
-  double power_w = 0;        ///< (dynamic + static energy per frame) x frame rate
+  double static_w = 0;        ///< the device's static power
+  double static_mj = 0;       ///< static energy per frame at the simulated frame rate
+  double power_w = 0;         ///< (dynamic + static energy per frame) x frame rate
   std::optional<double> fps;  ///< the simulated frame rate the rates are at
   nlohmann::json to_json() const;
   std::string to_table() const;

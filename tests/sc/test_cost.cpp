@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// The cost model (docs/cost.md): the resource library belongs to the RTL sources it was made
+// from, its models evaluate as scripts/synth-fit fitted them, the block-RAM geometry, device
+// names, and the energy per frame of the matching slots linear in pixels x disparities.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "board_text.hpp"
+#include "sim_helpers.hpp"
+#include "sm/board/cost.hpp"
+
+namespace fs = std::filesystem;
+using namespace sm::board;
+
+namespace {
+
+const std::string kRoot = fs::path(SM_CONFIGS).parent_path().string();
+
+std::map<std::string, double> params_of(const nlohmann::json& p) {
+  std::map<std::string, double> m;
+  for (const auto& [k, v] : p.items()) m[k] = v.get<double>();
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the resource library was made from the RTL sources as they are", "[cost]") {
+  const nlohmann::json& lib = ResourceLibrary::builtin().json();
+  int files = 0;
+  const std::string now = rtl_hash(kRoot, &files);
+  INFO("an RTL source changed since configs/cost/resources.json was made: re-run "
+       "scripts/synth --grid --raw RAW.tsv and scripts/synth-fit RAW.tsv (docs/cost.md)");
+  CHECK(lib.at("rtl_files").get<int>() == files);
+  CHECK(lib.at("rtl_hash").get<std::string>() == now);
+}
+
+TEST_CASE("the RTL hash changes when one byte of one source changes", "[cost]") {
+  const fs::path tmp = fs::temp_directory_path() / ("sm_cost_hash_" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "rtl");
+  fs::copy(fs::path(kRoot) / "rtl", tmp / "rtl", fs::copy_options::recursive);
+  const std::string before = rtl_hash(tmp.string());
+  CHECK(before == rtl_hash(kRoot));
+  { std::ofstream(tmp / "rtl" / "prim" / "sm_stream_reg.sv", std::ios::app) << " "; }
+  CHECK(rtl_hash(tmp.string()) != before);
+  fs::remove_all(tmp);
+}
+
+TEST_CASE("the models evaluate within the fit error the library records", "[cost]") {
+  const ResourceLibrary& lib = ResourceLibrary::builtin();
+  for (const auto& [model, u] : lib.json().at("units").items()) {
+    for (const nlohmann::json& pt : u.at("points")) {
+      if (!pt.at("held_out").get<bool>()) continue;
+      const Resources r = lib.logic(model, params_of(pt.at("params")));
+      const std::pair<const char*, double> got[] = {{"lut", r.lut}, {"ff", r.ff}, {"dsp", r.dsp}};
+      for (const auto& [name, v] : got) {
+        const double meas = pt.at(name).get<double>();
+        const double err = std::abs(v - meas) / std::max(meas, 1.0);
+        INFO(model << " " << pt.at("params").dump() << " " << name << ": model " << v
+                   << ", yosys " << meas);
+        CHECK(err <= u.at("fit_error").at(name).get<double>() + 0.5 / std::max(meas, 1.0));
+      }
+    }
+  }
+}
+
+TEST_CASE("block RAMs follow the 36 Kbit block geometry", "[cost]") {
+  CHECK(bram36_blocks(1024, 36) == 1);
+  CHECK(bram36_blocks(512, 36) == 0.5);   // one 18 Kbit half
+  CHECK(bram36_blocks(1025, 36) == 2);  // 2 x (1K x 36), or 2 x (2K x 18) side by side
+  CHECK(bram36_blocks(32768, 1) == 1);
+  CHECK(bram36_blocks(4096, 4) == 0.5);
+  CHECK(bram36_blocks(65536, 32) == 64);
+  CHECK(bram36_blocks(0, 8) == 0);
+}
+
+TEST_CASE("a device not in the devices file is refused naming the field", "[cost]") {
+  std::string t = test::small_board();
+  t.replace(t.find("frames: 2}"), 10, "frames: 2, device: xc7z999}");
+  try {
+    parse_board(t);
+    FAIL("accepted an unknown device");
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).rfind("board.device = 'xc7z999' ", 0) == 0);
+  }
+  t = test::small_board();
+  t.replace(t.find("frames: 2}"), 10, "frames: 2, device: xc7a100t}");
+  CHECK(parse_board(t).device == std::optional<std::string>("xc7a100t"));
+}
+
+TEST_CASE("matching energy per frame is linear in pixels x disparities", "[cost]") {
+  const auto matching_mj = [](int w, int d) {
+    test::Sim s = test::make_sim(test::small_board(w, 24, d, 4));
+    const Report r = s.sim->run_direct();
+    double mj = 0;
+    for (const SlotCost& c : r.cost.slots) {
+      if (c.kind == "gc" || c.kind == "sad" || c.kind == "ssad" || c.kind == "min_find") {
+        mj += c.energy_mj;
+      }
+    }
+    return mj;
+  };
+  const double e = matching_mj(40, 16);
+  REQUIRE(e > 0);
+  CHECK(matching_mj(80, 16) / e == Approx(2.0).epsilon(0.03));
+  CHECK(matching_mj(40, 32) / e == Approx(2.0).epsilon(0.03));
+}
