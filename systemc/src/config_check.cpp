@@ -156,6 +156,13 @@ void check_slot(Board& b, Slot& s, std::set<std::string>& names) {
     if (!takes(k, "table_ports")) fail(w + ".table_ports applies only to " + taking("table_ports"));
     in_range(w + ".table_ports", s.table_ports, kTablePorts);
   }
+  if (g.table) {
+    if (!takes(k, "table")) fail(w + ".table applies only to " + taking("table"));
+    if (*g.table != "full" && *g.table != "compact") {
+      fail(w + ".table = '" + *g.table + "' is not 'full' or 'compact'");
+    }
+  }
+  s.compact = g.table == std::optional<std::string>("compact");
   if ((s.stall_after || s.link_mbytes_s != 0) && !takes(k, "stall_after")) {
     fail(w + ".stall_after / link_mbytes_s apply only to " + taking("stall_after"));
   }

@@ -314,7 +314,7 @@ void parse_slots(const YAML::Node& root, Board& b) {
     const std::string where = "slots[" + std::to_string(i) + "]";
     allow_keys(s, where,
                {"name", "module", "impl", "fifo_depth", "lanes", "disparities", "stripe",
-                "table_ports", "stall_after", "link_mbytes_s"});
+                "table_ports", "table", "stall_after", "link_mbytes_s"});
     Slot slot;
     slot.name = required(opt_text(s, "name", where), where + ".name");
     const std::string w = "slots." + slot.name;
@@ -325,6 +325,7 @@ void parse_slots(const YAML::Node& root, Board& b) {
     slot.given.disparities = opt_pair(s, "disparities", w);
     slot.given.stripe = opt_pair(s, "stripe", w);
     slot.table_ports = opt_int(s, "table_ports", w, kTablePorts).value_or(0);
+    slot.given.table = opt_text(s, "table", w);
     if (const auto n = given(s, "stall_after", w)) {
       const std::string f = w + ".stall_after";
       slot.stall_after = in_range(f, to_integer(*n, f), kStallAfter);

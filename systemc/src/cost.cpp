@@ -14,6 +14,17 @@ namespace {
 
 using Params = std::map<std::string, double>;
 
+}  // namespace
+
+compact::CompactTable compact_geometry(const Board& b, const Slot& s) {
+  const int D = s.d1 - s.d0;
+  int t = 0;
+  while ((1 << t) < D) ++t;
+  return compact::CompactTable(b.width, b.height, b.cameras, D, 6, t);
+}
+
+namespace {
+
 /// Energy of one operation of configs/cost/energy.json on the FPGA, pJ.
 double pj(const char* op) {
   static const nlohmann::json e = nlohmann::json::parse(kCostEnergyJson);
@@ -56,10 +67,20 @@ std::string unit_model(const Board& b, const Slot& s, SlotCost& c, Params& p) {
       p = {{"NumCams", N}, {"Lanes", P}, {"MaxWidth", W}, {"MaxHeight", H}, {"MaxDisp", D}};
       const std::uint64_t store = 2ULL << (ceil_log2(H) + ceil_log2(W));
       for (int k = 0; k < N; ++k) add_memory(c, store, 4);  // double-buffered code frames
+      const std::uint64_t out_bits = std::uint64_t(beat_bits(Stream::Gc, N, P, false));
+      if (s.compact) {
+        const compact::CompactTable t = compact_geometry(b, s);
+        for (int k = 0; k < N; ++k) {  // node memories: 2 words per base node, 4 per other node
+          add_memory(c, t.nodes_of(k) * (k == 0 ? 2 : 4), 32);
+        }
+        c.table_bytes = t.bytes();
+        add_memory(c, 11, out_bits);  // output FIFO, GcFifoDepth + Extra
+        return "sm_gc_compact";
+      }
       const std::uint64_t planes = 1 + std::uint64_t(N - 1) * std::uint64_t(D);
       add_memory(c, planes * std::uint64_t(W) * std::uint64_t(H), 32);  // the full table
       c.table_bytes = planes * std::uint64_t(W) * std::uint64_t(H) * 4;
-      add_memory(c, 6, std::uint64_t(beat_bits(Stream::Gc, N, P, false)));  // output FIFO
+      add_memory(c, 6, out_bits);  // output FIFO, GcFifoDepth
       return "sm_gc";
     }
     case Kind::Sad: p = {{"NumCams", N}, {"Lanes", P}}; return "sm_sad";
@@ -122,8 +143,10 @@ SlotCost slot_cost(const Board& b, const Slot& s, const Report& r) {
     if (m.name != s.name) continue;
     c.energy_mj += double(m.act.busy) * beat_pj(b, s) * 1e-9 / frames;
     if (s.kind == Kind::Gc && r.fps) {
+      // per beat: S 4-byte entries (full), or 4 nodes per camera of 8 (base) / 16 bytes (compact)
       const double S = 1 + std::max(1, s.lanes) * (b.cameras - 1.0);
-      c.bandwidth_bytes_s = double(m.act.busy) / frames * S * 4 * *r.fps;
+      const double per_beat = s.compact ? 32 + 64 * (b.cameras - 1.0) : S * 4;
+      c.bandwidth_bytes_s = double(m.act.busy) / frames * per_beat * *r.fps;
     }
   }
   const std::optional<Device> d = smallest_device(c.res);

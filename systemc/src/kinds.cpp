@@ -94,7 +94,7 @@ std::deque<KindInfo>& table() {
        {{"in", Stream::Codes}},
        {{"out", Stream::Gc}},
        false,
-       {"lanes", "disparities", "stripe", "table_ports"},
+       {"lanes", "disparities", "stripe", "table_ports", "table"},
        Chain::Head,
        0,
        1 << 30,

@@ -229,6 +229,9 @@ GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGa
     : Unit(name, Kind::Gc), gate_(gate), W_(b.width), H_(b.height), G_(lane_groups(s)) {
   std::tie(ye0_, ye1_) = matching_span(b, s);
   iy_ = ye0_;
+  extra_ = s.compact ? 5 : 0;
+  fifo_depth_ = beats::kGcFifoDepth + extra_;
+  pipe_.resize(std::size_t(4 + extra_));
   if (s.table_ports > 0) {
     const int reads = 1 + s.lanes * (b.cameras - 1);
     ii_ = static_cast<unsigned>((reads + s.table_ports - 1) / s.table_ports);
@@ -243,14 +246,14 @@ std::uint64_t GcModel::frame_cycles() const {
 }
 
 void GcModel::tick(std::uint64_t now) {
-  constexpr int kFifoDepth = beats::kGcFifoDepth;  // sm_gc, full tables
+  const int depth = fifo_depth_;  // sm_gc: GcFifoDepth + Extra
   // ---- combinational decisions from the registered state
   const bool in_take = in.Valid() && !slice_.full();
   const bool in_pop = slice_.cnt > 0 && st_[static_cast<std::size_t>(wsel_)] == Buf::Free;
   const bool wr_done = in_pop && wx_ == W_ - 1 && wy_ == H_ - 1;
   const bool go = active_ || st_[static_cast<std::size_t>(rsel_)] == Buf::Stored;
   const bool port_ok = ii_ == 1 || !issued_once_ || now - last_issue_ >= ii_;
-  const bool issue = go && cnt_ != kFifoDepth && port_ok;
+  const bool issue = go && cnt_ != depth && port_ok;
   const bool out_pop = fcnt_ > 0 && out.Ready();
   const bool eop = g_ == G_ - 1;
   const bool eol = eop && ix_ == W_ - 1;
@@ -260,8 +263,8 @@ void GcModel::tick(std::uint64_t now) {
   Beat ib;
   if (in_take) in.PopNB(ib);
   // ---- next state
-  const Stage s3 = pipe_[3];
-  const Stage s2 = pipe_[2];
+  const Stage s3 = pipe_[std::size_t(3 + extra_)];
+  const Stage s2 = pipe_[std::size_t(2 + extra_)];
   std::array<Buf, 2> st = st_;
   if (wr_done) {
     st[static_cast<std::size_t>(wsel_)] = Buf::Stored;
@@ -314,15 +317,13 @@ void GcModel::tick(std::uint64_t now) {
   st_ = st;
   // output FIFO: push the beat leaving S3, pop the head
   if (s3.v) {
-    if (fcnt_ == kFifoDepth) throw chan::ChannelError("gc '" + name() + "': output FIFO overflow");
-    fifo_[static_cast<std::size_t>((frd_ + fcnt_) % 8)] = s3.b;
+    if (fcnt_ == depth) throw chan::ChannelError("gc '" + name() + "': output FIFO overflow");
+    fifo_[static_cast<std::size_t>((frd_ + fcnt_) % 16)] = s3.b;
   }
-  if (out_pop) frd_ = (frd_ + 1) % 8;
+  if (out_pop) frd_ = (frd_ + 1) % 16;
   fcnt_ += int(s3.v) - int(out_pop);
   cnt_ += int(issue) - int(out_pop);
-  pipe_[3] = pipe_[2];
-  pipe_[2] = pipe_[1];
-  pipe_[1] = pipe_[0];
+  for (std::size_t k = pipe_.size() - 1; k > 0; --k) pipe_[k] = pipe_[k - 1];
   pipe_[0] = s0;
   // input slice
   slice_.apply(in_pop, in_take, ib);

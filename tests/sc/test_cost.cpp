@@ -2,6 +2,7 @@
 // The cost model (docs/cost.md): the resource library belongs to the RTL sources it was made
 // from, its models evaluate as scripts/synth-fit fitted them, the block-RAM geometry, device
 // names, and the energy per frame of the matching slots linear in pixels x disparities.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "board_text.hpp"
 #include "sim_helpers.hpp"
 #include "sm/board/cost.hpp"
+#include "sm/sw/compact_report.hpp"
 
 namespace fs = std::filesystem;
 using namespace sm::board;
@@ -33,8 +35,9 @@ TEST_CASE("the resource library was made from the RTL sources as they are", "[co
   const nlohmann::json& lib = ResourceLibrary::builtin().json();
   int files = 0;
   const std::string now = rtl_hash(kRoot, &files);
-  INFO("an RTL source changed since configs/cost/resources.json was made: re-run "
-       "scripts/synth --grid --raw RAW.tsv and scripts/synth-fit RAW.tsv (docs/cost.md)");
+  INFO(
+      "an RTL source changed since configs/cost/resources.json was made: re-run "
+      "scripts/synth --grid --raw RAW.tsv and scripts/synth-fit RAW.tsv (docs/cost.md)");
   CHECK(lib.at("rtl_files").get<int>() == files);
   CHECK(lib.at("rtl_hash").get<std::string>() == now);
 }
@@ -61,8 +64,8 @@ TEST_CASE("the models evaluate within the fit error the library records", "[cost
       for (const auto& [name, v] : got) {
         const double meas = pt.at(name).get<double>();
         const double err = std::abs(v - meas) / std::max(meas, 1.0);
-        INFO(model << " " << pt.at("params").dump() << " " << name << ": model " << v
-                   << ", yosys " << meas);
+        INFO(model << " " << pt.at("params").dump() << " " << name << ": model " << v << ", yosys "
+                   << meas);
         CHECK(err <= u.at("fit_error").at(name).get<double>() + 0.5 / std::max(meas, 1.0));
       }
     }
@@ -71,8 +74,8 @@ TEST_CASE("the models evaluate within the fit error the library records", "[cost
 
 TEST_CASE("block RAMs follow the 36 Kbit block geometry", "[cost]") {
   CHECK(bram36_blocks(1024, 36) == 1);
-  CHECK(bram36_blocks(512, 36) == 0.5);   // one 18 Kbit half
-  CHECK(bram36_blocks(1025, 36) == 2);  // 2 x (1K x 36), or 2 x (2K x 18) side by side
+  CHECK(bram36_blocks(512, 36) == 0.5);  // one 18 Kbit half
+  CHECK(bram36_blocks(1025, 36) == 2);   // 2 x (1K x 36), or 2 x (2K x 18) side by side
   CHECK(bram36_blocks(32768, 1) == 1);
   CHECK(bram36_blocks(4096, 4) == 0.5);
   CHECK(bram36_blocks(65536, 32) == 64);
@@ -109,4 +112,23 @@ TEST_CASE("matching energy per frame is linear in pixels x disparities", "[cost]
   REQUIRE(e > 0);
   CHECK(matching_mj(80, 16) / e == Approx(2.0).epsilon(0.03));
   CHECK(matching_mj(40, 32) / e == Approx(2.0).epsilon(0.03));
+}
+
+TEST_CASE("the compact table of a board's gc expands to its full table", "[cost]") {
+  // the geometry the cost report sizes (grid shift 6, one segment) on the built-in rig: the
+  // compact mode reads the same entries, so the board stays bit-exact with table: compact
+  for (const char* name : {"default", "cmu1996"}) {  // one gc over all disparities
+    const Board b = load_board(std::string(SM_CONFIGS) + "/" + name + ".yaml");
+    const BoardInput in = builtin_input(b);
+    const Slot& gc = *std::find_if(b.slots.begin(), b.slots.end(),
+                                   [](const Slot& s) { return s.kind == Kind::Gc; });
+    const sm::compact::CompactTable geo = compact_geometry(b, gc);
+    const sm::compact::CompactTable ct =
+        sm::compact_report::fit(sm::lut::RectifiedMapping(b.width, b.height, in.baselines,
+                                                          b.params.disparities, b.min_disparity),
+                                geo.grid_shift(), geo.segment_shift());
+    INFO(name);
+    CHECK(ct.bytes() == geo.bytes());
+    CHECK(sm::compact::expand(ct) == make_config(b, in).table);
+  }
 }

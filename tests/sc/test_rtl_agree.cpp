@@ -26,6 +26,8 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "board_text.hpp"
 #include "sim_helpers.hpp"
 #include "sm/board/rtl_units.hpp"
@@ -315,6 +317,8 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 #include "Vsm_gc_n6_p1.h"
 #include "Vsm_gc_n6_p8.h"
 #include "sm/golden/bit_pack.hpp"
+#include "sm/sw/compact_report.hpp"
+#include "sm/sw/lut_io.hpp"
 #include "verilated.h"
 
 namespace {
@@ -327,7 +331,9 @@ constexpr int kCode = sm::limits::kCodeBits, kSamp = sm::limits::kSampleBits;
 template <typename M>
 class RtlGc : public Unit {
  public:
-  RtlGc(const FrameData& data, int lanes, const std::string& tag)
+  /// `ct`: the compact table to load (sm_gc in compact mode); null: the full tables of `data`.
+  RtlGc(const FrameData& data, int lanes, const std::string& tag,
+        const sm::compact::CompactTable* ct = nullptr)
       : Unit("gc", Kind::Gc),
         data_(data),
         P_(lanes),
@@ -342,7 +348,13 @@ class RtlGc : public Unit {
     fs::create_directories(SM_TEST_TMP);
     std::vector<std::string> args{"test"};
     const auto& t = data.config().table;
-    for (int c = 0; c < N_; ++c) {
+    for (int c = 0; ct != nullptr && c < N_; ++c) {
+      const std::string f = sm::lut_io::compact_hex_name(
+          std::string(SM_TEST_TMP) + "/gc_compact_" + tag + "_" + std::to_string(::getpid()), c);
+      std::ofstream(f) << sm::lut_io::compact_hex(*ct, c);
+      args.push_back("+gc_compact_cam" + std::to_string(c) + "=" + f);
+    }
+    for (int c = 0; ct == nullptr && c < N_; ++c) {
       const std::string f =
           std::string(SM_TEST_TMP) + "/gc_" + tag + "_cam" + std::to_string(c) + ".hex";
       std::ofstream o(f);
@@ -367,6 +379,8 @@ class RtlGc : public Unit {
     m_->cfg_width_i = static_cast<std::uint16_t>(W_);
     m_->cfg_height_i = static_cast<std::uint16_t>(H_);
     m_->cfg_disp_i = static_cast<std::uint16_t>(D_);
+    m_->cfg_grid_shift_i = static_cast<std::uint8_t>(ct != nullptr ? ct->grid_shift() : 0);
+    m_->cfg_seg_shift_i = static_cast<std::uint8_t>(ct != nullptr ? ct->segment_shift() : 0);
     m_->tbl_wr_en_i = 0;
     m_->codes_valid_i = 0;
     m_->gc_ready_i = 0;
@@ -486,6 +500,58 @@ TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][r
   CHECK(bad == 0);
   require_same_beats(model, rtl, want, same_position);
 }
+
+#if __has_include("Vsm_gc_compact_n3_p4.h")
+#include "Vsm_gc_compact_n2_p1.h"
+#include "Vsm_gc_compact_n3_p4.h"
+
+// The gc slot's `table: compact` timing (Extra = 5 stages, GcFifoDepth + Extra FIFO beats)
+// against sm_gc in compact mode, cycle by cycle; the samples against the golden model of the
+// expanded compact table.
+TEST_CASE("compact-table gc model agrees with the Verilated sm_gc in compact mode", "[sc][rtl]") {
+  const int set = GENERATE(0, 1);
+  const double p_go = GENERATE(1.0, 0.6);
+  const int cams = set == 0 ? 2 : 3, lanes = set == 0 ? 1 : 4;
+  const int W = 13, H = 9, D = 12, frames = 3;
+  INFO("compact, cameras " << cams << ", lanes " << lanes << ", p_go " << p_go);
+  const Board b = unit_board(cams, W, H, D, 1);
+  Slot s;
+  s.name = "gc";
+  s.kind = Kind::Gc;
+  s.lanes = lanes;
+  s.compact = true;
+  s.d0 = 0, s.d1 = D, s.y0 = 0, s.y1 = H;
+  std::vector<sm::lut::Baseline> bl;
+  for (int c = 1; c < cams; ++c) bl.push_back({0.37 * c, c % 2 ? 0.21 : -0.13});
+  const sm::compact::CompactTable ct =
+      sm::compact_report::fit(sm::lut::RectifiedMapping(W, H, bl, D), 2, 2);
+  std::mt19937 gen(Catch::rngSeed() + 23);
+  std::vector<sm::GreyImage> grey;
+  for (int c = 0; c < cams; ++c) {
+    sm::GreyImage g(W, H);
+    for (auto& v : g.pixels()) v = static_cast<std::uint8_t>(gen() & 255);
+    grey.push_back(g);
+  }
+  const FrameData data(sm::PipelineConfig::make(b.params, sm::compact::expand(ct)), grey);
+  const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
+    return data.codes()[static_cast<std::size_t>(c)].at(x, y);
+  });
+  const std::uint32_t seed = Catch::rngSeed() * 17 + static_cast<std::uint32_t>(set);
+  sm::chan::Kernel k;
+  std::unique_ptr<Unit> rtl_unit;
+  RtlGc<Vsm_gc_compact_n2_p1>* r0 = nullptr;
+  RtlGc<Vsm_gc_compact_n3_p4>* r1 = nullptr;
+  const std::string tag = "c" + std::to_string(set);
+  if (set == 0) rtl_unit.reset(r0 = new RtlGc<Vsm_gc_compact_n2_p1>(data, lanes, tag, &ct));
+  if (set == 1) rtl_unit.reset(r1 = new RtlGc<Vsm_gc_compact_n3_p4>(data, lanes, tag, &ct));
+  Chain model = chain(k, std::make_unique<GcModel>("gc", b, s, nullptr), beats, seed, p_go, p_go);
+  Chain rtl = chain(k, std::move(rtl_unit), beats, seed, p_go, p_go);
+  const std::size_t want = std::size_t(frames) * W * H * std::size_t((D + lanes - 1) / lanes);
+  run_until(k, model, rtl, want, 400000);
+  CHECK((r0 ? r0->bad : r1->bad) == 0);
+  require_same_beats(model, rtl, want, same_position);
+}
+#endif
 #endif
 #endif  // SM_BOARD_HAVE_MATCH_RTL
 

@@ -36,6 +36,7 @@ struct Slot {
     std::optional<int> lanes{};       ///< not given: a gc's 8, a later module its input's
     /// [first, end) sub-range and stripe; not given: a gc's all, a later module its input's
     std::optional<std::pair<int, int>> disparities{}, stripe{};
+    std::optional<std::string> table{};  ///< gc: "full" or "compact"; not given: full
   } given{};
   // resolved by validate()
   int fifo_depth = 0;  ///< depth of each input FIFO of this slot
@@ -46,6 +47,9 @@ struct Slot {
   /// gc: table-memory reads per cycle; 0: not given, as many as a beat needs (a board file gives
   /// 1..81)
   int table_ports = 0;
+  /// gc: the compact table (docs/cost.md "The compact table"): node memories instead of the full
+  /// tables, Extra = 5 more pipeline stages and 5 more output FIFO beats (rtl/gc/sm_gc.sv)
+  bool compact = false;
   // dsp_link
   std::optional<std::int64_t> stall_after{};  ///< stop reading after this many beats (none: never)
   /// host link bandwidth, MB/s; 0: not given, unlimited (a board file gives 0.001..10^6)

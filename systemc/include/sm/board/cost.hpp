@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sm/board/config.hpp"
+#include "sm/golden/compact.hpp"
 
 namespace sm::board {
 
@@ -76,6 +77,11 @@ const std::vector<Device>& devices();
 const Device& device_named(const std::string& field, const std::string& name);
 /// The smallest device (in the file's order) that holds `r`; none if no device does.
 std::optional<Device> smallest_device(const Resources& r);
+
+/// The geometry of gc slot s's compact table (docs/cost.md "The compact table"): nodes 64 px
+/// apart (grid shift 6) and one segment over the slot's disparities, the smallest compact table,
+/// exact for a rectified rig (nodes zero: what the size depends on).
+compact::CompactTable compact_geometry(const Board& b, const Slot& s);
 
 /// One slot's cost.
 struct SlotCost {

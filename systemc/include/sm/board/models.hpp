@@ -212,8 +212,10 @@ class GcModel : public Unit {
   bool active_ = false;
   int rsel_ = 0, ix_ = 0, iy_ = 0, g_ = 0;
   int cnt_ = 0;
-  std::array<Stage, 4> pipe_{};
-  std::array<Beat, 8> fifo_{};
+  int extra_ = 0;            ///< compact stages K1..K5 between S0 and S1 (0 with full tables)
+  int fifo_depth_ = 0;       ///< beats::kGcFifoDepth + extra_
+  std::vector<Stage> pipe_;  ///< S0, the extra_ compact stages, S1, S2, S3
+  std::array<Beat, 16> fifo_{};
   int frd_ = 0, fcnt_ = 0;
   std::uint32_t frame_no_ = 0;
 };
