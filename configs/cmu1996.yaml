@@ -18,6 +18,12 @@ pipeline:
   disparities: 16
   window: 13
 fifo_depth: 8
+# The real machine's cost (Williamson, "A High-Performance Vision System for Obstacle Detection",
+# 1998, section 3.6), set beside the cost estimate of the report (docs/cost.md).
+reference:
+  what: CMU video-rate stereo machine
+  power_w: 400
+  note: "over 400 W, a 9U VME cage, about $100K a copy"
 crossbar:
   link_width: 96
   latency: 2

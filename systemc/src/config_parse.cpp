@@ -269,6 +269,18 @@ void parse_board_section(const YAML::Node& root, Board& b) {
   }
 }
 
+void parse_reference(const YAML::Node& root, Board& b) {
+  const YAML::Node r = root["reference"];
+  if (!r.IsDefined()) return;
+  allow_keys(r, "reference", {"what", "power_w", "note"});
+  Board::Reference ref;
+  ref.what = required(opt_text(r, "what", "reference"), "reference.what");
+  ref.power_w = required(opt_number(r, "power_w", "reference"), "reference.power_w");
+  in_range("reference.power_w", ref.power_w, 1e-3, 1e6);
+  ref.note = opt_text(r, "note", "reference").value_or("");
+  b.reference = ref;
+}
+
 void parse_cameras(const YAML::Node& root, Board& b) {
   const YAML::Node cam = root["cameras"];
   if (!cam.IsDefined()) fail("cameras is required");
@@ -376,13 +388,14 @@ Board parse_board(const std::string& text, const std::string& source) {
   }
   if (!root.IsMap()) fail(source + ": the board file must be a YAML map");
   refuse_duplicates(root, "");
-  allow_keys(
-      root, "board file",
-      {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching"});
+  allow_keys(root, "board file",
+             {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching",
+              "reference"});
   Board b;
   b.source = source;
   b.name = opt_text(root, "name", "").value_or(source);
   parse_board_section(root, b);
+  parse_reference(root, b);
   parse_cameras(root, b);
   parse_pipeline(root, b);
   b.fifo_depth = opt_int(root, "fifo_depth", "", kDepth).value_or(4);

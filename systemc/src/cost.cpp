@@ -160,6 +160,7 @@ CostReport board_cost(const Board& b, const Report& r) {
   CostReport out;
   out.total.name = "total";
   out.fps = r.fps;
+  out.reference = b.reference;
   for (const Slot& s : b.slots) {
     out.slots.push_back(slot_cost(b, s, r));
     const SlotCost& c = out.slots.back();
@@ -180,8 +181,8 @@ CostReport board_cost(const Board& b, const Report& r) {
   out.device = d ? d->name : "";
   out.total.device = out.fits ? out.device : "";
   out.static_w = d ? d->static_w : 0;
-  if (r.fps && d) {
-    out.static_mj = out.static_w / *r.fps * 1e3;
+  if (r.fps) {  // without a device: the dynamic power alone
+    out.static_mj = d ? out.static_w / *r.fps * 1e3 : 0;
     out.power_w = (out.total.energy_mj + out.static_mj) * 1e-3 * *r.fps;
   }
   return out;
@@ -214,9 +215,9 @@ nlohmann::json CostReport::to_json() const {
   t.erase("kind");
   t.erase("model");
   t.erase("device");
-  // no frame rate (1 frame) or no device (no static power): no power figure
+  // no frame rate (1 frame): no power; no device: no static power (power_w is the dynamic one)
   t["static_w"] = device.empty() ? nlohmann::json() : nlohmann::json(static_w);
-  t["power_w"] = fps && !device.empty() ? nlohmann::json(power_w) : nlohmann::json();
+  t["power_w"] = fps ? nlohmann::json(power_w) : nlohmann::json();
   return {{"estimate",
            "resources: fitted models of yosys synth_xilinx runs (configs/cost/resources.json); "
            "memories from the parameters; energy: operations counted in the run x per-operation "
@@ -225,7 +226,11 @@ nlohmann::json CostReport::to_json() const {
           {"total", t},
           {"device", device.empty() ? nlohmann::json() : nlohmann::json(device)},
           {"device_given", device_given},
-          {"fits", fits}};
+          {"fits", fits},
+          {"reference", reference ? nlohmann::json{{"what", reference->what},
+                                                   {"power_w", reference->power_w},
+                                                   {"note", reference->note}}
+                                  : nlohmann::json()}};
 }
 
 std::string CostReport::to_table() const {
@@ -253,18 +258,32 @@ std::string CostReport::to_table() const {
                   fits ? "" : " DOES NOT hold the board", static_w);
     os << line;
   }
+  std::string est;  // the power estimate, also set beside a reference machine
   if (fps && !device.empty()) {
+    std::snprintf(line, sizeof line, "%.2f W on one %s", power_w, device.c_str());
+    est = line;
     std::snprintf(line, sizeof line,
                   "  energy per frame %.4f mJ dynamic + %.4f mJ static; power %.3f W at %.2f "
                   "frames/s (estimate)\n",
                   total.energy_mj, static_mj, power_w, *fps);
+  } else if (fps) {
+    std::snprintf(line, sizeof line, "%.2f W dynamic (no device holds the board)", power_w);
+    est = line;
+    std::snprintf(line, sizeof line,
+                  "  energy per frame %.4f mJ dynamic; power %.3f W dynamic at %.2f frames/s "
+                  "(estimate; no device holds the board, so no static power)\n",
+                  total.energy_mj, power_w, *fps);
   } else {
-    std::snprintf(line, sizeof line, "  energy per frame %.4f mJ dynamic; power: not given (%s)\n",
-                  total.energy_mj,
-                  fps ? "no device, so no static power: name one in board.device"
-                      : "a frame rate needs 2 frames");
+    est = "no power figure (a frame rate needs 2 frames)";
+    std::snprintf(line, sizeof line,
+                  "  energy per frame %.4f mJ dynamic; power: not measured (%s)\n", total.energy_mj,
+                  "a frame rate needs 2 frames");
   }
   os << line;
+  if (reference) {
+    os << "  beside the real machine: " << reference->what << ": " << reference->note
+       << "; this estimate: " << est << "\n";
+  }
   return os.str();
 }
 

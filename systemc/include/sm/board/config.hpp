@@ -74,6 +74,13 @@ struct Board {
   /// board.device: the FPGA of configs/cost/devices.json the cost report checks (not given: the
   /// smallest that holds the board, docs/cost.md)
   std::optional<std::string> device{};
+  /// reference: the real machine a board stands for, set beside the cost estimate (docs/cost.md)
+  struct Reference {
+    std::string what;    ///< the machine and its source
+    double power_w = 0;  ///< its power, W
+    std::string note;    ///< what else the source says it costs (size, price)
+  };
+  std::optional<Reference> reference{};
   // cameras
   int cameras = 2;
   int width = 0, height = 0;

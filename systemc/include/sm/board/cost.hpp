@@ -104,6 +104,7 @@ struct CostReport {
   double static_mj = 0;       ///< static energy per frame at the simulated frame rate
   double power_w = 0;         ///< (dynamic + static energy per frame) x frame rate
   std::optional<double> fps;  ///< the simulated frame rate the rates are at
+  std::optional<Board::Reference> reference;  ///< the real machine the board stands for
   nlohmann::json to_json() const;
   std::string to_table() const;
 };
