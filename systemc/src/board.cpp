@@ -14,6 +14,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "sm/board/cost.hpp"
 #include "sm/board/kinds.hpp"
 #include "sm/sw/render.hpp"
 
@@ -305,6 +306,18 @@ Bounds board_bounds(const Board& b) {
                         [](const Bound& a, const Bound& c) { return a.fps < c.fps; });
   out.limits.push_back({"matching", match.fps, match.name + ": " + match.formula});
   if (table.fps < 1e300) out.limits.push_back(table);
+  Bound memory{"memory", 1e300, ""};
+  for (const Slot& s : b.slots) {  // a gc's table memory bandwidth (docs/cost.md)
+    if (s.kind != Kind::Gc || !s.memory) continue;
+    const double beat = gc_beat_table_bytes(b, s), beats = lane_groups(s) * W * matching_rows(b, s);
+    const double fps = std::min(s.memory->mbytes_s * 1e6 / beat, clk) / beats;
+    if (fps < memory.fps) {
+      memory = {"memory", fps,
+                fmt("%g MB/s of ", s.memory->mbytes_s) + s.name + "'s " + s.memory->kind +
+                    fmt(" table memory / (%g table bytes per beat x %g beats)", beat, beats)};
+    }
+  }
+  if (memory.fps < 1e300) out.limits.push_back(memory);
   bool merge = false;
   for (const Slot& s : b.slots) merge = merge || s.kind == Kind::Merge;
   if (merge) {

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "config_util.hpp"
+#include "sm/board/cost.hpp"
 #include "sm/board/kinds.hpp"
 #include "sm/golden/beats.hpp"
 
@@ -417,6 +418,28 @@ struct Check {
 };
 
 /// validate()'s checks, in order (the first error found is the one reported).
+/// The memory: list: every entry names a gc slot (once) whose table fits it (docs/cost.md).
+void check_memories(Board& b) {
+  for (Slot& s : b.slots) s.memory.reset();
+  for (std::size_t i = 0; i < b.memories.size(); ++i) {
+    const auto& [name, m] = b.memories[i];
+    const std::string w = "memory[" + std::to_string(i) + "]";
+    const int k = b.slot_index(name);
+    if (k < 0 || b.slots[std::size_t(k)].kind != Kind::Gc) {
+      fail(w + ".gc = '" + name + "' is not a gc slot");
+    }
+    Slot& s = b.slots[std::size_t(k)];
+    if (s.memory) fail(w + ".gc = '" + name + "': the gc has a table memory already");
+    const double need = double(gc_table_bytes(b, s)) / 1e6;
+    if (need > m.size_mbytes) {
+      fail(w + ".size_mbytes = " + num(m.size_mbytes) + ": the " +
+           (s.compact ? "compact" : "full") + " table of slot " + name + " needs " + num(need) +
+           " MB (it does not fit)");
+    }
+    s.memory = m;
+  }
+}
+
 const Check kChecks[] = {
     {"scalars: clock, cameras, pipeline, FIFO and crossbar fields",
      [](Board& b, Graph&) { check_scalars(b); }},
@@ -434,6 +457,8 @@ const Check kChecks[] = {
        check_coverage(b, n_merge);
      }},
     {"link width: every stream's beats fit a link", [](Board& b, Graph&) { check_link_width(b); }},
+    {"memory: each table memory names a gc, once, and holds its table",
+     [](Board& b, Graph&) { check_memories(b); }},
 };
 
 }  // namespace

@@ -281,6 +281,30 @@ void parse_reference(const YAML::Node& root, Board& b) {
   b.reference = ref;
 }
 
+void parse_memory(const YAML::Node& root, Board& b) {
+  const YAML::Node m = root["memory"];
+  if (!m.IsDefined()) return;
+  if (!m.IsSequence()) fail("memory = " + shown(m) + " is not a list of table memories");
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const YAML::Node e = m[i];
+    const std::string w = "memory[" + std::to_string(i) + "]";
+    allow_keys(e, w, {"gc", "kind", "size_mbytes", "mbytes_s", "nj_per_access"});
+    TableMemory t;
+    const std::string gc = required(opt_text(e, "gc", w), w + ".gc");
+    t.kind = required(opt_text(e, "kind", w), w + ".kind");
+    if (t.kind != "on-chip" && t.kind != "external") {
+      fail(w + ".kind = '" + t.kind + "' is not 'on-chip' or 'external'");
+    }
+    t.size_mbytes = required(opt_number(e, "size_mbytes", w), w + ".size_mbytes");
+    in_range(w + ".size_mbytes", t.size_mbytes, 1e-6, 1e9);
+    t.mbytes_s = required(opt_number(e, "mbytes_s", w), w + ".mbytes_s");
+    in_range(w + ".mbytes_s", t.mbytes_s, kMinLink, 1e9);
+    t.nj_per_access = required(opt_number(e, "nj_per_access", w), w + ".nj_per_access");
+    in_range(w + ".nj_per_access", t.nj_per_access, 0.0, 1e6);
+    b.memories.push_back({gc, t});
+  }
+}
+
 void parse_cameras(const YAML::Node& root, Board& b) {
   const YAML::Node cam = root["cameras"];
   if (!cam.IsDefined()) fail("cameras is required");
@@ -390,12 +414,13 @@ Board parse_board(const std::string& text, const std::string& source) {
   refuse_duplicates(root, "");
   allow_keys(root, "board file",
              {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching",
-              "reference"});
+              "reference", "memory"});
   Board b;
   b.source = source;
   b.name = opt_text(root, "name", "").value_or(source);
   parse_board_section(root, b);
   parse_reference(root, b);
+  parse_memory(root, b);
   parse_cameras(root, b);
   parse_pipeline(root, b);
   b.fifo_depth = opt_int(root, "fifo_depth", "", kDepth).value_or(4);

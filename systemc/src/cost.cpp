@@ -10,6 +10,17 @@
 #include "sm/board/cost.hpp"
 
 namespace sm::board {
+std::uint64_t gc_table_bytes(const Board& b, const Slot& s) {
+  if (s.compact) return compact_geometry(b, s).bytes();
+  const std::uint64_t planes = 1 + std::uint64_t(b.cameras - 1) * std::uint64_t(s.d1 - s.d0);
+  return planes * std::uint64_t(b.width) * std::uint64_t(b.height) * 4;
+}
+
+double gc_beat_table_bytes(const Board& b, const Slot& s) {
+  const double N = b.cameras;
+  return s.compact ? 32 + 64 * (N - 1) : (1 + std::max(1, s.lanes) * (N - 1)) * 4;
+}
+
 namespace {
 
 using Params = std::map<std::string, double>;
@@ -68,20 +79,18 @@ std::string unit_model(const Board& b, const Slot& s, SlotCost& c, Params& p) {
       const std::uint64_t store = 2ULL << (ceil_log2(H) + ceil_log2(W));
       for (int k = 0; k < N; ++k) add_memory(c, store, 4);  // double-buffered code frames
       const std::uint64_t out_bits = std::uint64_t(beat_bits(Stream::Gc, N, P, false));
-      if (s.compact) {
+      c.table_bytes = gc_table_bytes(b, s);
+      add_memory(c, s.compact ? 11 : 6, out_bits);     // output FIFO, GcFifoDepth (+ Extra)
+      if (s.memory && s.memory->kind == "external") {  // the table is off chip
+      } else if (s.compact) {
         const compact::CompactTable t = compact_geometry(b, s);
         for (int k = 0; k < N; ++k) {  // node memories: 2 words per base node, 4 per other node
           add_memory(c, t.nodes_of(k) * (k == 0 ? 2 : 4), 32);
         }
-        c.table_bytes = t.bytes();
-        add_memory(c, 11, out_bits);  // output FIFO, GcFifoDepth + Extra
-        return "sm_gc_compact";
+      } else {
+        add_memory(c, c.table_bytes / 4, 32);  // the full table, one 32-bit word per entry
       }
-      const std::uint64_t planes = 1 + std::uint64_t(N - 1) * std::uint64_t(D);
-      add_memory(c, planes * std::uint64_t(W) * std::uint64_t(H), 32);  // the full table
-      c.table_bytes = planes * std::uint64_t(W) * std::uint64_t(H) * 4;
-      add_memory(c, 6, out_bits);  // output FIFO, GcFifoDepth
-      return "sm_gc";
+      return s.compact ? "sm_gc_compact" : "sm_gc";
     }
     case Kind::Sad: p = {{"NumCams", N}, {"Lanes", P}}; return "sm_sad";
     case Kind::Ssad: {
@@ -106,9 +115,11 @@ double beat_pj(const Board& b, const Slot& s) {
     case Kind::Digitizer: return N * (3 * pj("mul8") + 2 * pj("add8"));
     case Kind::Front:
       return N * (L * L * (pj("mul8") + pj("add32")) + (L - 1) / 8 * pj("sram_small_64b"));
-    case Kind::Gc:
-      return S * (0.5 * pj("sram_large_64b") + 0.25 * pj("sram_small_64b") + 4 * pj("mul8") +
-                  3 * pj("add32"));
+    case Kind::Gc: {  // the table read from its memory (nj_per_access per 64 bits when given)
+      const double table = s.memory ? gc_beat_table_bytes(b, s) / 8 * s.memory->nj_per_access * 1e3
+                                    : S * 0.5 * pj("sram_large_64b");
+      return table + S * (0.25 * pj("sram_small_64b") + 4 * pj("mul8") + 3 * pj("add32"));
+    }
     case Kind::Sad: return P * (N - 1) * 2 * pj("add8") + P * (N - 2) * pj("add32");
     case Kind::Ssad: return P * (4 * pj("add32") + 0.75 * pj("sram_small_64b"));
     case Kind::MinFind: return P * pj("add32");
@@ -141,12 +152,13 @@ SlotCost slot_cost(const Board& b, const Slot& s, const Report& r) {
   }
   for (const ModuleReport& m : r.modules) {
     if (m.name != s.name) continue;
-    c.energy_mj += double(m.act.busy) * beat_pj(b, s) * 1e-9 / frames;
+    // a gc's busy cycles include those it waits for its table memory: count its beats instead
+    const double gc_beats =
+        s.kind == Kind::Gc ? double(lane_groups(s)) * b.width * matching_rows(b, s) * r.frames : 0;
+    const double beats = s.kind == Kind::Gc ? gc_beats : double(m.act.busy);
+    c.energy_mj += beats * beat_pj(b, s) * 1e-9 / frames;
     if (s.kind == Kind::Gc && r.fps) {
-      // per beat: S 4-byte entries (full), or 4 nodes per camera of 8 (base) / 16 bytes (compact)
-      const double S = 1 + std::max(1, s.lanes) * (b.cameras - 1.0);
-      const double per_beat = s.compact ? 32 + 64 * (b.cameras - 1.0) : S * 4;
-      c.bandwidth_bytes_s = double(m.act.busy) / frames * per_beat * *r.fps;
+      c.bandwidth_bytes_s = gc_beats / frames * gc_beat_table_bytes(b, s) * *r.fps;
     }
   }
   const std::optional<Device> d = smallest_device(c.res);

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The table of module kinds (kinds.hpp): one row per kind.
+#include "sm/board/cost.hpp"
 #include "sm/board/kinds.hpp"
 
 #include <sstream>
@@ -35,6 +36,20 @@ std::string matching_chain(const Board& b, const Slot& s, const Unit&) {
      << " flush slots per group";
   if (s.y1 - s.y0 < b.height) os << "; its stripe re-reads the window overlap rows";
   return os.str();
+}
+
+/// A gc: its chain's terms and, when its table memory's bandwidth limits it, the memory.
+std::string gc_explain(const Board& b, const Slot& s, const Unit& u) {
+  std::string out = matching_chain(b, s, u);
+  if (!s.memory) return out;
+  const double beat = gc_beat_table_bytes(b, s), per_cycle = s.memory->mbytes_s / b.clock_mhz;
+  if (per_cycle >= beat) return out;
+  std::ostringstream os;
+  os.precision(4);
+  os << "; its " << s.memory->kind << " table memory is the bottleneck: " << s.memory->mbytes_s
+     << " MB/s delivers " << per_cycle << " bytes per cycle against " << beat
+     << " table bytes per beat, one beat every " << beat / per_cycle << " cycles";
+  return out + os.str();
 }
 
 /// The merge's inputs: the sub-range and stripe of the min-finder routed to each of its ports.
@@ -102,7 +117,7 @@ std::deque<KindInfo>& table() {
        [](const BuildContext& c) {
          return std::make_unique<GcModel>(c.slot.name, c.board, c.slot, c.gate);
        },
-       matching_chain},
+       gc_explain},
       {Kind::Sad,
        "sad",
        {{"in", Stream::Gc}},

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "sm/board/cost.hpp"
 #include "sm/golden/beats.hpp"
 
 namespace sm::board {
@@ -232,6 +233,13 @@ GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGa
   extra_ = s.compact ? 5 : 0;
   fifo_depth_ = beats::kGcFifoDepth + extra_;
   pipe_.resize(std::size_t(4 + extra_));
+  if (s.memory) {
+    rate_ = static_cast<std::uint64_t>(std::llround(s.memory->mbytes_s * 1e6));
+    cost_ = static_cast<std::uint64_t>(
+        std::llround(gc_beat_table_bytes(b, s) * double(std::llround(b.clock_mhz * 1e6))));
+    if (rate_ >= cost_) rate_ = cost_ = 0;  // one beat per cycle: no limit
+    credit_ = cost_;
+  }
   if (s.table_ports > 0) {
     const int reads = 1 + s.lanes * (b.cameras - 1);
     ii_ = static_cast<unsigned>((reads + s.table_ports - 1) / s.table_ports);
@@ -253,7 +261,11 @@ void GcModel::tick(std::uint64_t now) {
   const bool wr_done = in_pop && wx_ == W_ - 1 && wy_ == H_ - 1;
   const bool go = active_ || st_[static_cast<std::size_t>(rsel_)] == Buf::Stored;
   const bool port_ok = ii_ == 1 || !issued_once_ || now - last_issue_ >= ii_;
-  const bool issue = go && cnt_ != depth && port_ok;
+  const bool mem_ok = credit_ >= cost_;
+  const bool issue = go && cnt_ != depth && port_ok && mem_ok;
+  // waiting for the table memory's bandwidth: the gc is busy reading its table
+  const bool mem_wait = go && cnt_ != depth && port_ok && !mem_ok;
+  if (cost_ > 0) credit_ = std::min(credit_ - (issue ? cost_ : 0) + rate_, cost_ + rate_);
   const bool out_pop = fcnt_ > 0 && out.Ready();
   const bool eop = g_ == G_ - 1;
   const bool eol = eop && ix_ == W_ - 1;
@@ -327,7 +339,7 @@ void GcModel::tick(std::uint64_t now) {
   pipe_[0] = s0;
   // input slice
   slice_.apply(in_pop, in_take, ib);
-  mark(issue, go && !issue);
+  mark(issue || mem_wait, go && !issue && !mem_wait);
 }
 
 std::string GcModel::waiting_for() const {

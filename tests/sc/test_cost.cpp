@@ -132,3 +132,48 @@ TEST_CASE("the compact table of a board's gc expands to its full table", "[cost]
     CHECK(sm::compact::expand(ct) == make_config(b, in).table);
   }
 }
+
+namespace {
+
+/// small_board() with gc0's table in a memory of `mbytes_s` (and `size_mbytes`).
+std::string memory_board(const std::string& mbytes_s, const std::string& size = "2",
+                         const std::string& gc = "gc0") {
+  return test::small_board(128, 64) + "memory:\n  - {gc: " + gc +
+         ", kind: external, size_mbytes: " + size + ", mbytes_s: " + mbytes_s +
+         ", nj_per_access: 1.3}\n";
+}
+
+}  // namespace
+
+TEST_CASE("a table memory of limited bandwidth slows the gc by the factor it predicts", "[cost]") {
+  // 3 cameras x 4 lanes: 9 entries of 4 bytes per beat; at 100 MHz one beat per cycle needs
+  // 3600 MB/s, 1200 MB/s gives one beat every 3 cycles
+  test::Sim s = test::make_sim(memory_board("1200"));
+  const Report r = s.sim->run_direct();
+  REQUIRE(r.fps);
+  const double want = 1200e6 / 36 / (128.0 * 64 * 4);  // beats/s over the gc's beats per frame
+  CHECK(r.limit == "memory");
+  CHECK(r.bound_fps == Approx(want));
+  CHECK(*r.fps / want == Approx(1.0).epsilon(0.02));
+  CHECK(r.bottleneck == "gc0");
+  CHECK(r.explanation.find("external table memory is the bottleneck") != std::string::npos);
+  CHECK(r.bit_exact);
+  CHECK(r.cost.slots[2].bandwidth_bytes_s == Approx(36.0 * 128 * 64 * 4 * *r.fps));
+}
+
+TEST_CASE("a bad table memory is refused naming the field", "[cost]") {
+  const std::pair<std::string, std::string> bad[] = {
+      {memory_board("-5"), "memory[0].mbytes_s = -5 "},
+      {memory_board("100", "0.01"), "memory[0].size_mbytes = 0.01: the full table of slot gc0"},
+      {memory_board("100", "2", "sad0"), "memory[0].gc = 'sad0' is not a gc slot"},
+      {memory_board("100", "2", "gc9"), "memory[0].gc = 'gc9' is not a gc slot"}};
+  for (const auto& [text, head] : bad) {
+    try {
+      parse_board(text);
+      FAIL("accepted: " << head);
+    } catch (const std::invalid_argument& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).rfind(head, 0) == 0);
+    }
+  }
+}

@@ -25,6 +25,14 @@ enum class Kind : int { Digitizer, Front, Gc, Sad, Ssad, MinFind, Merge, DspLink
 /// The kind's name in a board file (the table of kinds).
 const char* kind_name(Kind k);
 
+/// \brief The memory a gc reads its table from (the board file's `memory:` list, docs/cost.md).
+struct TableMemory {
+  std::string kind = "on-chip";  ///< "on-chip" or "external"
+  double size_mbytes = 0;        ///< capacity, MB (10^6 bytes)
+  double mbytes_s = 0;           ///< bandwidth, MB/s: table reads above it slow the gc
+  double nj_per_access = 0;      ///< energy of one 64-bit access, nJ
+};
+
 /// \brief One slot: a module and its parameters.
 struct Slot {
   std::string name;
@@ -50,6 +58,8 @@ struct Slot {
   /// gc: the compact table (docs/cost.md "The compact table"): node memories instead of the full
   /// tables, Extra = 5 more pipeline stages and 5 more output FIFO beats (rtl/gc/sm_gc.sv)
   bool compact = false;
+  /// gc: its table memory (memory: list); none: on-chip block RAM without a bandwidth limit
+  std::optional<TableMemory> memory{};
   // dsp_link
   std::optional<std::int64_t> stall_after{};  ///< stop reading after this many beats (none: never)
   /// host link bandwidth, MB/s; 0: not given, unlimited (a board file gives 0.001..10^6)
@@ -97,6 +107,8 @@ struct Board {
   int link_latency = 0;  ///< crossbar cycles on top of the FIFO's own register
   std::vector<Slot> slots;
   std::vector<Route> routes;
+  /// memory: entries as given (gc slot name, memory); validate() checks them and sets the slots'
+  std::vector<std::pair<std::string, TableMemory>> memories;
 
   const Slot& slot(const std::string& name) const;
   int slot_index(const std::string& name) const;  ///< -1 if absent

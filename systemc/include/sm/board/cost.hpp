@@ -83,6 +83,12 @@ std::optional<Device> smallest_device(const Resources& r);
 /// exact for a rectified rig (nodes zero: what the size depends on).
 compact::CompactTable compact_geometry(const Board& b, const Slot& s);
 
+/// Bytes of gc slot s's table: (1 + (N - 1) D) W H 4 (full), or the compact table's.
+std::uint64_t gc_table_bytes(const Board& b, const Slot& s);
+/// Table bytes gc slot s reads per output beat: S 4-byte entries (full), or 4 nodes per camera of
+/// 8 (base) and 16 bytes (compact).
+double gc_beat_table_bytes(const Board& b, const Slot& s);
+
 /// One slot's cost.
 struct SlotCost {
   std::string name, kind, model;  ///< model: the library unit ("-" when the kind has no RTL)

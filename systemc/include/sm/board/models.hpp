@@ -215,6 +215,9 @@ class GcModel : public Unit {
   int extra_ = 0;            ///< compact stages K1..K5 between S0 and S1 (0 with full tables)
   int fifo_depth_ = 0;       ///< beats::kGcFifoDepth + extra_
   std::vector<Stage> pipe_;  ///< S0, the extra_ compact stages, S1, S2, S3
+  /// Table memory bandwidth (docs/cost.md): a beat issues when credit_ >= cost_ (its table
+  /// bytes x clock Hz); every cycle adds rate_ (bytes/s). 0: no limit.
+  std::uint64_t rate_ = 0, cost_ = 0, credit_ = 0;
   std::array<Beat, 16> fifo_{};
   int frd_ = 0, fcnt_ = 0;
   std::uint32_t frame_no_ = 0;
