@@ -455,6 +455,24 @@ class RtlGc : public Unit {
   int bad = 0;  ///< sample mismatches against the golden model
 };
 
+/// Runs GcModel of slot s and the Verilated `rtl_unit` on `frames` frames of data's codes with
+/// random back-pressure: the same output beats at the same cycles, and `*bad` (the RTL's sample
+/// mismatches against the golden model, read after the run) zero.
+void gc_agree(const Board& b, const Slot& s, const FrameData& data, std::unique_ptr<Unit> rtl_unit,
+              const int* bad, int frames, std::uint32_t seed, double p_go) {
+  const int W = b.width, H = b.height, D = s.d1 - s.d0;
+  const std::vector<Beat> beats = pixel_beats(frames, W, H, b.cameras, [&](int c, int x, int y) {
+    return data.codes()[static_cast<std::size_t>(c)].at(x, y);
+  });
+  sm::chan::Kernel k;
+  Chain model = chain(k, std::make_unique<GcModel>("gc", b, s, nullptr), beats, seed, p_go, p_go);
+  Chain rtl = chain(k, std::move(rtl_unit), beats, seed, p_go, p_go);
+  const std::size_t want = std::size_t(frames) * W * H * std::size_t((D + s.lanes - 1) / s.lanes);
+  run_until(k, model, rtl, want, 400000);
+  CHECK(*bad == 0);
+  require_same_beats(model, rtl, want, same_position);
+}
+
 }  // namespace
 
 TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][rtl]") {
@@ -477,11 +495,7 @@ TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][r
       [](int c) {
         return sm::lut::Baseline{0.37 * c, c % 2 ? 0.21 : -0.13};
       });
-  const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
-    return data.codes()[static_cast<std::size_t>(c)].at(x, y);
-  });
   const std::uint32_t seed = Catch::rngSeed() * 13 + static_cast<std::uint32_t>(set);
-  sm::chan::Kernel k;
   std::unique_ptr<Unit> rtl_unit;
   RtlGc<Vsm_gc_n2_p1>* r0 = nullptr;
   RtlGc<Vsm_gc_n6_p1>* r1 = nullptr;
@@ -492,13 +506,8 @@ TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][r
   if (set == 1) rtl_unit.reset(r1 = new RtlGc<Vsm_gc_n6_p1>(data, lanes, tag));
   if (set == 2) rtl_unit.reset(r2 = new RtlGc<Vsm_gc_n3_p3>(data, lanes, tag));
   if (set == 3) rtl_unit.reset(r3 = new RtlGc<Vsm_gc_n6_p8>(data, lanes, tag));
-  Chain model = chain(k, std::make_unique<GcModel>("gc", b, s, nullptr), beats, seed, p_go, p_go);
-  Chain rtl = chain(k, std::move(rtl_unit), beats, seed, p_go, p_go);
-  const std::size_t want = std::size_t(frames) * W * H * std::size_t((D + lanes - 1) / lanes);
-  run_until(k, model, rtl, want, 400000);
-  const int bad = r0 ? r0->bad : r1 ? r1->bad : r2 ? r2->bad : r3->bad;
-  CHECK(bad == 0);
-  require_same_beats(model, rtl, want, same_position);
+  const int* bad = r0 ? &r0->bad : r1 ? &r1->bad : r2 ? &r2->bad : &r3->bad;
+  gc_agree(b, s, data, std::move(rtl_unit), bad, frames, seed, p_go);
 }
 
 #if __has_include("Vsm_gc_compact_n3_p4.h")
@@ -533,23 +542,14 @@ TEST_CASE("compact-table gc model agrees with the Verilated sm_gc in compact mod
     grey.push_back(g);
   }
   const FrameData data(sm::PipelineConfig::make(b.params, sm::compact::expand(ct)), grey);
-  const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
-    return data.codes()[static_cast<std::size_t>(c)].at(x, y);
-  });
   const std::uint32_t seed = Catch::rngSeed() * 17 + static_cast<std::uint32_t>(set);
-  sm::chan::Kernel k;
   std::unique_ptr<Unit> rtl_unit;
   RtlGc<Vsm_gc_compact_n2_p1>* r0 = nullptr;
   RtlGc<Vsm_gc_compact_n3_p4>* r1 = nullptr;
   const std::string tag = "c" + std::to_string(set);
   if (set == 0) rtl_unit.reset(r0 = new RtlGc<Vsm_gc_compact_n2_p1>(data, lanes, tag, &ct));
   if (set == 1) rtl_unit.reset(r1 = new RtlGc<Vsm_gc_compact_n3_p4>(data, lanes, tag, &ct));
-  Chain model = chain(k, std::make_unique<GcModel>("gc", b, s, nullptr), beats, seed, p_go, p_go);
-  Chain rtl = chain(k, std::move(rtl_unit), beats, seed, p_go, p_go);
-  const std::size_t want = std::size_t(frames) * W * H * std::size_t((D + lanes - 1) / lanes);
-  run_until(k, model, rtl, want, 400000);
-  CHECK((r0 ? r0->bad : r1->bad) == 0);
-  require_same_beats(model, rtl, want, same_position);
+  gc_agree(b, s, data, std::move(rtl_unit), r0 ? &r0->bad : &r1->bad, frames, seed, p_go);
 }
 #endif
 #endif
