@@ -455,6 +455,17 @@ class RtlGc : public Unit {
   int bad = 0;  ///< sample mismatches against the golden model
 };
 
+/// A gc slot over all D disparities and H rows.
+Slot gc_slot(int lanes, int D, int H, bool compact) {
+  Slot s;
+  s.name = "gc";
+  s.kind = Kind::Gc;
+  s.lanes = lanes;
+  s.compact = compact;
+  s.d0 = 0, s.d1 = D, s.y0 = 0, s.y1 = H;
+  return s;
+}
+
 /// Runs GcModel of slot s and the Verilated `rtl_unit` on `frames` frames of data's codes with
 /// random back-pressure: the same output beats at the same cycles, and `*bad` (the RTL's sample
 /// mismatches against the golden model, read after the run) zero.
@@ -483,11 +494,7 @@ TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][r
   const int W = 13, H = 9, D = 12, frames = 3;
   INFO("cameras " << cams << ", lanes " << lanes << ", p_go " << p_go);
   const Board b = unit_board(cams, W, H, D, 1);
-  Slot s;
-  s.name = "gc";
-  s.kind = Kind::Gc;
-  s.lanes = lanes;
-  s.d0 = 0, s.d1 = D, s.y0 = 0, s.y1 = H;
+  const Slot s = gc_slot(lanes, D, H, false);
   // sub-pixel baselines, both axes
   const FrameData data = random_frame(
       b, Catch::rngSeed() + 11,
@@ -524,12 +531,7 @@ TEST_CASE("compact-table gc model agrees with the Verilated sm_gc in compact mod
   const int W = 13, H = 9, D = 12, frames = 3;
   INFO("compact, cameras " << cams << ", lanes " << lanes << ", p_go " << p_go);
   const Board b = unit_board(cams, W, H, D, 1);
-  Slot s;
-  s.name = "gc";
-  s.kind = Kind::Gc;
-  s.lanes = lanes;
-  s.compact = true;
-  s.d0 = 0, s.d1 = D, s.y0 = 0, s.y1 = H;
+  const Slot s = gc_slot(lanes, D, H, true);
   std::vector<sm::lut::Baseline> bl;
   for (int c = 1; c < cams; ++c) bl.push_back({0.37 * c, c % 2 ? 0.21 : -0.13});
   const sm::compact::CompactTable ct =
