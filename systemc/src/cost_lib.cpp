@@ -41,6 +41,7 @@ std::map<std::string, double> model_variables(const std::map<std::string, double
   v["LogD"] = std::log2(g("MaxDisp", 2));
   v["LogW"] = std::log2(g("MaxWidth", 2));
   v["LogWH"] = std::log2(g("MaxWidth", 2) * g("MaxHeight", 2));
+  v["LogWG"] = std::log2(g("MaxWidth", 2) * std::ceil(g("MaxDisp", 2) / g("Lanes", 1)));
   return v;
 }
 

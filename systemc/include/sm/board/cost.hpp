@@ -51,7 +51,9 @@ class ResourceLibrary {
 };
 
 /// The variables a model's features multiply: the parameters and C1 = NumCams - 1,
-/// S = 1 + Lanes C1, M1 = 1 if Lanes > 1 else 0, LogDepth = log2 Depth, LogD = log2 MaxDisp, LogW = log2 MaxWidth, LogWH = log2 (MaxWidth MaxHeight).
+/// S = 1 + Lanes C1, M1 = 1 if Lanes > 1 else 0, LogDepth = log2 Depth, LogD = log2 MaxDisp,
+/// LogW = log2 MaxWidth, LogWH = log2 (MaxWidth MaxHeight), LogWG = log2 (MaxWidth
+/// ceil(MaxDisp / Lanes)) (the SSAD's column-sum memory depth).
 std::map<std::string, double> model_variables(const std::map<std::string, double>& params);
 
 /// The hash of the RTL sources the way scripts/synth-fit records it (FNV-1a 64 over every
