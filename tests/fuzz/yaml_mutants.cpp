@@ -31,8 +31,9 @@ const std::vector<std::string> kAlwaysBad{"''",    "~",   ".nan",   ".inf",
                                           "-.inf", "abc", "[1, 2]", "{a: 1}"};
 /// Values a field may accept or refuse.
 const std::vector<std::string> kMaybeBad{"0", "-1", "0.5", "4294967297", "1e300", "[]"};
-/// Keys whose value is free text (a name, a list of file names): any scalar is a legal value.
-const std::set<std::string> kFreeText{"name", "images"};
+/// Keys whose value is free text (a name, a list of file names, a reference machine's
+/// description): any scalar is a legal value.
+const std::set<std::string> kFreeText{"name", "images", "what", "note"};
 
 std::size_t skip_spaces(const std::string& s, std::size_t i) {
   while (i < s.size() && s[i] == ' ') ++i;
