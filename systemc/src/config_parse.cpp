@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "config_util.hpp"
+#include "sm/board/cost.hpp"
 #include "sm/board/kinds.hpp"
 
 namespace sm::board {
@@ -256,12 +257,51 @@ void expand_matching(const YAML::Node& m, Board& b) {
 void parse_board_section(const YAML::Node& root, Board& b) {
   const YAML::Node bd = root["board"];
   if (!bd.IsDefined()) fail("board is required (board.clock_mhz at least)");
-  allow_keys(bd, "board", {"clock_mhz", "frames", "watchdog_cycles"});
+  allow_keys(bd, "board", {"clock_mhz", "frames", "watchdog_cycles", "device"});
   b.clock_mhz = required(opt_number(bd, "clock_mhz", "board"), "board.clock_mhz");
   b.frames = opt_int(bd, "frames", "board", kFrames).value_or(3);
   if (const auto n = given(bd, "watchdog_cycles", "board")) {
     b.watchdog_cycles = static_cast<std::uint64_t>(
         in_range("board.watchdog_cycles", to_integer(*n, "board.watchdog_cycles"), kWatchdog));
+  }
+  if (const auto d = opt_text(bd, "device", "board")) {
+    b.device = device_named("board.device", *d).name;
+  }
+}
+
+void parse_reference(const YAML::Node& root, Board& b) {
+  const YAML::Node r = root["reference"];
+  if (!r.IsDefined()) return;
+  allow_keys(r, "reference", {"what", "power_w", "note"});
+  Board::Reference ref;
+  ref.what = required(opt_text(r, "what", "reference"), "reference.what");
+  ref.power_w = required(opt_number(r, "power_w", "reference"), "reference.power_w");
+  in_range("reference.power_w", ref.power_w, 1e-3, 1e6);
+  ref.note = opt_text(r, "note", "reference").value_or("");
+  b.reference = ref;
+}
+
+void parse_memory(const YAML::Node& root, Board& b) {
+  const YAML::Node m = root["memory"];
+  if (!m.IsDefined()) return;
+  if (!m.IsSequence()) fail("memory = " + shown(m) + " is not a list of table memories");
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const YAML::Node e = m[i];
+    const std::string w = "memory[" + std::to_string(i) + "]";
+    allow_keys(e, w, {"gc", "kind", "size_mbytes", "mbytes_s", "nj_per_access"});
+    TableMemory t;
+    const std::string gc = required(opt_text(e, "gc", w), w + ".gc");
+    t.kind = required(opt_text(e, "kind", w), w + ".kind");
+    if (t.kind != "on-chip" && t.kind != "external") {
+      fail(w + ".kind = '" + t.kind + "' is not 'on-chip' or 'external'");
+    }
+    t.size_mbytes = required(opt_number(e, "size_mbytes", w), w + ".size_mbytes");
+    in_range(w + ".size_mbytes", t.size_mbytes, 1e-6, 1e9);
+    t.mbytes_s = required(opt_number(e, "mbytes_s", w), w + ".mbytes_s");
+    in_range(w + ".mbytes_s", t.mbytes_s, kMinLink, 1e9);
+    t.nj_per_access = required(opt_number(e, "nj_per_access", w), w + ".nj_per_access");
+    in_range(w + ".nj_per_access", t.nj_per_access, 0.0, 1e6);
+    b.memories.push_back({gc, t});
   }
 }
 
@@ -310,7 +350,7 @@ void parse_slots(const YAML::Node& root, Board& b) {
     const std::string where = "slots[" + std::to_string(i) + "]";
     allow_keys(s, where,
                {"name", "module", "impl", "fifo_depth", "lanes", "disparities", "stripe",
-                "table_ports", "stall_after", "link_mbytes_s"});
+                "table_ports", "table", "stall_after", "link_mbytes_s"});
     Slot slot;
     slot.name = required(opt_text(s, "name", where), where + ".name");
     const std::string w = "slots." + slot.name;
@@ -321,6 +361,7 @@ void parse_slots(const YAML::Node& root, Board& b) {
     slot.given.disparities = opt_pair(s, "disparities", w);
     slot.given.stripe = opt_pair(s, "stripe", w);
     slot.table_ports = opt_int(s, "table_ports", w, kTablePorts).value_or(0);
+    slot.given.table = opt_text(s, "table", w);
     if (const auto n = given(s, "stall_after", w)) {
       const std::string f = w + ".stall_after";
       slot.stall_after = in_range(f, to_integer(*n, f), kStallAfter);
@@ -371,13 +412,15 @@ Board parse_board(const std::string& text, const std::string& source) {
   }
   if (!root.IsMap()) fail(source + ": the board file must be a YAML map");
   refuse_duplicates(root, "");
-  allow_keys(
-      root, "board file",
-      {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching"});
+  allow_keys(root, "board file",
+             {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching",
+              "reference", "memory"});
   Board b;
   b.source = source;
   b.name = opt_text(root, "name", "").value_or(source);
   parse_board_section(root, b);
+  parse_reference(root, b);
+  parse_memory(root, b);
   parse_cameras(root, b);
   parse_pipeline(root, b);
   b.fifo_depth = opt_int(root, "fifo_depth", "", kDepth).value_or(4);

@@ -25,6 +25,14 @@ enum class Kind : int { Digitizer, Front, Gc, Sad, Ssad, MinFind, Merge, DspLink
 /// The kind's name in a board file (the table of kinds).
 const char* kind_name(Kind k);
 
+/// \brief The memory a gc reads its table from (the board file's `memory:` list, docs/cost.md).
+struct TableMemory {
+  std::string kind = "on-chip";  ///< "on-chip" or "external"
+  double size_mbytes = 0;        ///< capacity, MB (10^6 bytes)
+  double mbytes_s = 0;           ///< bandwidth, MB/s: table reads above it slow the gc
+  double nj_per_access = 0;      ///< energy of one 64-bit access, nJ
+};
+
 /// \brief One slot: a module and its parameters.
 struct Slot {
   std::string name;
@@ -36,6 +44,7 @@ struct Slot {
     std::optional<int> lanes{};       ///< not given: a gc's 8, a later module its input's
     /// [first, end) sub-range and stripe; not given: a gc's all, a later module its input's
     std::optional<std::pair<int, int>> disparities{}, stripe{};
+    std::optional<std::string> table{};  ///< gc: "full" or "compact"; not given: full
   } given{};
   // resolved by validate()
   int fifo_depth = 0;  ///< depth of each input FIFO of this slot
@@ -46,6 +55,11 @@ struct Slot {
   /// gc: table-memory reads per cycle; 0: not given, as many as a beat needs (a board file gives
   /// 1..81)
   int table_ports = 0;
+  /// gc: the compact table (docs/cost.md "The compact table"): node memories instead of the full
+  /// tables, Extra = 5 more pipeline stages and 5 more output FIFO beats (rtl/gc/sm_gc.sv)
+  bool compact = false;
+  /// gc: its table memory (memory: list); none: on-chip block RAM without a bandwidth limit
+  std::optional<TableMemory> memory{};
   // dsp_link
   std::optional<std::int64_t> stall_after{};  ///< stop reading after this many beats (none: never)
   /// host link bandwidth, MB/s; 0: not given, unlimited (a board file gives 0.001..10^6)
@@ -67,6 +81,16 @@ struct Board {
   /// periods, >= 1 M cycles), what a board file that does not give the field gets (it cannot
   /// give 0).
   std::uint64_t watchdog_cycles = 0;
+  /// board.device: the FPGA of configs/cost/devices.json the cost report checks (not given: the
+  /// smallest that holds the board, docs/cost.md)
+  std::optional<std::string> device{};
+  /// reference: the real machine a board stands for, set beside the cost estimate (docs/cost.md)
+  struct Reference {
+    std::string what;    ///< the machine and its source
+    double power_w = 0;  ///< its power, W
+    std::string note;    ///< what else the source says it costs (size, price)
+  };
+  std::optional<Reference> reference{};
   // cameras
   int cameras = 2;
   int width = 0, height = 0;
@@ -83,6 +107,8 @@ struct Board {
   int link_latency = 0;  ///< crossbar cycles on top of the FIFO's own register
   std::vector<Slot> slots;
   std::vector<Route> routes;
+  /// memory: entries as given (gc slot name, memory); validate() checks them and sets the slots'
+  std::vector<std::pair<std::string, TableMemory>> memories;
 
   const Slot& slot(const std::string& name) const;
   int slot_index(const std::string& name) const;  ///< -1 if absent
