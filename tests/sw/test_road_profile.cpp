@@ -298,3 +298,43 @@ TEST_CASE("detect: grades, curves and --adaptive refuse bad combinations", "[roa
        {"pitch amplitude", "detect --scene highway --pitch-amplitude 6", "--pitch-amplitude = 6"}},
       out);
 }
+
+TEST_CASE("profile detector: the true height of an obstacle on a climb", "[road][obstacle][sw]") {
+  // A 0.3 m box at 40 m on a road that climbs 4 % from 10 m (no vertical curve), ground-truth
+  // disparities: the profile detector measures 0.3 m; the level-road formula h (1 - dp / d) of the
+  // row's road disparity gives less, the road behind the box being only a little farther.
+  sm::highway::SceneSpec s = small_scene();
+  s.grades = {{10, 4}};
+  s.grade_transition_m = 0;
+  s.lane_markings = false;
+  s.obstacles = {{sm::highway::ObstacleKind::kBox, 40.0, 0.3, 1.0, 0.0}};
+  const sm::highway::Frame f = sm::highway::render_frame(s, 0);
+  sm::Image<float> disp(160, 120, sm::obstacle::kNoDisparity);
+  const sm::Image<float> conf(160, 120, 1.0f);
+  for (int y = 0; y < 120; ++y) {
+    for (int x = 0; x < 160; ++x) {
+      if (f.views.gt16.at(x, y) != 0) disp.at(x, y) = f.views.gt16.at(x, y) / 16.0f;
+    }
+  }
+  const sm::road::Profile p =
+      sm::road::estimate(disp, conf, std::vector<std::int32_t>(120, 0), 64, {});
+  REQUIRE(p.found);
+  sm::obstacle::Geometry g = geometry(160, 120, 875);
+  sm::obstacle::DetectOptions opt;
+  opt.min_road_seen = 0;
+  const sm::obstacle::Detection det =
+      sm::obstacle::detect_profile(disp, conf, g, p.road_disparity(), opt);
+  REQUIRE_FALSE(det.blind());
+  REQUIRE(det.obstacles.size() == 1);
+  CHECK(det.obstacles[0].range_m == Approx(40.0).margin(1.0));
+  CHECK(det.obstacles[0].height_m == Approx(0.3).margin(0.04));
+  // The box's top row against the road disparity of that row, as on a level road.
+  const auto& t = f.obstacles[0];
+  const double d = disp.at(80, t.y0 + 1), dp = p.road_disparity()[static_cast<std::size_t>(t.y0)];
+  CHECK(2.0 * (1 - dp / d) < 0.25);  // 0.23 m measured
+  // A profile that falls down the image is refused.
+  std::vector<double> bad = p.road_disparity();
+  bad[100] = bad[99] - 1;
+  REQUIRE_THROWS_WITH(sm::obstacle::detect_profile(disp, conf, g, bad, opt),
+                      Catch::Contains("row 100 =") && Catch::Contains("must not decrease"));
+}
