@@ -11,6 +11,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include "sm/sw/io.hpp"
 
@@ -83,12 +84,22 @@ class PatternStream : public Stream {
   int first_ = 0;
 };
 
+/// Opens a video file with the back-ends that read files only: CAP_ANY would also try the camera
+/// back-ends (gPhoto2 scans the USB bus) on a file none of them can read.
+bool open_video_file(cv::VideoCapture& cap, const std::string& path) {
+  for (const cv::VideoCaptureAPIs api : cv::videoio_registry::getStreamBackends()) {
+    if (api == cv::CAP_GPHOTO2) continue;
+    if (cap.open(path, api) && cap.isOpened()) return true;
+  }
+  return false;
+}
+
 /// The frames of a video file, 8-bit BGR (or the first channel for ground truth).
 class VideoStream : public Stream {
  public:
   VideoStream(const std::string& path, bool grey, const std::string& field)
       : path_(path), grey_(grey) {
-    if (!fs::is_regular_file(path) || !cap_.open(path) || !cap_.isOpened()) {
+    if (!fs::is_regular_file(path) || !open_video_file(cap_, path)) {
       throw std::runtime_error(field + " = '" + path + "' is not a video OpenCV can read");
     }
   }
