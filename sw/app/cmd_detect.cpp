@@ -662,22 +662,8 @@ CLI::Option* word(CLI::App& sub, const std::string& names, std::string& var,
   return sub.add_option(names, var, help)->check(sm::cli::non_empty())->capture_default_str();
 }
 
-void add_options(CLI::App& sub, DetectCliOptions& r) {
-  sub.add_option("images", r.images, "camera images, base first (2..6)")
-      ->check(sm::cli::non_empty());
-  sub.add_option("-b,--baseline", r.baselines,
-                 "images: baseline bx,by of each non-base image in order, in unit baselines: a "
-                 "point at x in the base appears at x - bx*d (repeat the option)");
-  number(sub, "--focal-px", r.focal_px, "images: focal length of the base camera", {1, kBig}, "px");
-  sub.add_option("--cx", r.cx, "images: principal point x, px (default: the image centre)")
-      ->check(sm::cli::in_range(0, kBig));
-  sub.add_option("--cy", r.cy, "images: principal point y, px (default: the image centre)")
-      ->check(sm::cli::in_range(0, kBig));
-  number(sub, "--downscale", r.downscale, "images: integer area downscale", {1, 8});
-  number(sub, "--min-disparity", r.min_disparity, "images, rectified table: disparity of plane 0",
-         {0, 1024}, "px");
-  number(sub, "--baseline-m", r.baseline_m, "length of the unit baseline", {0.01, 10}, "m");
-  number(sub, "--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20}, "m");
+/// The built-in scene's options (refused with camera images).
+void scene_options(CLI::App& sub, DetectCliOptions& r) {
   word(sub, "--scene", r.scene, "built-in scene instead of images: highway");
   word(sub, "--rig", r.rig, "scene: three cameras in a 'line' or an 'L'");
   word(sub, "--kind", r.kind, "scene: obstacle kind, box or cone");
@@ -721,6 +707,25 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
   sub.add_flag("--no-rails", r.no_rails, "scene: no guard rails");
   sub.add_flag("--no-markings", r.no_markings, "scene: no lane markings");
   number(sub, "--seed", r.seed, "scene: textures, noise and pitch", {0, 4294967295.0});
+}
+
+void add_options(CLI::App& sub, DetectCliOptions& r) {
+  sub.add_option("images", r.images, "camera images, base first (2..6)")
+      ->check(sm::cli::non_empty());
+  sub.add_option("-b,--baseline", r.baselines,
+                 "images: baseline bx,by of each non-base image in order, in unit baselines: a "
+                 "point at x in the base appears at x - bx*d (repeat the option)");
+  number(sub, "--focal-px", r.focal_px, "images: focal length of the base camera", {1, kBig}, "px");
+  sub.add_option("--cx", r.cx, "images: principal point x, px (default: the image centre)")
+      ->check(sm::cli::in_range(0, kBig));
+  sub.add_option("--cy", r.cy, "images: principal point y, px (default: the image centre)")
+      ->check(sm::cli::in_range(0, kBig));
+  number(sub, "--downscale", r.downscale, "images: integer area downscale", {1, 8});
+  number(sub, "--min-disparity", r.min_disparity, "images, rectified table: disparity of plane 0",
+         {0, 1024}, "px");
+  number(sub, "--baseline-m", r.baseline_m, "length of the unit baseline", {0.01, 10}, "m");
+  number(sub, "--camera-height", r.camera_height_m, "camera height above the road", {0.2, 20}, "m");
+  scene_options(sub, r);
   word(sub, "--table", r.table,
        "geometry compensation: 'rectified' (disparity 0.. from the horizon) or 'road' (planes "
        "around the road plane, Williamson (1997) 3.3.2)");

@@ -512,37 +512,45 @@ nlohmann::json Report::to_json() const {
   return j;
 }
 
-std::string Report::to_table() const {
-  std::ostringstream os;
+namespace {
+
+/// The board, its frame rate and latency, bounds, bottleneck and bit-exactness (to_table's head).
+void summary_lines(const Report& r, std::ostringstream& os) {
   char line[512];
-  os << "board '" << board << "' (" << source << "), engine " << engine << "\n";
+  os << "board '" << r.board << "' (" << r.source << "), engine " << r.engine << "\n";
   std::snprintf(line, sizeof line,
                 "  %d cameras %dx%d, %d disparities, window %d, board clock %.3g MHz, pixel clock "
                 "%.3g MHz, %d matching chain(s)\n",
-                cameras, width, height, disparities, window, clock_mhz, pixel_clock_mhz, chains);
+                r.cameras, r.width, r.height, r.disparities, r.window, r.clock_mhz,
+                r.pixel_clock_mhz, r.chains);
   os << line;
-  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", frames,
-                frames_dropped, static_cast<unsigned long long>(cycles));
+  std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", r.frames,
+                r.frames_dropped, static_cast<unsigned long long>(r.cycles));
   os << line;
-  if (fps) {
+  if (r.fps) {
     std::snprintf(line, sizeof line,
                   "  cycles/frame %.0f   frame rate %.2f frames/s   %.1f Mpds/s (steady state, "
                   "first to last frame)\n",
-                  *cycles_per_frame, *fps, *mpds);
+                  *r.cycles_per_frame, *r.fps, *r.mpds);
   } else {
     std::snprintf(line, sizeof line,
                   "  frame rate: not measured -- a rate needs at least 2 frames (the time of one "
                   "frame is its latency, below); run --frames 2 or more\n");
   }
   os << line;
+}
+
+/// Every bound, the limit and the simulated rate against it.
+void bound_lines(const Report& r, std::ostringstream& os) {
+  char line[512];
   os << "  bounds (frames/s; docs/board.md \"Bounds\"):\n";
-  for (const Bound& x : bounds.limits) {
+  for (const Bound& x : r.bounds.limits) {
     std::snprintf(line, sizeof line, "    %-9s %10.2f  %s%s\n", x.name.c_str(), x.fps,
-                  x.formula.c_str(), x.name == limit ? "  <- limit" : "");
+                  x.formula.c_str(), x.name == r.limit ? "  <- limit" : "");
     os << line;
   }
-  if (bounds.chains.size() > 1) {
-    for (const Bound& x : bounds.chains) {
+  if (r.bounds.chains.size() > 1) {
+    for (const Bound& x : r.bounds.chains) {
       std::snprintf(line, sizeof line, "      chain %-6s %8.2f  %s\n", x.name.c_str(), x.fps,
                     x.formula.c_str());
       os << line;
@@ -551,37 +559,47 @@ std::string Report::to_table() const {
   std::snprintf(line, sizeof line,
                 "    peak (lanes x clock) %.2f frames/s: no group rounding, flush slots or overlap "
                 "rows\n",
-                bounds.peak_fps);
+                r.bounds.peak_fps);
   os << line;
-  if (ratio) {
+  if (r.ratio) {
     std::snprintf(line, sizeof line, "  limit: %s %.2f frames/s; simulated / limit = %.4f\n",
-                  limit.c_str(), bound_fps, *ratio);
+                  r.limit.c_str(), r.bound_fps, *r.ratio);
   } else {
     std::snprintf(line, sizeof line,
                   "  limit: %s %.2f frames/s; simulated / limit: not measured "
                   "(1 frame)\n",
-                  limit.c_str(), bound_fps);
+                  r.limit.c_str(), r.bound_fps);
   }
   os << line;
+}
+
+/// Latency, bottleneck, bit-exactness and the simulation's own speed.
+void outcome_lines(const Report& r, std::ostringstream& os) {
+  char line[512];
   std::snprintf(line, sizeof line,
                 "  latency %.0f cycles (%.1f us) camera start to last result, "
                 "%.0f to the first\n",
-                latency_cycles, latency_cycles / clock_mhz, latency_first_cycles);
+                r.latency_cycles, r.latency_cycles / r.clock_mhz, r.latency_first_cycles);
   os << line;
-  os << "  bottleneck: " << bottleneck << " -- " << explanation << "\n";
-  if (bit_exact) {
+  os << "  bottleneck: " << r.bottleneck << " -- " << r.explanation << "\n";
+  if (r.bit_exact) {
     os << "  bit-exact: yes (every frame equals the golden model)\n";
   } else {
-    os << "  bit-exact: no (" << mismatches << " mismatches";
-    if (mismatches > 0) os << ", first at (" << first_x << ", " << first_y << ")";
+    os << "  bit-exact: no (" << r.mismatches << " mismatches";
+    if (r.mismatches > 0) os << ", first at (" << r.first_x << ", " << r.first_y << ")";
     os << ")\n";
   }
-  std::snprintf(line, sizeof line, "  simulation: %.2f s wall, %.2f M cycles/s\n", wall_s,
-                cycles_per_s / 1e6);
+  std::snprintf(line, sizeof line, "  simulation: %.2f s wall, %.2f M cycles/s\n", r.wall_s,
+                r.cycles_per_s / 1e6);
   os << line;
+}
+
+/// The module and FIFO tables.
+void unit_tables(const Report& r, std::ostringstream& os) {
+  char line[512];
   os << "\n  module       kind       impl    busy %  stall %  idle %  own cycles/frame  own bound "
         "f/s\n";
-  for (const ModuleReport& m : modules) {
+  for (const ModuleReport& m : r.modules) {
     const double t = double(m.act.busy + m.act.stall + m.act.idle);
     char own[64] = "               -              -";  // no own work per frame: no bound
     if (m.frame_cycles > 0) {
@@ -591,17 +609,27 @@ std::string Report::to_table() const {
     std::snprintf(line, sizeof line, "  %-12s %-10s %-6s %7.1f  %7.1f  %6.1f  %s%s\n",
                   m.name.c_str(), m.kind.c_str(), m.impl.c_str(), 100 * m.act.busy / t,
                   100 * m.act.stall / t, 100 * m.act.idle / t, own,
-                  m.name == bottleneck ? "  <- bottleneck" : "");
+                  m.name == r.bottleneck ? "  <- bottleneck" : "");
     os << line;
   }
   os << "\n  FIFO / link                          depth  high-water  full cycles  bits  link use %"
         "  depth is\n";
-  for (const FifoReport& f : fifos) {
+  for (const FifoReport& f : r.fifos) {
     std::snprintf(line, sizeof line, "  %-36s %5u  %10u  %11llu  %4d  %9.1f  %s\n", f.name.c_str(),
                   f.depth, f.high_water, static_cast<unsigned long long>(f.full_cycles), f.bits,
                   100 * f.link_utilisation, f.depth_from.c_str());
     os << line;
   }
+}
+
+}  // namespace
+
+std::string Report::to_table() const {
+  std::ostringstream os;
+  summary_lines(*this, os);
+  bound_lines(*this, os);
+  outcome_lines(*this, os);
+  unit_tables(*this, os);
   os << cost.to_table();
   return os.str();
 }

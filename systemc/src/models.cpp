@@ -253,6 +253,44 @@ std::uint64_t GcModel::frame_cycles() const {
   return std::uint64_t(W_) * std::uint64_t(ye1_ - ye0_) * std::uint64_t(G_) * ii_;
 }
 
+GcModel::Stage GcModel::issue_stage(std::uint64_t now, bool last, bool eol, bool eop) {
+  const bool sof = ix_ == 0 && iy_ == ye0_ && g_ == 0;
+  if (!active_ && sof) ++frame_no_;
+  Stage s0;
+  s0.v = true;
+  s0.last = last;
+  s0.buf = rsel_;
+  s0.b.frame = frame_no_ - 1;
+  s0.b.x = static_cast<std::uint16_t>(ix_);
+  s0.b.y = static_cast<std::uint16_t>(iy_);
+  s0.b.g = static_cast<std::uint16_t>(g_);
+  s0.b.sof = sof;
+  s0.b.eol = eol;
+  s0.b.eop = eop;
+  last_issue_ = now;
+  issued_once_ = true;
+  return s0;
+}
+
+void GcModel::advance_issue(bool eop, bool last) {
+  active_ = true;
+  if (eop) {
+    g_ = 0;
+    if (ix_ == W_ - 1) {
+      ix_ = 0;
+      iy_ = last ? ye0_ : iy_ + 1;
+    } else {
+      ++ix_;
+    }
+  } else {
+    ++g_;
+  }
+  if (last) {
+    active_ = false;
+    rsel_ ^= 1;
+  }
+}
+
 void GcModel::tick(std::uint64_t now) {
   const int depth = fifo_depth_;  // sm_gc: GcFifoDepth + Extra
   // ---- combinational decisions from the registered state
@@ -283,22 +321,8 @@ void GcModel::tick(std::uint64_t now) {
   }
   Stage s0;
   if (issue) {
-    if (!active_) {
-      st[static_cast<std::size_t>(rsel_)] = Buf::Busy;
-      if (ix_ == 0 && iy_ == ye0_ && g_ == 0) ++frame_no_;
-    }
-    s0.v = true;
-    s0.last = last;
-    s0.buf = rsel_;
-    s0.b.frame = frame_no_ - 1;
-    s0.b.x = static_cast<std::uint16_t>(ix_);
-    s0.b.y = static_cast<std::uint16_t>(iy_);
-    s0.b.g = static_cast<std::uint16_t>(g_);
-    s0.b.sof = ix_ == 0 && iy_ == ye0_ && g_ == 0;
-    s0.b.eol = eol;
-    s0.b.eop = eop;
-    last_issue_ = now;
-    issued_once_ = true;
+    if (!active_) st[static_cast<std::size_t>(rsel_)] = Buf::Busy;
+    s0 = issue_stage(now, last, eol, eop);
   }
   if (s2.v && s2.last) {
     st[static_cast<std::size_t>(s2.buf)] = Buf::Free;
@@ -307,25 +331,7 @@ void GcModel::tick(std::uint64_t now) {
   // writer
   if (in_pop) step_raster(wx_, wy_, W_, H_);
   if (wr_done) wsel_ ^= 1;
-  // issue position
-  if (issue) {
-    active_ = true;
-    if (eop) {
-      g_ = 0;
-      if (ix_ == W_ - 1) {
-        ix_ = 0;
-        iy_ = last ? ye0_ : iy_ + 1;
-      } else {
-        ++ix_;
-      }
-    } else {
-      ++g_;
-    }
-    if (last) {
-      active_ = false;
-      rsel_ ^= 1;
-    }
-  }
+  if (issue) advance_issue(eop, last);
   st_ = st;
   // output FIFO: push the beat leaving S3, pop the head
   if (s3.v) {

@@ -221,6 +221,10 @@ class GcModel : public Unit {
   std::array<Beat, 16> fifo_{};
   int frd_ = 0, fcnt_ = 0;
   std::uint32_t frame_no_ = 0;
+  /// The S0 stage of the slot issued now (pixel ix_, iy_, group g_).
+  Stage issue_stage(std::uint64_t now, bool last, bool eol, bool eop);
+  /// The issue position after a slot: next group, pixel, row, or the next frame's buffer.
+  void advance_issue(bool eop, bool last);
 };
 
 /// \brief A register stage: each input beat passes into a 2-beat output register (sm_stream_reg),
