@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sm/golden/limits.hpp"
+
 namespace sm::detail {
 
 template <typename T>
@@ -22,6 +24,15 @@ inline void check_odd(const char* field, int value) {
     throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
                                 " must be odd");
   }
+}
+
+/// The size of a geometry-compensation table (full or bounded): width, height, cameras and
+/// disparities in their ranges.
+inline void check_table_size(int width, int height, int cameras, int disparities) {
+  check_range("table width", width, 1, limits::kMaxWidth);
+  check_range("table height", height, 1, limits::kMaxHeight);
+  check_range("table cameras", cameras, limits::kMinCameras, limits::kMaxCameras);
+  check_range("table disparities", disparities, limits::kMinDisparities, limits::kMaxDisparities);
 }
 
 }  // namespace sm::detail

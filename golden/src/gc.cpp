@@ -10,11 +10,7 @@ namespace sm {
 
 GcTable::GcTable(int width, int height, int num_cameras, int disparities)
     : width_(width), height_(height), cameras_(num_cameras), disparities_(disparities) {
-  detail::check_range("table width", width, 1, limits::kMaxWidth);
-  detail::check_range("table height", height, 1, limits::kMaxHeight);
-  detail::check_range("table cameras", num_cameras, limits::kMinCameras, limits::kMaxCameras);
-  detail::check_range("table disparities", disparities, limits::kMinDisparities,
-                      limits::kMaxDisparities);
+  detail::check_table_size(width, height, num_cameras, disparities);
   const std::uint64_t planes =
       1 + static_cast<std::uint64_t>(num_cameras - 1) * static_cast<std::uint64_t>(disparities);
   const std::uint64_t entries =

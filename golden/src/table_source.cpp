@@ -36,11 +36,7 @@ ShiftSource::ShiftSource(int width, int height, int cameras, int disparities,
       disparities_(disparities),
       dx16_(std::move(dx16)),
       dy16_(std::move(dy16)) {
-  detail::check_range("table width", width, 1, limits::kMaxWidth);
-  detail::check_range("table height", height, 1, limits::kMaxHeight);
-  detail::check_range("table cameras", cameras, limits::kMinCameras, limits::kMaxCameras);
-  detail::check_range("table disparities", disparities, limits::kMinDisparities,
-                      limits::kMaxDisparities);
+  detail::check_table_size(width, height, cameras, disparities);
   const std::size_t n =
       static_cast<std::size_t>(cameras - 1) * static_cast<std::size_t>(disparities);
   detail::check_range("shift offsets", dx16_.size(), n, n);

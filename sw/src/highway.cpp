@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -47,16 +48,30 @@ ObstacleKind parse_obstacle_kind(const std::string& text) {
   throw std::invalid_argument("obstacle kind = '" + text + "' is not one of box, cone");
 }
 
+namespace {
+
+/// A field, its value and its range, for a table of checks.
+struct RangeCheck {
+  const char* field;
+  double value, lo, hi;
+};
+
+void check_all(std::initializer_list<RangeCheck> checks) {
+  for (const RangeCheck& c : checks) check_range(c.field, c.value, c.lo, c.hi);
+}
+
+}  // namespace
+
 void RigSpec::validate() const {
-  check_range("rig width", width, 16, limits::kMaxWidth);
-  check_range("rig height", height, 16, limits::kMaxHeight);
-  check_range("rig focal_mm", focal_mm, 1, 1000);
-  check_range("rig sensor_width_mm", sensor_width_mm, 0.5, 100);
-  check_range("rig baseline_m", baseline_m, 0.01, 10);
-  check_range("rig camera_height_m", camera_height_m, 0.2, 20);
-  check_range("rig noise_sigma", noise_sigma, 0, 50);
-  check_range("rig supersample", supersample, 1, 8);
-  check_range("rig focal_px", focal_px(), 10, 1e6);
+  check_all({{"rig width", double(width), 16, limits::kMaxWidth},
+             {"rig height", double(height), 16, limits::kMaxHeight},
+             {"rig focal_mm", focal_mm, 1, 1000},
+             {"rig sensor_width_mm", sensor_width_mm, 0.5, 100},
+             {"rig baseline_m", baseline_m, 0.01, 10},
+             {"rig camera_height_m", camera_height_m, 0.2, 20},
+             {"rig noise_sigma", noise_sigma, 0, 50},
+             {"rig supersample", double(supersample), 1, 8},
+             {"rig focal_px", focal_px(), 10, 1e6}});
 }
 
 std::vector<lut::Baseline> RigSpec::baselines() const {
@@ -66,13 +81,13 @@ std::vector<lut::Baseline> RigSpec::baselines() const {
 
 void SceneSpec::validate(int frames) const {
   rig.validate();
-  check_range("lane_width_m", lane_width_m, 2, 6);
-  check_range("speed_mps", speed_mps, 0, 100);
-  check_range("frame_rate", frame_rate, 1, 1000);
-  check_range("pitch_jitter_deg", pitch_jitter_deg, 0, 2);
-  check_range("pitch_amplitude_deg", pitch_amplitude_deg, 0, 5);
-  check_range("pitch_hz", pitch_hz, 0.01, 10);
-  check_range("grade_transition_m", grade_transition_m, 0, 1000);
+  check_all({{"lane_width_m", lane_width_m, 2, 6},
+             {"speed_mps", speed_mps, 0, 100},
+             {"frame_rate", frame_rate, 1, 1000},
+             {"pitch_jitter_deg", pitch_jitter_deg, 0, 2},
+             {"pitch_amplitude_deg", pitch_amplitude_deg, 0, 5},
+             {"pitch_hz", pitch_hz, 0.01, 10},
+             {"grade_transition_m", grade_transition_m, 0, 1000}});
   for (std::size_t i = 0; i < grades.size(); ++i) {
     const std::string g = "grade " + std::to_string(i) + " ";
     check_range(g + "at_m", grades[i].at_m, 0, 10000);

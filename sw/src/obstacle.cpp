@@ -40,6 +40,15 @@ void check_inputs(const Image<float>& disp, const Image<float>& conf) {
   }
 }
 
+/// The inputs and options of a detector, each throwing std::invalid_argument naming the field.
+template <typename Options>
+void check_detector(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
+                    const Options& opt) {
+  check_inputs(disp, conf);
+  geo.validate();
+  opt.validate();
+}
+
 /// Connected components of `mask` into obstacles; fills det.labels and det.obstacles.
 void components(const cv::Mat& mask, const Image<float>& disp, const Image<float>& conf,
                 const Image<float>& height, const Geometry& geo, int min_pixels,
@@ -455,9 +464,7 @@ void refine(const std::vector<Sample>& samples, Eigen::Vector3d p, const Geometr
 
 GroundPlane fit_ground(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                        const HoughOptions& opt) {
-  check_inputs(disp, conf);
-  geo.validate();
-  opt.validate();
+  check_detector(disp, conf, geo, opt);
   const std::vector<Sample> samples = plane_samples(disp, conf, geo, opt);
   GroundPlane plane;
   plane.samples = static_cast<std::int64_t>(samples.size());
@@ -502,9 +509,7 @@ std::string plane_failure(const GroundPlane& p, const HoughOptions& opt) {
 
 Detection detect(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                  const DetectOptions& opt) {
-  check_inputs(disp, conf);
-  geo.validate();
-  opt.validate();
+  check_detector(disp, conf, geo, opt);
   Detection det = empty_detection(disp, "plane");
   det.plane = fit_ground(disp, conf, geo, opt.hough);
   const int w = disp.width(), h = disp.height();
@@ -544,9 +549,7 @@ Detection detect(const Image<float>& disp, const Image<float>& conf, const Geome
 
 Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                       const RowOptions& opt) {
-  check_inputs(disp, conf);
-  geo.validate();
-  opt.validate();
+  check_detector(disp, conf, geo, opt);
   Detection det = empty_detection(disp, "rows");
   const int w = disp.width(), h = disp.height();
   cv::Mat mask(h, w, CV_8U, cv::Scalar(0));
@@ -649,9 +652,7 @@ double base_row(const std::vector<double>& road, int first, double d) {
 
 Detection detect_profile(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                          const std::vector<double>& road_disp, const DetectOptions& opt) {
-  check_inputs(disp, conf);
-  geo.validate();
-  opt.validate();
+  check_detector(disp, conf, geo, opt);
   const int w = disp.width(), h = disp.height();
   if (road_disp.size() != static_cast<std::size_t>(h)) {
     throw std::invalid_argument("road profile: " + std::to_string(road_disp.size()) +
@@ -673,20 +674,17 @@ Detection detect_profile(const Image<float>& disp, const Image<float>& conf, con
     const double d_far = geo.focal_px * geo.baseline_m / opt.max_range_m;
     const double d_near = geo.focal_px * geo.baseline_m / opt.min_range_m;
     for (int y = 0; y < h; ++y) {
-      const float* dr = disp.row(y);
-      const float* cr = conf.row(y);
-      std::uint8_t* pr = det.processed.row(y);
-      float* hr = det.height_m.row(y);
-      std::uint8_t* mr = mask.ptr<std::uint8_t>(y);
+      const double road = road_disp[static_cast<std::size_t>(y)];
       for (int x = 0; x < w; ++x) {
-        const double d = dr[x];
-        if (!(d >= d_far && d <= d_near) || !(cr[x] >= opt.min_confidence)) continue;
-        pr[x] = 1;
+        const double d = disp.at(x, y);
+        if (!(d >= d_far && d <= d_near) || !(conf.at(x, y) >= opt.min_confidence)) continue;
+        det.processed.at(x, y) = 1;
+        // (y_b - y) B / d: the pixel's height over the road under it
         const double hm = (base_row(road_disp, first, d) - y) * geo.baseline_m / d;
-        hr[x] = static_cast<float>(hm);
-        const double road = road_disp[static_cast<std::size_t>(y)];
+        det.height_m.at(x, y) = static_cast<float>(hm);
         const bool nearer = !(road > 0) || d >= road + kProfileStepPx;
-        mr[x] = nearer && hm >= opt.min_height_m && hm <= opt.max_height_m ? 255 : 0;
+        const bool tall = hm >= opt.min_height_m && hm <= opt.max_height_m;
+        mask.at<std::uint8_t>(y, x) = nearer && tall ? 255 : 0;
       }
     }
   } else {

@@ -11,13 +11,7 @@ namespace sm::test {
 
 inline MinFindOut min_find_out(std::uint16_t d, std::uint32_t left, std::uint32_t best,
                                std::uint32_t right, std::uint32_t second = limits::kSsadNone) {
-  MinFindOut m;
-  m.disp = d;
-  m.left = left;
-  m.best = best;
-  m.right = right;
-  m.second = second;
-  return m;
+  return MinFindOut{d, best, left, right, second};  // MinFindOut's member order
 }
 
 }  // namespace sm::test

@@ -280,8 +280,7 @@ TEST_CASE("detect: a blind frame warns, says why, and never counts as a clear ro
 
 TEST_CASE("detect: every option refuses empty, NaN, infinite and out-of-range values",
           "[detect][cli][sw]") {
-  const fs::path dir = fs::temp_directory_path() / ("sm_detect_opts_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = sm::test::fresh_dir("sm_detect_opts_");
   const std::string out = (dir / "out").string();
   struct Opt {
     const char* name;

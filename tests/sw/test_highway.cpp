@@ -310,9 +310,7 @@ TEST_CASE("detect on the highway scene writes its pictures and a JSON list of ob
 
 TEST_CASE("detect: bad input exits with 2, names the field and writes nothing",
           "[highway][cli][sw]") {
-  const fs::path dir = fs::temp_directory_path() / ("sm_detect_bad_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = sm::test::fresh_dir("sm_detect_bad_");
   const std::string out = (dir / "out").string();
   const std::string base = (dir / "a.png").string();
   {  // two images of different sizes
@@ -338,6 +336,21 @@ TEST_CASE("detect: bad input exits with 2, names the field and writes nothing",
        "--baseline: expected 2"},
       {"impossible camera", "detect --scene highway --baseline-m 0",
        "--baseline-m = 0 is out of range [0.01, 10]"},
+      // roads that are not level, and the adaptive loop
+      {"grade without its place", "detect --scene highway --grade 2", "--grade is given 1 times"},
+      {"grades out of order",
+       "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 50",
+       "--grade-at #2 = 50 must exceed --grade-at #1 = 100"},
+      {"vertical curves that overlap",
+       "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 150",
+       "by at least --grade-transition = 100 m"},
+      {"a tight curve", "detect --scene highway --curve-radius 20", "--curve-radius = 20"},
+      {"a steep grade", "detect --scene highway --grade 11 --grade-at 10", "--grade"},
+      {"adaptive with a table", "detect --scene highway --adaptive --table rectified",
+       "--table = 'rectified' contradicts --adaptive"},
+      {"grades on images", "detect a.png b.png -b 1,0 --grade 1 --grade-at 5",
+       "--grade = '1' needs --scene highway"},
+      {"pitch amplitude", "detect --scene highway --pitch-amplitude 6", "--pitch-amplitude = 6"},
   };
   sm::test::check_refused(cases, out);
   fs::remove_all(dir);

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "../common/random.hpp"
-#include "cli_run.hpp"
 #include "small_scene.hpp"
 #include "sm/sw/highway.hpp"
 #include "sm/sw/road_profile.hpp"
@@ -277,26 +276,6 @@ TEST_CASE("a pitching vehicle: the fixed road table goes blind, the adaptive loo
   }
   CHECK(blind_fixed >= 2);
   CHECK(blind_adaptive == 0);
-}
-
-TEST_CASE("detect: grades, curves and --adaptive refuse bad combinations", "[road][cli][sw]") {
-  const std::string out = (sm::test::fresh_dir("sm_road_cli_") / "out").string();
-  sm::test::check_refused(
-      {{"grade without its place", "detect --scene highway --grade 2", "--grade is given 1 times"},
-       {"grades out of order",
-        "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 50",
-        "--grade-at #2 = 50 must exceed --grade-at #1 = 100"},
-       {"vertical curves that overlap",
-        "detect --scene highway --grade 2 --grade-at 100 --grade -2 --grade-at 150",
-        "by at least --grade-transition = 100 m"},
-       {"a tight curve", "detect --scene highway --curve-radius 20", "--curve-radius = 20"},
-       {"a steep grade", "detect --scene highway --grade 11 --grade-at 10", "--grade"},
-       {"adaptive with a table", "detect --scene highway --adaptive --table rectified",
-        "--table = 'rectified' contradicts --adaptive"},
-       {"grades on images", "detect a.png b.png -b 1,0 --grade 1 --grade-at 5",
-        "--grade = '1' needs --scene highway"},
-       {"pitch amplitude", "detect --scene highway --pitch-amplitude 6", "--pitch-amplitude = 6"}},
-      out);
 }
 
 TEST_CASE("profile detector: the true height of an obstacle on a climb", "[road][obstacle][sw]") {
