@@ -451,7 +451,9 @@ void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s
 /// next one, into the frame's JSON (`adaptive`) and the totals.
 void adaptive_update(sm::road::RoadTracker& tracker, const sm::highway::Processed& p,
                      const sm::obstacle::Geometry& nominal, json& adaptive, Totals& t) {
-  const sm::road::Profile& prof = tracker.update(p.disparity, p.confidence.combined);
+  // The profile detector has read the frame's profile already (same offsets, planes, options).
+  const sm::road::Profile& prof =
+      p.profile ? tracker.update(*p.profile) : tracker.update(p.disparity, p.confidence.combined);
   constexpr double kDeg = 180 / 3.14159265358979323846;
   adaptive["profile_found"] = prof.found;
   adaptive["rows_measured"] = prof.rows_measured;

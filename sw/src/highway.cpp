@@ -572,11 +572,11 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
   if (method == "profile") {
     road::ProfileOptions po;
     po.min_confidence = plane_opt.min_confidence;
-    const road::Profile prof =
+    out.profile =
         road::estimate(out.disparity, out.confidence.combined, row_base16_, spec_.disparities, po);
     out.detection = obstacle::detect_profile(out.disparity, out.confidence.combined, geo,
-                                             prof.road_disparity(), plane_opt);
-    if (!prof.found) out.detection.blind_reason = prof.reason;
+                                             out.profile->road_disparity(), plane_opt);
+    if (!out.profile->found) out.detection.blind_reason = out.profile->reason;
   } else {
     out.detection =
         method == "plane"

@@ -241,7 +241,16 @@ const Profile& RoadTracker::update(const Image<float>& disp, const Image<float>&
     throw std::invalid_argument("road tracker: a frame of " + std::to_string(disp.height()) +
                                 " rows, the tracker has " + std::to_string(height_));
   }
-  last_ = estimate(disp, conf, offsets_, opt_.planes, opt_.profile);
+  return update(estimate(disp, conf, offsets_, opt_.planes, opt_.profile));
+}
+
+const Profile& RoadTracker::update(Profile profile) {
+  if (profile.disp.size() != static_cast<std::size_t>(height_)) {
+    throw std::invalid_argument("road tracker: a profile of " +
+                                std::to_string(profile.disp.size()) + " rows, the tracker has " +
+                                std::to_string(height_));
+  }
+  last_ = std::move(profile);
   if (!last_.found) {
     state_ = TrackState::kLost;
     have_prev_ = false;

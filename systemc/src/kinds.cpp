@@ -74,6 +74,14 @@ Ports merge_ports() {
 
 const std::vector<std::string> kMatchingParams{"lanes", "disparities", "stripe"};
 
+/// A row for a member of a matching chain (SAD, SSAD, min-finder): one input, one output, the
+/// chain's parameters from its head, any number per board, an RTL wrapper.
+KindInfo matching_member(Kind kind, const char* name, Stream in, Stream out,
+                         std::function<std::unique_ptr<Unit>(const BuildContext&)> build) {
+  return {kind,    name, {{"in", in}},     {{"out", out}}, false, kMatchingParams, Chain::Member, 0,
+          1 << 30, true, std::move(build), matching_chain};
+}
+
 std::deque<KindInfo>& table() {
   static std::deque<KindInfo> t{
       {Kind::Digitizer,
@@ -118,49 +126,20 @@ std::deque<KindInfo>& table() {
          return std::make_unique<GcModel>(c.slot.name, c.board, c.slot, c.gate);
        },
        gc_explain},
-      {Kind::Sad,
-       "sad",
-       {{"in", Stream::Gc}},
-       {{"out", Stream::Sad}},
-       false,
-       kMatchingParams,
-       Chain::Member,
-       0,
-       1 << 30,
-       true,
-       [](const BuildContext& c) {
-         return std::make_unique<SadModel>(c.slot.name, c.board, c.slot);
-       },
-       matching_chain},
-      {Kind::Ssad,
-       "ssad",
-       {{"in", Stream::Sad}},
-       {{"out", Stream::Ssad}},
-       false,
-       kMatchingParams,
-       Chain::Member,
-       0,
-       1 << 30,
-       true,
-       [](const BuildContext& c) {
-         const auto [y0, y1] = matching_span(c.board, c.slot);
-         return std::make_unique<SsadModel>(c.slot.name, c.board, c.slot, y1 - y0, y0);
-       },
-       matching_chain},
-      {Kind::MinFind,
-       "min_find",
-       {{"in", Stream::Ssad}},
-       {{"out", Stream::MinFind}},
-       false,
-       kMatchingParams,
-       Chain::Member,
-       0,
-       1 << 30,
-       true,
-       [](const BuildContext& c) {
-         return std::make_unique<MinFindModel>(c.slot.name, c.board, c.slot, c.data);
-       },
-       matching_chain},
+      matching_member(Kind::Sad, "sad", Stream::Gc, Stream::Sad,
+                      [](const BuildContext& c) {
+                        return std::make_unique<SadModel>(c.slot.name, c.board, c.slot);
+                      }),
+      matching_member(Kind::Ssad, "ssad", Stream::Sad, Stream::Ssad,
+                      [](const BuildContext& c) {
+                        const auto [y0, y1] = matching_span(c.board, c.slot);
+                        return std::make_unique<SsadModel>(c.slot.name, c.board, c.slot, y1 - y0,
+                                                           y0);
+                      }),
+      matching_member(Kind::MinFind, "min_find", Stream::Ssad, Stream::MinFind,
+                      [](const BuildContext& c) {
+                        return std::make_unique<MinFindModel>(c.slot.name, c.board, c.slot, c.data);
+                      }),
       {Kind::Merge,
        "merge",
        merge_ports(),

@@ -75,13 +75,16 @@ struct Refusal {
   std::string message;
 };
 
-/// Every case, run with `-o out`, exits 2 with its message and writes nothing to out.
+/// Every case, run with `-o out`, exits 2 with its message first ("error: ...", no decoder or
+/// OpenCV line before it), no internal error, no raw OpenCV text, and writes nothing to out.
 inline void check_refused(const std::vector<Refusal>& cases, const std::string& out) {
   for (const Refusal& c : cases) {
     const CliResult r = run_cli(c.args + " -o " + out);
     INFO(c.name << ": " << c.args << "\n" << r.output);
     CHECK(r.code == 2);
-    CHECK_THAT(r.output, Catch::Contains(c.message));
+    CHECK_THAT(r.output, Catch::StartsWith("error: ") && Catch::Contains(c.message));
+    CHECK_THAT(r.output, !Catch::Contains("internal error") && !Catch::Contains("[ WARN") &&
+                             !Catch::Contains("[ERROR]") && !Catch::Contains("OpenCV("));
     CHECK_FALSE(std::filesystem::exists(out));
   }
 }

@@ -66,24 +66,9 @@ fs::path images() {
   return dir;
 }
 
-struct Case {
-  std::string name;
-  std::string args;
-  std::string message;
-};
-
-/// Every case exits 2 with its message first (no decoder or OpenCV line before it), no internal
-/// error, no raw OpenCV assertion text, and nothing in out.
-void check_refused(const std::vector<Case>& cases, const fs::path& out) {
-  for (const Case& c : cases) {
-    const sm::test::CliResult r = run_cli(c.args + " -o " + out.string());
-    INFO(c.name << ": " << c.args << "\n" << r.output);
-    CHECK(r.code == 2);
-    CHECK_THAT(r.output, Catch::StartsWith("error: ") && Catch::Contains(c.message));
-    CHECK_THAT(r.output, !Catch::Contains("internal error") && !Catch::Contains("[ WARN") &&
-                             !Catch::Contains("[ERROR]") && !Catch::Contains("OpenCV("));
-    CHECK_FALSE(fs::exists(out));
-  }
+/// The shared refusal check (cli_run.hpp) with out as a path.
+void check_refused(const std::vector<sm::test::Refusal>& cases, const fs::path& out) {
+  sm::test::check_refused(cases, out.string());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "sm/sw/lut.hpp"
 #include "sm/sw/obstacle.hpp"
 #include "sm/sw/render.hpp"
+#include "sm/sw/road_profile.hpp"
 
 namespace sm::highway {
 
@@ -192,6 +193,8 @@ struct Processed {
   Image<float> disparity;       ///< px, sub-pixel
   confidence::Maps confidence;  ///< all four measures
   obstacle::Detection detection;
+  /// method "profile": the frame's road profile the detector used (the DSP's loop reuses it).
+  std::optional<road::Profile> profile;
   double pipeline_ms = 0.0;  ///< golden pipeline (the machine)
   double post_ms = 0.0;      ///< sub-pixel + confidence (combined) + detection (the DSP)
 };

@@ -81,6 +81,9 @@ class RoadTracker {
   obstacle::Geometry geometry() const;
   /// After a frame searched with offsets(): reads its profile and computes the next offsets.
   const Profile& update(const Image<float>& disp, const Image<float>& conf);
+  /// The same with the profile already read from the frame (road::estimate with offsets(),
+  /// the tracker's planes and its profile options).
+  const Profile& update(Profile profile);
   const Profile& last() const { return last_; }
 
  private:
