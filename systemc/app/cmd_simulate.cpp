@@ -66,9 +66,8 @@ void check_trace(const std::string& trace) {
 std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
                                            const sm::board::BoardInput& in) {
   try {
-    const sm::PipelineConfig config = sm::board::make_config(b, in);
     sm::board::install_rtl_units();
-    return std::make_unique<sm::board::BoardSim>(b, config, sm::digitize(in.cams));
+    return std::make_unique<sm::board::BoardSim>(b, sm::board::make_frame_data(b, in));
   } catch (const std::bad_alloc&) {
     out_of_memory(b);
   }

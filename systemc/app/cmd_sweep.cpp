@@ -62,10 +62,8 @@ std::string csv_field(const std::string& v) {
 json run_point(const Point& p, std::optional<int> frames, const std::string& engine,
                unsigned quantum) {
   const sm::board::Board b = point_board(p, frames);
-  const sm::board::BoardInput in = sm::board::builtin_input(b);
-  const sm::PipelineConfig config = sm::board::make_config(b, in);
   sm::board::install_rtl_units();
-  sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
+  sm::board::BoardSim sim(b, sm::board::builtin_frame_data(b));
   const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
   return r.to_json();
 }

@@ -131,8 +131,8 @@ inline void check_memory(const Board& b) {
     throw cli::InputError("board memory = " + gib(need) + " needed (" + std::to_string(b.width) +
                           "x" + std::to_string(b.height) + ", " + std::to_string(b.cameras) +
                           " cameras, " + std::to_string(b.params.disparities) +
-                          " disparities: the rectified table alone is (1 + (cameras - 1) x "
-                          "disparities) x W x H x 4 bytes) but only " +
+                          " disparities: images, golden frame, sub-range results; docs/board.md "
+                          "\"Memory\") but only " +
                           gib(have) + " is available");
   }
 }

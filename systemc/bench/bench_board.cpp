@@ -68,8 +68,7 @@ Run forked(const std::function<Run()>& f) {
 Run run_of(const Report& r) { return {r.cycles_per_s, r.cycles, r.bit_exact}; }
 
 std::unique_ptr<BoardSim> make(const Board& b) {
-  const BoardInput in = builtin_input(b);
-  return std::make_unique<BoardSim>(b, make_config(b, in), sm::digitize(in.cams));
+  return std::make_unique<BoardSim>(b, make_frame_data(b, builtin_input(b)));
 }
 
 [[maybe_unused]] std::string chain_board(const std::string& impl, int frames) {
@@ -177,7 +176,7 @@ void bench_plain_verilator() {
     const int frames = 200;
     Board b = parse_board(chain_board("model", 1));
     const BoardInput in = builtin_input(b);
-    FrameData data(make_config(b, in), sm::digitize(in.cams));
+    FrameData data(make_config(b, in), make_table_source(b, in), sm::digitize(in.cams));
     data.prepare();
     const int W = 40, H = 24;
     const auto gcw = chain_gc_beats(data, W, H);

@@ -6,8 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
+#include <iomanip>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,18 +65,56 @@ PipelineConfig make_config(const Board& b, const BoardInput& in) {
                                   std::to_string(b.width) + "x" + std::to_string(b.height));
     }
   }
-  return PipelineConfig::make(
-      b.params,
-      lut::rectified_table(b.width, b.height, in.baselines, b.params.disparities, b.min_disparity));
+  return PipelineConfig::make_front(b.params);
+}
+
+std::shared_ptr<const ShiftSource> make_table_source(const Board& b, const BoardInput& in) {
+  return std::make_shared<const ShiftSource>(lut::rectified_source(
+      b.width, b.height, in.baselines, b.params.disparities, b.min_disparity));
+}
+
+std::shared_ptr<FrameData> make_frame_data(const Board& b, const BoardInput& in) {
+  return std::make_shared<FrameData>(make_config(b, in), make_table_source(b, in),
+                                     digitize(in.cams));
+}
+
+std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
+  // What the built-in input and its golden data depend on, and nothing else.
+  const PipelineParams& p = b.params;
+  std::ostringstream key;
+  key << b.width << ' ' << b.height << ' ' << b.cameras << ' ' << b.min_disparity << ' '
+      << p.disparities << ' ' << p.window << ' ' << p.log_size << ' ' << std::hexfloat
+      << p.log_sigma << ' ' << p.compress_scale;
+  static std::mutex mutex;
+  static std::deque<std::pair<std::string, std::shared_ptr<FrameData>>> cache;  // newest first
+  constexpr std::size_t kKeep = 2;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = cache.begin(); it != cache.end(); ++it) {
+      if (it->first == key.str()) {
+        auto hit = *it;
+        cache.erase(it);
+        cache.push_front(hit);
+        return hit.second;
+      }
+    }
+  }
+  std::shared_ptr<FrameData> data = make_frame_data(b, builtin_input(b));
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.push_front({key.str(), data});
+  if (cache.size() > kKeep) cache.pop_back();
+  return data;
 }
 
 // ------------------------------------------------------------------------------------ memory
 std::uint64_t memory_estimate(const Board& b) {
   const std::uint64_t P = std::uint64_t(b.width) * std::uint64_t(b.height);
   const std::uint64_t N = std::uint64_t(b.cameras), D = std::uint64_t(b.params.disparities);
-  std::uint64_t bytes = (1 + (N - 1) * D) * P * sizeof(GcEntry);  // the rectified table
+  // the table is computed from the baselines (make_table_source): 8 bytes per plane
+  std::uint64_t bytes = (N - 1) * D * 8;
   bytes += P * N * (3 + 1 + 1 + 1 + 1);  // RGB, digitized, FrameData's copy, codes, remapped base
-  bytes += P * (sizeof(MinFindOut) + sizeof(MinFindStream) + 2 * sizeof(std::uint32_t) + 2);
+  bytes += P * (sizeof(MinFindOut) + 2 * sizeof(std::uint32_t) + 2);  // golden frame, matcher rows
+  bytes += 3 * P * sizeof(MinFindOut);  // a sub-range's matcher results while it is prepared
   std::vector<std::pair<int, int>> subs;
   for (const Slot& s : b.slots) {
     if (s.kind == Kind::MinFind &&
@@ -81,8 +122,8 @@ std::uint64_t memory_estimate(const Board& b) {
       subs.push_back({s.d0, s.d1});
     }
   }
-  bytes += subs.size() * P * (sizeof(MinFindStream) + sizeof(MfExt));
-  if (P * D <= (std::uint64_t{1} << 22)) bytes += P * D * 6;  // SAD and SSAD volumes (small)
+  bytes += subs.size() * P * sizeof(MfExt);
+  if (P * D <= (std::uint64_t{1} << 22)) bytes += P * D * (6 + (N - 1));  // volumes (small)
   bytes += 3 * P * (sizeof(MinFindOut) + 1);  // host link: two frames being assembled, the last
   bytes += P * (2 + 3);                       // disparity and colour pictures
   return bytes;
@@ -148,8 +189,10 @@ Unit* BoardSim::build_unit(const Slot& s) {
 
 BoardSim::BoardSim(const Board& board, const PipelineConfig& config,
                    const std::vector<GreyImage>& grey)
-    : board_(board) {
-  data_ = std::make_unique<FrameData>(config, grey);
+    : BoardSim(board, std::make_shared<FrameData>(config, grey)) {}
+
+BoardSim::BoardSim(const Board& board, std::shared_ptr<FrameData> data)
+    : board_(board), data_(std::move(data)) {
   const Board& b = board_;
   std::map<std::string, Unit*> by_name;
   for (const Slot& s : b.slots) {

@@ -38,79 +38,130 @@ MinFindOut merge_subranges(const std::vector<const MfExt*>& p, const std::vector
   return out;
 }
 
-FrameData::FrameData(const PipelineConfig& config, const std::vector<GreyImage>& grey)
-    : config_(config), grey_(grey) {
-  PipelineTrace trace;
+namespace {
+
+/// Disparities [d0, d0 + n) of another source, as planes 0..n-1.
+class SubrangeSource : public GcSource {
+ public:
+  SubrangeSource(const GcSource& s, int d0, int n) : s_(s), d0_(d0), n_(n) {}
+  int width() const override { return s_.width(); }
+  int height() const override { return s_.height(); }
+  int num_cameras() const override { return s_.num_cameras(); }
+  int disparities() const override { return n_; }
+  GcRow row(int camera, int d, int y, GcScratch& scratch) const override {
+    return s_.row(camera, d0_ + d, y, scratch);
+  }
+  std::uint64_t bytes() const override { return 0; }
+  void validate() const override {}
+
+ private:
+  const GcSource& s_;
+  int d0_, n_;
+};
+
+/// One plane of samples: row y of (camera, d) through the source, sampled as gc_sample does.
+GreyImage remap(const GcSource& src, const GreyImage& codes, int camera, int d) {
+  const RowSampler sampler(codes);
+  GcScratch scratch;
+  GreyImage out(src.width(), src.height());
+  for (int y = 0; y < src.height(); ++y) {
+    sampler.sample(src.row(camera, d, y, scratch), out.row(y));
+  }
+  return out;
+}
+
+}  // namespace
+
+FrameData::FrameData(const PipelineConfig& config, std::shared_ptr<const GcSource> table,
+                     const std::vector<GreyImage>& grey)
+    : config_(config), table_(std::move(table)), grey_(grey) {
+  config_.table = GcTable();
+  init();
+}
+
+FrameData::FrameData(PipelineConfig config, const std::vector<GreyImage>& grey)
+    : config_(std::move(config)), grey_(grey) {
+  table_ = std::make_shared<const FullTableSource>(&config_.table);  // borrowed: not copyable
+  init();
+}
+
+void FrameData::init() {
   // The golden frame on every core (the result does not depend on the thread count).
-  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
-  golden_ = run_pipeline(config_, FullTableSource(&config_.table), grey_, threads, &trace);
+  threads_ = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
+  PipelineTrace trace;
+  golden_ = run_pipeline(config_, *table_, grey_, threads_, &trace);
   codes_ = trace.codes;
-  base_ = gc_remap(codes_[0], config_.table, 0, 0);
+  base_ = remap(*table_, codes_[0], 0, 0);
+  const std::size_t P = static_cast<std::size_t>(width()) * static_cast<std::size_t>(height());
+  if (P * static_cast<std::size_t>(disparities()) <= (std::size_t{1} << 22)) keep_volumes();
 }
 
 void FrameData::want_subrange(int d0, int d1) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (std::find(wanted_.begin(), wanted_.end(), std::make_pair(d0, d1)) == wanted_.end()) {
     wanted_.push_back({d0, d1});
   }
 }
 
-void FrameData::prepare() {
-  const int W = width(), H = height(), D = disparities(), N = cameras();
-  const std::size_t P = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
-  const bool keep = P * static_cast<std::size_t>(D) <= (std::size_t{1} << 22) && ssad_.empty();
-  struct Acc {
-    int d0, d1;
-    std::vector<MinFindStream> st;
-    Image<MfExt> out;
+Image<MfExt> FrameData::subrange(int d0, int d1) const {
+  const int n = d1 - d0;
+  const auto run = [&](int first, int count) {
+    PipelineParams p = config_.params;
+    p.disparities = count;
+    return match(p, SubrangeSource(*table_, first, count), codes_, threads_);
   };
-  std::vector<Acc> acc;
-  for (const auto& [d0, d1] : wanted_) {
-    if (sub_.count({d0, d1})) continue;
-    acc.push_back(Acc{d0, d1, std::vector<MinFindStream>(P), Image<MfExt>(W, H)});
+  const Image<MinFindOut> all = run(d0, n);
+  Image<MinFindOut> at_first, at_last;  // SSAD(d0), SSAD(d1 - 1) where the min-finder lacks them
+  Image<MfExt> out(width(), height());
+  for (std::size_t i = 0; i < out.pixels().size(); ++i) {
+    const MinFindOut& m = all.data()[i];
+    MfExt& e = out.data()[i];
+    e.mf = m;
+    const int b = m.disp;
+    // min over local 1..n-1 and over 0..n-2 (docs/board.md "Merge"); none when n == 1
+    if (n > 1) e.excl_first = b != 0 ? m.best : std::min(m.right, m.second);
+    if (n > 1) e.excl_last = b != n - 1 ? m.best : std::min(m.left, m.second);
+    e.first = b == 0 ? m.best : b == 1 ? m.left : limits::kSsadNone;
+    e.last = b == n - 1 ? m.best : b == n - 2 ? m.right : limits::kSsadNone;
+    if (e.first == limits::kSsadNone && at_first.empty()) at_first = run(d0, 1);
+    if (e.last == limits::kSsadNone && at_last.empty()) at_last = run(d1 - 1, 1);
+    if (e.first == limits::kSsadNone) e.first = at_first.data()[i].best;
+    if (e.last == limits::kSsadNone) e.last = at_last.data()[i].best;
   }
-  if (acc.empty() && !keep) return;
-  const int window = config_.params.window;
+  return out;
+}
+
+void FrameData::keep_volumes() {
+  const int D = disparities(), N = cameras(), window = config_.params.window;
   for (int d = 0; d < D; ++d) {
-    bool used = keep;
-    for (const Acc& a : acc) used = used || (d >= a.d0 && d < a.d1);
-    if (!used) continue;
     std::vector<GreyImage> samples;
-    for (int c = 1; c < N; ++c)
-      samples.push_back(gc_remap(codes_[static_cast<std::size_t>(c)], config_.table, c, d));
+    for (int c = 1; c < N; ++c) samples.push_back(remap(*table_, codes_[std::size_t(c)], c, d));
     const Image<std::uint16_t> sp = sm::sad(base_, samples);
-    const Image<std::uint32_t> sv = sm::ssad(sp, window);
-    for (Acc& a : acc) {
-      if (d < a.d0 || d >= a.d1) continue;
-      for (std::size_t i = 0; i < P; ++i) {
-        const std::uint32_t v = sv.data()[i];
-        MfExt& e = a.out.data()[i];
-        a.st[i].push(v);
-        if (d == a.d0) e.first = v;
-        if (d == a.d1 - 1) e.last = v;
-        if (d > a.d0) e.excl_first = std::min(e.excl_first, v);
-        if (d < a.d1 - 1) e.excl_last = std::min(e.excl_last, v);
-      }
-    }
-    if (keep) {
-      sad_.push_back(sp);
-      ssad_.push_back(sv);
-    }
-  }
-  for (Acc& a : acc) {
-    for (std::size_t i = 0; i < P; ++i) a.out.data()[i].mf = a.st[i].finish();
-    sub_[{a.d0, a.d1}] = std::move(a.out);
+    sad_.push_back(sp);
+    ssad_.push_back(sm::ssad(sp, window));
+    for (GreyImage& s : samples) samples_.push_back(std::move(s));
   }
 }
 
-const MfExt& FrameData::sub(int d0, int d1, int x, int y) const {
+void FrameData::prepare() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [d0, d1] : wanted_) {
+    if (!sub_.count({d0, d1})) {
+      sub_[{d0, d1}] = std::make_unique<const Image<MfExt>>(subrange(d0, d1));
+    }
+  }
+}
+
+const Image<MfExt>& FrameData::sub_image(int d0, int d1) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   const auto it = sub_.find({d0, d1});
   if (it == sub_.end()) throw std::logic_error("FrameData: sub-range not prepared");
-  return it->second.at(x, y);
+  return *it->second;
 }
 
 std::uint8_t FrameData::base_sample(int x, int y) const { return base_.at(x, y); }
 std::uint8_t FrameData::sample(int camera, int d, int x, int y) const {
-  return gc_sample(codes_[static_cast<std::size_t>(camera)], config_.table.at(camera, d, x, y));
+  return samples_.at(static_cast<std::size_t>(d * (cameras() - 1) + camera - 1)).at(x, y);
 }
 std::uint16_t FrameData::sad(int d, int x, int y) const {
   return sad_.at(static_cast<std::size_t>(d)).at(x, y);

@@ -463,7 +463,8 @@ void MinFindModel::tick(std::uint64_t) {
     pb = b1_;
     pb.eop = 0;
     pb.g = 0;
-    pb.mf = data_.sub(d0_, d1_, b1_.x, b1_.y);
+    if (sub_ == nullptr) sub_ = &data_.sub_image(d0_, d1_);
+    pb.mf = sub_->at(b1_.x, b1_.y);
   }
   if (in_fire) {
     Beat ib;

@@ -19,8 +19,7 @@ inline Sim make_sim(const std::string& text) {
   Sim s;
   s.board = parse_board(text);
   s.input = builtin_input(s.board);
-  const PipelineConfig cfg = make_config(s.board, s.input);
-  s.sim = std::make_unique<BoardSim>(s.board, cfg, digitize(s.input.cams));
+  s.sim = std::make_unique<BoardSim>(s.board, make_frame_data(s.board, s.input));
   return s;
 }
 

@@ -129,7 +129,7 @@ TEST_CASE("the compact table of a board's gc expands to its full table", "[cost]
                                 geo.grid_shift(), geo.segment_shift());
     INFO(name);
     CHECK(ct.bytes() == geo.bytes());
-    CHECK(sm::compact::expand(ct) == make_config(b, in).table);
+    CHECK(sm::compact::expand(ct) == make_table_source(b, in)->materialise());
   }
 }
 

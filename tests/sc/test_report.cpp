@@ -120,7 +120,7 @@ TEST_CASE("bounds: the simulated rate stays within the lowest bound on the shipp
     Board b = load_board(std::string(SM_CONFIGS) + "/" + name + ".yaml");
     b.frames = 3;
     const BoardInput in = builtin_input(b);
-    BoardSim sim(b, make_config(b, in), sm::digitize(in.cams));
+    BoardSim sim(b, make_frame_data(b, in));
     const Report r = sim.run_direct();
     INFO(name << "\n" << r.to_table());
     REQUIRE(r.ratio);

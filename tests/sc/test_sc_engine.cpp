@@ -427,17 +427,18 @@ TEST_CASE("simulate: a board larger than the memory is refused with its size", "
   SUCCEED("SKIPPED: AddressSanitizer does not run under an address-space limit");
 #else
   const std::string out = fresh_dir("cli_mem");
-  // 2048 x 2048, 3 cameras, 128 disparities: the table alone is 257 x 4 M x 4 bytes = 4 GiB
+  // 2048 x 2048, 3 cameras, 128 disparities: 860 MiB (images, golden frame, sub-range results,
+  // the frames of the host link; the table is computed, not stored) against a 600 MB limit
   const std::string board =
       write_board("cli_mem.yaml", test::chains_board(1, "disparity", 2048, 2048, 128, 8));
-  const std::string cmd = "sh -c 'ulimit -v 2000000; exec " + std::string(SM_CLI) +
+  const std::string cmd = "sh -c 'ulimit -v 600000; exec " + std::string(SM_CLI) +
                           " simulate --board " + board + " -o " + out + "' > " + cli_log_path() +
                           " 2>&1";
   const int st = std::system(cmd.c_str());
   INFO(cli_log());
   CHECK((WIFEXITED(st) ? WEXITSTATUS(st) : -1) == 2);
   CHECK(cli_log().find("error: board memory = ") != std::string::npos);
-  CHECK(cli_log().find("GiB needed") != std::string::npos);
+  CHECK(cli_log().find("MiB needed (2048x2048, 3 cameras, 128 disparities") != std::string::npos);
   CHECK(cli_log().find("internal error") == std::string::npos);
   CHECK_FALSE(fs::exists(out));
 #endif

@@ -95,6 +95,10 @@ bool install_rtl_units();
 /// \brief A board ready to run: modules, channels and the clock loop.
 class BoardSim {
  public:
+  /// On golden data that other boards with the same input may share (make_frame_data,
+  /// builtin_frame_data); the board's sub-ranges are prepared in it.
+  BoardSim(const Board& board, std::shared_ptr<FrameData> data);
+  /// On its own golden data; config.table is the materialised table (the reference form).
   BoardSim(const Board& board, const PipelineConfig& config, const std::vector<GreyImage>& grey);
   ~BoardSim();
   BoardSim(const BoardSim&) = delete;
@@ -150,7 +154,7 @@ class BoardSim {
   /// The explanation of the bottleneck `top` (busy the most) after `cycles`.
   std::string explain(const Unit& top, std::uint64_t cycles) const;
   Board board_;
-  std::unique_ptr<FrameData> data_;
+  std::shared_ptr<FrameData> data_;
   FrameGate gate_;
   std::vector<std::unique_ptr<Unit>> units_;
   std::vector<std::unique_ptr<BeatBuffer>> buffers_;
@@ -183,7 +187,17 @@ struct BoardInput {
   std::string description;
 };
 BoardInput builtin_input(const Board& b);
-/// The golden configuration for a board and input: rectified table along x.
+/// The golden configuration for a board and input (params, kernel, compressor; checks the images
+/// against the board). Its table is left empty: make_table_source() gives it.
 PipelineConfig make_config(const Board& b, const BoardInput& in);
+/// The board's geometry table, the rectified rig of in.baselines along x (min_disparity first),
+/// as entries computed from the baselines (never materialised; docs/pipeline.md "Bounded tables").
+std::shared_ptr<const ShiftSource> make_table_source(const Board& b, const BoardInput& in);
+/// The golden data of the board on `in` (digitized, front end, golden frame).
+std::shared_ptr<FrameData> make_frame_data(const Board& b, const BoardInput& in);
+/// make_frame_data() on the built-in scene, shared: boards whose input and pipeline are the same
+/// (size, cameras, first disparity, disparities, window, LoG, compressor) get the same FrameData
+/// (the last 2 kept). Thread-safe.
+std::shared_ptr<FrameData> builtin_frame_data(const Board& b);
 
 }  // namespace sm::board

@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/table_source.hpp"
 
 namespace sm::board {
 
@@ -45,12 +47,24 @@ struct Beat {
   MfExt mf;
 };
 
-/// \brief Golden data of the input frame (every simulated frame uses the same input).
+/// \brief Golden data of the input frame (every simulated frame uses the same input). The golden
+/// frame and the sub-range results come from the streaming matcher (sm::match over the table
+/// source), equal to composing gc_remap, sad, ssad and min_find; the SAD and SSAD volumes of small
+/// frames (for the Verilated wrappers' checks) from those unit functions themselves. Boards with
+/// the same input may share one FrameData: want_subrange() and prepare() are thread-safe.
 class FrameData {
  public:
-  FrameData(const PipelineConfig& config, const std::vector<GreyImage>& grey);
+  /// config: the front end's kernel and compressor and the params (config.table is not used);
+  /// table: the geometry table, e.g. the rectified rig's ShiftSource (never materialised).
+  FrameData(const PipelineConfig& config, std::shared_ptr<const GcSource> table,
+            const std::vector<GreyImage>& grey);
+  /// The reference form: config.table materialised (config().table keeps it).
+  FrameData(PipelineConfig config, const std::vector<GreyImage>& grey);
+  FrameData(const FrameData&) = delete;
+  FrameData& operator=(const FrameData&) = delete;
 
   const PipelineConfig& config() const { return config_; }
+  const GcSource& table() const { return *table_; }
   int width() const { return config_.params.width; }
   int height() const { return config_.params.height; }
   int cameras() const { return config_.params.num_cameras; }
@@ -60,11 +74,15 @@ class FrameData {
   /// The full-range golden result (run_pipeline on the same input).
   const Image<MinFindOut>& golden() const { return golden_; }
 
-  /// Registers a sub-range; prepare() then computes the results of all registered sub-ranges.
+  /// Registers a sub-range; prepare() then computes the results of all registered sub-ranges
+  /// (each once, however many boards share the FrameData).
   void want_subrange(int d0, int d1);
   void prepare();
   /// Sub-range result at pixel (x, y) (full-image SSAD, valid for every row of a stripe's core).
-  const MfExt& sub(int d0, int d1, int x, int y) const;
+  const MfExt& sub(int d0, int d1, int x, int y) const { return sub_image(d0, d1).at(x, y); }
+  /// The prepared sub-range's results; the reference stays valid while the FrameData lives (the
+  /// models keep it: looking it up takes the lock).
+  const Image<MfExt>& sub_image(int d0, int d1) const;
 
   // ---- values for the Verilated wrappers (small frames only: keep_volume)
   std::uint8_t base_sample(int x, int y) const;
@@ -75,13 +93,24 @@ class FrameData {
   bool has_volume() const { return !ssad_.empty(); }
 
  private:
+  /// The sub-range's result from three matcher runs: [d0, d1), d0 alone and d1 - 1 alone.
+  Image<MfExt> subrange(int d0, int d1) const;
+  /// The golden frame, the codes, the base samples and (small frames) the volumes.
+  void init();
+  /// The SAD / SSAD volumes and the sample planes by the unit functions (small frames only).
+  void keep_volumes();
+
   PipelineConfig config_;
+  std::shared_ptr<const GcSource> table_;
+  int threads_ = 1;
+  mutable std::mutex mutex_;  ///< guards wanted_ and sub_
   std::vector<GreyImage> grey_;
   std::vector<GreyImage> codes_;
   Image<MinFindOut> golden_;
   GreyImage base_;
   std::vector<std::pair<int, int>> wanted_;
-  std::map<std::pair<int, int>, Image<MfExt>> sub_;
+  std::map<std::pair<int, int>, std::unique_ptr<const Image<MfExt>>> sub_;
+  std::vector<GreyImage> samples_;          // per d (N - 1) + camera - 1, when small
   std::vector<Image<std::uint16_t>> sad_;   // per d, when small
   std::vector<Image<std::uint32_t>> ssad_;  // per d, when small
 };

@@ -284,6 +284,7 @@ class MinFindModel : public Unit {
 
  private:
   const FrameData& data_;
+  const Image<MfExt>* sub_ = nullptr;  ///< its sub-range's results, looked up once
   int d0_, d1_;
   std::uint64_t beats_;
   bool v1_ = false, eop1_ = false;
