@@ -188,10 +188,7 @@ void FrontModel::tick(std::uint64_t) {
   }
   // ---- outputs
   if (out_fire) out.PushNB(reg_.head());
-  if (in_take) {
-    Beat ib;
-    in.PopNB(ib);
-  }
+  if (in_take) in.Take();
   Beat b;
   if (join_push) {
     b.frame = frame_;
@@ -253,10 +250,9 @@ std::uint64_t GcModel::frame_cycles() const {
   return std::uint64_t(W_) * std::uint64_t(ye1_ - ye0_) * std::uint64_t(G_) * ii_;
 }
 
-GcModel::Stage GcModel::issue_stage(std::uint64_t now, bool last, bool eol, bool eop) {
+void GcModel::issue_stage(Stage& s0, std::uint64_t now, bool last, bool eol, bool eop) {
   const bool sof = ix_ == 0 && iy_ == ye0_ && g_ == 0;
   if (!active_ && sof) ++frame_no_;
-  Stage s0;
   s0.v = true;
   s0.last = last;
   s0.buf = rsel_;
@@ -269,7 +265,6 @@ GcModel::Stage GcModel::issue_stage(std::uint64_t now, bool last, bool eol, bool
   s0.b.eop = eop;
   last_issue_ = now;
   issued_once_ = true;
-  return s0;
 }
 
 void GcModel::advance_issue(bool eop, bool last) {
@@ -310,20 +305,15 @@ void GcModel::tick(std::uint64_t now) {
   const bool last = eol && iy_ == ye1_ - 1;
   // ---- outputs
   if (out_pop) out.PushNB(fifo_[static_cast<std::size_t>(frd_)]);
-  Beat ib;
-  if (in_take) in.PopNB(ib);
-  // ---- next state
-  const Stage s3 = pipe_[std::size_t(3 + extra_)];
-  const Stage s2 = pipe_[std::size_t(2 + extra_)];
+  // ---- next state: the pipe is a ring, S_k at pipe_[(head_ + k) % size]
+  const std::size_t L = pipe_.size();
+  const Stage& s3 = pipe_[(head_ + L - 1) % L];
+  const Stage& s2 = pipe_[(head_ + L - 2) % L];
   std::array<Buf, 2> st = st_;
   if (wr_done) {
     st[static_cast<std::size_t>(wsel_)] = Buf::Stored;
   }
-  Stage s0;
-  if (issue) {
-    if (!active_) st[static_cast<std::size_t>(rsel_)] = Buf::Busy;
-    s0 = issue_stage(now, last, eol, eop);
-  }
+  if (issue && !active_) st[static_cast<std::size_t>(rsel_)] = Buf::Busy;
   if (s2.v && s2.last) {
     st[static_cast<std::size_t>(s2.buf)] = Buf::Free;
     if (gate_ != nullptr) gate_->release(gate_id_);
@@ -331,8 +321,6 @@ void GcModel::tick(std::uint64_t now) {
   // writer
   if (in_pop) step_raster(wx_, wy_, W_, H_);
   if (wr_done) wsel_ ^= 1;
-  if (issue) advance_issue(eop, last);
-  st_ = st;
   // output FIFO: push the beat leaving S3, pop the head
   if (s3.v) {
     if (fcnt_ == depth) throw chan::ChannelError("gc '" + name() + "': output FIFO overflow");
@@ -341,10 +329,21 @@ void GcModel::tick(std::uint64_t now) {
   if (out_pop) frd_ = (frd_ + 1) % 16;
   fcnt_ += int(s3.v) - int(out_pop);
   cnt_ += int(issue) - int(out_pop);
-  for (std::size_t k = pipe_.size() - 1; k > 0; --k) pipe_[k] = pipe_[k - 1];
-  pipe_[0] = s0;
+  // shift: S3's slot becomes the new S0
+  head_ = (head_ + L - 1) % L;
+  Stage& s0 = pipe_[head_];
+  s0.v = false;
+  if (issue) {
+    issue_stage(s0, now, last, eol, eop);
+    advance_issue(eop, last);
+  }
+  st_ = st;
   // input slice
-  slice_.apply(in_pop, in_take, ib);
+  if (in_take) {
+    slice_.apply(in_pop, true, in.Take());
+  } else {
+    slice_.pop(in_pop);
+  }
   mark(issue || mem_wait, go && !issue && !mem_wait);
 }
 
@@ -364,9 +363,11 @@ void RegStage::tick(std::uint64_t) {
   if (out_fire) out.PushNB(reg_.head());
   const bool valid = in.Valid();
   const bool fire = valid && !reg_.full();
-  Beat b;
-  if (fire) in.PopNB(b);
-  reg_.apply(out_fire, fire, b);
+  if (fire) {
+    reg_.apply(out_fire, true, in.Take());
+  } else {
+    reg_.pop(out_fire);
+  }
   mark(fire, valid && !fire);
 }
 
@@ -397,12 +398,11 @@ void SsadModel::tick(std::uint64_t) {
   const bool valid = in.Valid();
   const bool fire = en && (!needs_input || valid);
   const bool push = v1_ && out1_ && ff_ready;
-  const Beat pushed = b1_;
-  Beat ib;
-  if (fire && needs_input) in.PopNB(ib);
+  reg_.apply(out_fire, push, b1_);  // b1_ as it is before this edge
+  const Beat* ib = fire && needs_input ? &in.Take() : nullptr;
   if (en) v1_ = fire;
   if (fire) {
-    if (start_ && needs_input) frame_no_ = ib.frame;
+    if (start_ && ib != nullptr) frame_no_ = ib->frame;
     const bool last_grp = g_ == G_ - 1;
     const int row_end = y_ < r_ ? W_ - 1 : W_ + r_ - 1;
     const bool last_col = x_ == row_end;
@@ -433,7 +433,6 @@ void SsadModel::tick(std::uint64_t) {
       }
     }
   }
-  reg_.apply(out_fire, push, pushed);
   mark(fire, !en);
 }
 
@@ -458,21 +457,20 @@ void MinFindModel::tick(std::uint64_t) {
   const bool valid = in.Valid();
   const bool in_fire = valid && ready;
   const bool push = s1_take && eop1_;
-  Beat pb;
   if (push) {
+    Beat& pb = reg_.push_slot();
     pb = b1_;
     pb.eop = 0;
     pb.g = 0;
     if (sub_ == nullptr) sub_ = &data_.sub_image(d0_, d1_);
     pb.mf = sub_->at(b1_.x, b1_.y);
   }
+  reg_.apply(out_fire, push);
   if (in_fire) {
-    Beat ib;
-    in.PopNB(ib);
+    const Beat& ib = in.Take();
     // sof of the pixel's first group, eol of its last group
     if (!v1_ || s1_take) {
-      const bool first_group = ib.g == 0;
-      const std::uint8_t sof = first_group ? ib.sof : b1_.sof;
+      const std::uint8_t sof = ib.g == 0 ? ib.sof : b1_.sof;
       b1_ = ib;
       b1_.sof = sof;
     }
@@ -481,7 +479,6 @@ void MinFindModel::tick(std::uint64_t) {
   } else if (s1_take) {
     v1_ = false;
   }
-  reg_.apply(out_fire, push, pb);
   mark(in_fire, valid && !in_fire);
 }
 
@@ -541,29 +538,28 @@ void MergeModel::tick(std::uint64_t) {
     }
   }
   bool take = false, push = false, stalled = false;
-  Beat pb;
   if (gi >= 0) {
     const Group& g = groups_[static_cast<std::size_t>(gi)];
     if (all_valid(g)) {
       const Beat& h = in[g.inputs.front()].Peek();
       const bool core = h.y >= g.y0 && h.y < g.y1;
       if (!core || !reg_.full()) {
-        std::vector<Beat> got(g.inputs.size());
-        std::vector<const MfExt*> parts;
+        parts_.clear();  // the heads, valid until the edge
         for (std::size_t j = 0; j < g.inputs.size(); ++j) {
-          in[g.inputs[j]].PopNB(got[j]);
-          if (got[j].x != h.x || got[j].y != h.y) {
+          const Beat& got = in[g.inputs[j]].Take();
+          if (got.x != h.x || got.y != h.y) {
             throw chan::ChannelError("merge '" + name() + "': inputs out of step at (" +
                                      std::to_string(h.x) + ", " + std::to_string(h.y) + ")");
           }
-          parts.push_back(&got[j].mf);
+          parts_.push_back(&got.mf);
         }
         take = true;
         if (core) {
+          Beat& pb = reg_.push_slot();
           pb = h;
           pb.sof = h.x == 0 && h.y == 0;
           pb.mf = MfExt{};
-          pb.mf.mf = g.inputs.size() == 1 ? got[0].mf.mf : merge_subranges(parts, g.n);
+          pb.mf.mf = g.inputs.size() == 1 ? parts_[0]->mf : merge_subranges(parts_, g.n);
           push = true;
         }
         if (h.eol) {
@@ -577,7 +573,7 @@ void MergeModel::tick(std::uint64_t) {
       }
     }
   }
-  reg_.apply(out_fire, push, pb);
+  reg_.apply(out_fire, push);
   mark(take, stalled);
 }
 
@@ -619,8 +615,7 @@ void DspLinkModel::tick(std::uint64_t now) {
   const bool valid = in.Valid();
   const bool take = valid && allowed;
   if (take) {
-    Beat b;
-    in.PopNB(b);
+    const Beat& b = in.Take();
     if (beats_per_cycle_ > 0) tokens_ -= 1.0;
     ++beats_;
     auto it = open_.find(b.frame);

@@ -86,6 +86,17 @@ struct Reg2 {
     if (pop) rd ^= 1;
     cnt += int(push) - int(pop);
   }
+  void pop(bool pop) {
+    if (pop) rd ^= 1;
+    cnt -= int(pop);
+  }
+  /// Where a push of this edge goes (before apply(pop, true) commits it): the free slot (a
+  /// popped head is another slot unless the register is empty).
+  Beat& push_slot() { return m[static_cast<std::size_t>((rd + cnt) & 1)]; }
+  void apply(bool pop, bool push) {
+    if (pop) rd ^= 1;
+    cnt += int(push) - int(pop);
+  }
 };
 
 /// \brief Frame-buffer credits between the digitizer and the geometry-compensation units: a
@@ -214,15 +225,16 @@ class GcModel : public Unit {
   int cnt_ = 0;
   int extra_ = 0;            ///< compact stages K1..K5 between S0 and S1 (0 with full tables)
   int fifo_depth_ = 0;       ///< beats::kGcFifoDepth + extra_
-  std::vector<Stage> pipe_;  ///< S0, the extra_ compact stages, S1, S2, S3
+  std::vector<Stage> pipe_;  ///< a ring: S0, the extra_ compact stages, S1, S2, S3 from head_
+  std::size_t head_ = 0;
   /// Table memory bandwidth (docs/cost.md): a beat issues when credit_ >= cost_ (its table
   /// bytes x clock Hz); every cycle adds rate_ (bytes/s). 0: no limit.
   std::uint64_t rate_ = 0, cost_ = 0, credit_ = 0;
   std::array<Beat, 16> fifo_{};
   int frd_ = 0, fcnt_ = 0;
   std::uint32_t frame_no_ = 0;
-  /// The S0 stage of the slot issued now (pixel ix_, iy_, group g_).
-  Stage issue_stage(std::uint64_t now, bool last, bool eol, bool eop);
+  /// Fills s0, the S0 stage of the slot issued now (pixel ix_, iy_, group g_).
+  void issue_stage(Stage& s0, std::uint64_t now, bool last, bool eol, bool eop);
   /// The issue position after a slot: next group, pixel, row, or the next frame's buffer.
   void advance_issue(bool eop, bool last);
 };
@@ -319,6 +331,7 @@ class MergeModel : public Unit {
   };
   std::vector<Input> inputs_;
   std::vector<Group> groups_;
+  std::vector<const MfExt*> parts_;  ///< scratch of tick(): the heads of a group
   int W_, H_;
   int locked_ = -1;
   std::size_t rr_ = 0;

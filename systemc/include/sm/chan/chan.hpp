@@ -116,6 +116,14 @@ class Buffer : public Channel {
     if (!PopNB(b)) throw ChannelError("buffer '" + name_ + "': pop from an empty FIFO");
     return b;
   }
+  /// Pops the head (Valid() must hold) without copying it: the reference stays valid until the
+  /// edge (a push of the same cycle writes another slot: the head's only when the FIFO is empty).
+  const T& Take() {
+    if (!Valid()) throw ChannelError("buffer '" + name_ + "': pop from an empty FIFO");
+    if (popped_) throw ChannelError("buffer '" + name_ + "': two pops in one cycle");
+    popped_ = true;
+    return mem_[rptr_];
+  }
   void Reset() {
     rptr_ = wptr_ = cnt_ = 0;
     pushed_ = popped_ = false;
@@ -163,6 +171,7 @@ class In {
   bool Valid() const { return buf_->Valid(); }
   const T& Peek() const { return buf_->Peek(); }
   bool PopNB(T& beat) { return buf_->PopNB(beat); }
+  const T& Take() { return buf_->Take(); }
   T Pop() { return buf_->Pop(); }
   void Reset() { buf_->Reset(); }
   Buffer<T>* buffer() const { return buf_; }
