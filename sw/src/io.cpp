@@ -230,6 +230,15 @@ cv::Mat to_mat(const Image<std::uint16_t>& img) {
   return m;
 }
 
+Image<std::uint16_t> downscale_gt(const Image<std::uint16_t>& gt, int f) {
+  if (f == 1) return gt;
+  Image<std::uint16_t> out(gt.width() / f, gt.height() / f);
+  for (int y = 0; y < out.height(); ++y) {
+    for (int x = 0; x < out.width(); ++x) out.at(x, y) = gt.at(x * f + f / 2, y * f + f / 2);
+  }
+  return out;
+}
+
 RgbImage downscale(const RgbImage& img, int factor) {
   if (factor < 1 || factor > 8) {
     throw std::invalid_argument("downscale = " + std::to_string(factor) +

@@ -29,6 +29,9 @@ RgbImage rgb_from_mat(const cv::Mat& bgr);        ///< CV_8UC3 or CV_8UC1 input
 /// Area-averaged downscale by an integer factor (1 = unchanged), as cv::resize INTER_AREA; a factor
 /// outside [1, 8] or larger than the image throws std::invalid_argument.
 RgbImage downscale(const RgbImage& img, int factor);
+/// Ground truth downscaled by an integer factor: the sample nearest each block centre (values
+/// unchanged: divide them by the factor, i.e. multiply the ground-truth scale by it).
+Image<std::uint16_t> downscale_gt(const Image<std::uint16_t>& gt, int factor);
 
 /// Writes one PNG all or nothing (an OutputTransaction of one file, sm/sw/output.hpp).
 void write_png(const std::string& path, const cv::Mat& img);
