@@ -463,7 +463,7 @@ void MinFindModel::tick(std::uint64_t) {
     pb.eop = 0;
     pb.g = 0;
     if (sub_ == nullptr) sub_ = &data_.sub_image(d0_, d1_);
-    pb.mf = sub_->at(b1_.x, b1_.y);
+    pb.mf = &sub_->at(b1_.x, b1_.y);
   }
   reg_.apply(out_fire, push);
   if (in_fire) {
@@ -551,15 +551,17 @@ void MergeModel::tick(std::uint64_t) {
             throw chan::ChannelError("merge '" + name() + "': inputs out of step at (" +
                                      std::to_string(h.x) + ", " + std::to_string(h.y) + ")");
           }
-          parts_.push_back(&got.mf);
+          parts_.push_back(got.mf);
         }
         take = true;
         if (core) {
           Beat& pb = reg_.push_slot();
           pb = h;
           pb.sof = h.x == 0 && h.y == 0;
-          pb.mf = MfExt{};
-          pb.mf.mf = g.inputs.size() == 1 ? parts_[0]->mf : merge_subranges(parts_, g.n);
+          if (!ring_.ready()) ring_.reserve(in_flight(out));
+          MfExt m;
+          m.mf = g.inputs.size() == 1 ? parts_[0]->mf : merge_subranges(parts_, g.n);
+          pb.mf = ring_.put(m);
           push = true;
         }
         if (h.eol) {
@@ -635,8 +637,8 @@ void DspLinkModel::tick(std::uint64_t now) {
                                " received twice or outside the image");
     }
     p.seen[i] = 1;
-    p.img.at(b.x, b.y) = b.mf.mf;
-    if (b.mf.mf != data_.golden().at(b.x, b.y)) {
+    p.img.at(b.x, b.y) = b.mf->mf;
+    if (b.mf->mf != data_.golden().at(b.x, b.y)) {
       if (mismatches_ == 0) first_x_ = b.x, first_y_ = b.y;
       ++mismatches_;
     }

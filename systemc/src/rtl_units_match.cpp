@@ -294,6 +294,7 @@ class RtlMinFind
   using M = typename MatchModels<P>::MinFind;
   using Base = RtlMatch<M, P, std::remove_reference_t<decltype(M::ssad_data_i)>>;
   using Base::m_, Base::in, Base::data_, Base::d0_, Base::d1_;
+  MfRing ring_;  ///< the MfExt of its beats in flight (the RTL's MinFindOut, golden extras)
 
  public:
   RtlMinFind(const std::string& name, const Board& b, const Slot& s, const FrameData& data,
@@ -331,12 +332,14 @@ class RtlMinFind
     mf.right = static_cast<std::uint32_t>(field<kRight>(p));
     mf.second = static_cast<std::uint32_t>(field<kSecond>(p));
     // the sub-range values the merge needs are not RTL outputs yet: from the golden model
-    b.mf = data_.sub(d0_, d1_, b.x, b.y);
-    if (this->full() && mf != b.mf.mf) {
-      this->mismatch("min-finder disp/best/left/right/second", b.x, b.y, mf.disp, b.mf.mf.disp,
+    MfExt e = data_.sub(d0_, d1_, b.x, b.y);
+    if (this->full() && mf != e.mf) {
+      this->mismatch("min-finder disp/best/left/right/second", b.x, b.y, mf.disp, e.mf.disp,
                      mf.disp);
     }
-    b.mf.mf = mf;
+    e.mf = mf;
+    if (!ring_.ready()) ring_.reserve(in_flight(this->out));
+    b.mf = ring_.put(e);
     return b;
   }
 };

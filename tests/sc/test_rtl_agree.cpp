@@ -22,6 +22,7 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -58,6 +59,7 @@ class Source : public sm::chan::Clocked {
 struct Got {
   std::uint64_t cycle;
   Beat b;
+  std::optional<MfExt> mf;  ///< *b.mf when it was taken (the producer reuses its storage)
 };
 
 /// Takes beats with random back-pressure and records the cycle of each.
@@ -67,7 +69,10 @@ class Sink : public sm::chan::Clocked {
   void tick(std::uint64_t now) override {
     const bool go = go_(gen_);
     Beat b;
-    if (go && in.PopNB(b)) got.push_back({now, b});
+    if (go && in.PopNB(b)) {
+      got.push_back({now, b, b.mf ? std::optional<MfExt>(*b.mf) : std::nullopt});
+      got.back().b.mf = nullptr;
+    }
   }
   BeatIn in;
   std::vector<Got> got;
@@ -286,7 +291,8 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
   run_until(k, model, rtl, want, 200000);
   require_no_more(k, model, rtl, want);
   require_same_beats(model, rtl, want, [](const Got& m, const Got& r) {
-    return same_position(m, r) && m.b.mf.mf == r.b.mf.mf;
+    return same_position(m, r) && m.mf.has_value() == r.mf.has_value() &&
+           (!m.mf || m.mf->mf == r.mf->mf);
   });
   // the activity counters agree too, and mean what docs/board.md says: a matching unit is busy
   // once per beat of input (the SSAD: per sequencer slot, flush slots included), so over whole

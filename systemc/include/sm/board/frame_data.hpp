@@ -38,13 +38,35 @@ MinFindOut merge_subranges(const std::vector<const MfExt*>& parts, const std::ve
 
 /// \brief One beat on any board stream. Matching-stream beats carry their position (x, y, group)
 /// and markers; the models look their data up in FrameData. Pixel and code beats carry the values
-/// of every camera; min-finder beats carry MfExt.
+/// of every camera; min-finder beats point to their MfExt (null on other streams), which lives
+/// while the beat is in flight: in FrameData (the models' golden values) or in the producer's
+/// MfRing.
 struct Beat {
   std::uint32_t frame = 0;
   std::uint16_t x = 0, y = 0, g = 0;
   std::uint8_t sof = 0, eol = 0, eop = 0;
   std::array<std::uint8_t, 6> v{};
-  MfExt mf;
+  const MfExt* mf = nullptr;
+};
+
+/// \brief Where a unit that computes its min-finder values keeps them for its beats in flight: a
+/// ring as long as the beats its output can hold (the largest FIFO it feeds plus its registers),
+/// so a value is overwritten only after its beat has been taken (consumers read it when they pop).
+class MfRing {
+ public:
+  /// capacity: beats that can be in flight at once (>= 1).
+  void reserve(std::size_t capacity) { ring_.assign(capacity, MfExt{}); }
+  bool ready() const { return !ring_.empty(); }
+  const MfExt* put(const MfExt& v) {
+    ring_[next_] = v;
+    const MfExt* p = &ring_[next_];
+    next_ = next_ + 1 == ring_.size() ? 0 : next_ + 1;
+    return p;
+  }
+
+ private:
+  std::vector<MfExt> ring_;
+  std::size_t next_ = 0;
 };
 
 /// \brief Golden data of the input frame (every simulated frame uses the same input). The golden

@@ -22,6 +22,14 @@ namespace sm::board {
 
 using BeatIn = chan::In<Beat>;
 using BeatOut = chan::Out<Beat>;
+
+/// Beats of a producer that can be in flight at once (an MfRing's length): the largest FIFO its
+/// output feeds, plus its output registers and the beat of this cycle, with room to spare.
+inline std::size_t in_flight(const BeatOut& out) {
+  std::size_t cap = 0;
+  for (const auto* b : out.buffers()) cap = std::max<std::size_t>(cap, b->capacity());
+  return cap + 8;
+}
 using BeatBuffer = chan::Buffer<Beat>;
 
 /// Own cycles per frame of a SAD or a min-finder: one input beat per cycle, W x rows x G beats
@@ -332,6 +340,7 @@ class MergeModel : public Unit {
   std::vector<Input> inputs_;
   std::vector<Group> groups_;
   std::vector<const MfExt*> parts_;  ///< scratch of tick(): the heads of a group
+  MfRing ring_;                      ///< the merged values of its beats in flight
   int W_, H_;
   int locked_ = -1;
   std::size_t rr_ = 0;
