@@ -272,7 +272,12 @@ void BoardSim::stalled(std::uint64_t now) const {
 Report BoardSim::run_direct(const std::function<void(std::uint64_t, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
-    kernel_.step();
+    // kernel_.step() with the channels' commits called directly (the same modules and channels)
+    const std::uint64_t t = kernel_.now();
+    for (const auto& u : units_) u->tick(t);
+    for (const auto& b : buffers_) b->BeatBuffer::commit(t);
+    gate_.commit(t);
+    kernel_.advance();
     if (after_edge()) break;
     const std::uint64_t now = kernel_.now();
     if (progress && (now & 65535) == 0) progress(now, sink_->frames_done());

@@ -622,11 +622,13 @@ void DspLinkModel::tick(std::uint64_t now) {
     ++beats_;
     auto it = open_.find(b.frame);
     if (it == open_.end()) {
-      it = open_
-               .emplace(b.frame,
-                        Partial{Image<MinFindOut>(W_, H_),
-                                std::vector<std::uint8_t>(std::size_t(W_) * std::size_t(H_), 0), 0})
-               .first;
+      if (spare_.empty()) {  // every pixel is written before a frame is done: no clearing
+        spare_.push_back(Partial{Image<MinFindOut>(W_, H_),
+                                 std::vector<std::uint8_t>(std::size_t(W_) * std::size_t(H_), 0),
+                                 0});
+      }
+      it = open_.emplace(b.frame, std::move(spare_.back())).first;
+      spare_.pop_back();
       first_.push_back(now);
     }
     Partial& p = it->second;
@@ -644,7 +646,12 @@ void DspLinkModel::tick(std::uint64_t now) {
     }
     if (++p.count == std::uint64_t(W_) * std::uint64_t(H_)) {
       done_.push_back(now);
-      last_ = std::move(p.img);
+      std::swap(last_, p.img);  // the previous last frame's storage is reused
+      if (!p.img.empty()) {
+        std::fill(p.seen.begin(), p.seen.end(), std::uint8_t{0});
+        p.count = 0;
+        spare_.push_back(std::move(p));
+      }
       open_.erase(it);
     }
   }

@@ -126,13 +126,19 @@ struct FrameGate : chan::Channel {
   void take() {
     for (int& c : credits) --c;
   }
-  void release(int i) { ++released[static_cast<std::size_t>(i)]; }
-  void commit(std::uint64_t) override {
+  void release(int i) {
+    ++released[static_cast<std::size_t>(i)];
+    any = true;
+  }
+  void commit(std::uint64_t) final {
+    if (!any) return;
     for (std::size_t i = 0; i < credits.size(); ++i) {
       credits[i] += released[i];
       released[i] = 0;
     }
+    any = false;
   }
+  bool any = false;  ///< a release since the last edge
 };
 
 /// \brief Cameras in lock step and the digitizer (sm_digitizer: 1-cycle stream register). Pixel
@@ -378,6 +384,7 @@ class DspLinkModel : public Unit {
     std::uint64_t count = 0;
   };
   std::map<std::uint32_t, Partial> open_;  // frames being received (stripes may interleave them)
+  std::vector<Partial> spare_;             // finished frames' storage, reused
   Image<MinFindOut> last_;
   std::uint64_t beats_ = 0, mismatches_ = 0;
   int first_x_ = -1, first_y_ = -1;

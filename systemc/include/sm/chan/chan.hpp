@@ -129,7 +129,7 @@ class Buffer : public Channel {
     pushed_ = popped_ = false;
   }
 
-  void commit(std::uint64_t now) override {
+  void commit(std::uint64_t now) final {
     if (cnt_ == cap_) ++full_cycles_;
     if (pushed_) {
       wptr_ = wptr_ + 1 == cap_ ? 0 : wptr_ + 1;
@@ -231,6 +231,8 @@ class Kernel {
     for (Channel* c : channels_) c->commit(now_);
     ++now_;
   }
+  /// The clock alone, for a loop that ticks the modules and commits every channel itself.
+  void advance() { ++now_; }
 
  private:
   std::vector<Clocked*> modules_;
