@@ -307,8 +307,9 @@ void GcModel::tick(std::uint64_t now) {
   if (out_pop) out.PushNB(fifo_[static_cast<std::size_t>(frd_)]);
   // ---- next state: the pipe is a ring, S_k at pipe_[(head_ + k) % size]
   const std::size_t L = pipe_.size();
-  const Stage& s3 = pipe_[(head_ + L - 1) % L];
-  const Stage& s2 = pipe_[(head_ + L - 2) % L];
+  const std::size_t i3 = head_ == 0 ? L - 1 : head_ - 1;  // (head_ + L - 1) % L, no division
+  const Stage& s3 = pipe_[i3];
+  const Stage& s2 = pipe_[i3 == 0 ? L - 1 : i3 - 1];
   std::array<Buf, 2> st = st_;
   if (wr_done) {
     st[static_cast<std::size_t>(wsel_)] = Buf::Stored;
@@ -330,7 +331,7 @@ void GcModel::tick(std::uint64_t now) {
   fcnt_ += int(s3.v) - int(out_pop);
   cnt_ += int(issue) - int(out_pop);
   // shift: S3's slot becomes the new S0
-  head_ = (head_ + L - 1) % L;
+  head_ = i3;
   Stage& s0 = pipe_[head_];
   s0.v = false;
   if (issue) {
