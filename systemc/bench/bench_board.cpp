@@ -3,13 +3,16 @@
 //   1. the default board (configs/default.yaml), cycle models, SystemC engine and plain loop;
 //   2. the matching chain SAD -> SSAD -> min-finder at 40 x 24, 16 disparities, 8 lanes, 6 cameras
 //      (the size of the Verilated models): plain Verilator (the three units of sm_match_bench_p8
-//      wired in a C++ loop), the same RTL in the board's SystemC wrappers, and the cycle models.
+//      wired in a C++ loop), the same RTL in the board's SystemC wrappers, and the cycle models;
+//   3. the scaled board with 1, 4 and 8 matching chains on the plain loop.
 // SystemC elaborates once per process, so every SystemC figure is measured in a forked child.
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -143,6 +146,34 @@ void bench_engines(const std::string& cfg) {
   }
 }
 
+/// The scaled board (640 x 480, 3 cameras, 64 disparities, 8 lanes, 200 MHz) with 1, 4 and 8
+/// matching chains on the plain loop, 6 frames each, forked and interleaved, best of 3: the
+/// simulation speed as the chains grow (the golden set-up is not timed).
+void bench_chains() {
+  std::ifstream f(std::string(SM_CONFIGS) + "/scaled.yaml");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<int> chains{1, 4, 8};
+  std::vector<double> best(chains.size(), 0);
+  std::vector<std::uint64_t> cycles(chains.size(), 0);
+  for (int rep = 0; rep < 3; ++rep) {
+    for (std::size_t i = 0; i < chains.size(); ++i) {
+      const Run r = forked([&] {
+        Board b = parse_board(apply_overrides(
+            text, {{"matching.chains", std::to_string(chains[i])}, {"board.frames", "6"}}));
+        auto sim = make(b);
+        return run_of(sim->run_direct());
+      });
+      best[i] = std::max(best[i], r.cycles_per_s);
+      cycles[i] = r.cycles;
+    }
+  }
+  for (std::size_t i = 0; i < chains.size(); ++i) {
+    std::printf("  %-52s %8.2f M cycles/s  (%llu cycles; %.2fx the 1-chain board)\n",
+                ("board 'scaled', " + std::to_string(chains[i]) + " chains, plain loop").c_str(),
+                best[i] / 1e6, static_cast<unsigned long long>(cycles[i]), best[i] / best[0]);
+  }
+}
+
 #ifdef SM_BOARD_HAVE_MATCH_RTL
 /// The GC beats of one frame of the 6-camera, 8-lane chain board, packed as sm_sad reads them
 /// (sm::beats::gc_bits; the header on top).
@@ -257,5 +288,6 @@ int main(int argc, char** argv) {
   bench_plain_verilator();
   bench_chain_boards();
 #endif
+  bench_chains();
   return 0;
 }
