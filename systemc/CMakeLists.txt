@@ -42,7 +42,8 @@ file(READ ${SM_COST_DIR}/energy.json SM_COST_ENERGY)
 configure_file(src/cost_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/cost_data.cpp @ONLY)
 add_library(sm_board STATIC src/config_parse.cpp src/config_check.cpp src/kinds.cpp
             src/frame_data.cpp src/models.cpp src/board.cpp src/plot.cpp src/wave.cpp
-            src/cost.cpp src/cost_lib.cpp ${CMAKE_CURRENT_BINARY_DIR}/cost_data.cpp)
+            src/cost.cpp src/cost_lib.cpp src/analytic.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/cost_data.cpp)
 target_include_directories(sm_board PUBLIC include)
 target_link_libraries(sm_board PUBLIC sm_golden yaml-cpp sm_sw nlohmann_json::nlohmann_json
                       PRIVATE sm_fst sm_warnings)
@@ -99,7 +100,8 @@ if(TARGET sm_test_main)
   add_executable(test_sc ${SM_SC_TESTS}/test_config.cpp ${SM_SC_TESTS}/test_chan.cpp
                  ${SM_SC_TESTS}/test_board.cpp ${SM_SC_TESTS}/test_rtl_agree.cpp
                  ${SM_SC_TESTS}/test_report.cpp ${SM_SC_TESTS}/test_report_plot.cpp
-                 ${SM_SC_TESTS}/test_kinds.cpp ${SM_SC_TESTS}/test_cost.cpp)
+                 ${SM_SC_TESTS}/test_kinds.cpp ${SM_SC_TESTS}/test_cost.cpp
+                 ${SM_SC_TESTS}/test_analytic.cpp)
   target_link_libraries(test_sc PRIVATE sm_test_main sm_board_rtl sm_warnings)
   target_compile_definitions(test_sc PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
                              SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")

@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: MIT
+// The closed-form cycles per frame (docs/board.md "Analytic mode"), derived from the cycle models
+// of models.cpp: the digitizer's camera period, each chain's gc issue and SSAD sequencer slots,
+// the merge's beats and the host link's token rate.
+#include "sm/board/analytic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "sm/board/cost.hpp"
+#include "sm/golden/beats.hpp"
+
+namespace sm::board {
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0, double e = 0,
+                double g = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d, e, g);
+  return buf;
+}
+
+using u64 = std::uint64_t;
+
+/// Cycles from the front's last code leaving it to the gc's first issue of the frame, on top of
+/// the link registers (see docs/board.md \"Analytic mode\").
+constexpr u64 kStoreCycles = 19;
+/// Cycles from a gc issue to the SSAD taking that beat, on top of the link registers.
+constexpr u64 kIssueToSsad = 8;
+
+}  // namespace
+
+namespace {
+
+/// One matching chain as the recurrence sees it (its gc, SAD and SSAD slots).
+struct ChainModel {
+  u64 W = 0, rows = 0, G = 0, r = 0;
+  u64 beats = 0;  ///< N = W rows G beats its gc issues per frame
+  u64 slots = 0;  ///< M = G (W rows + r (W + rows)) SSAD sequencer slots per frame
+  u64 ahead = 0;  ///< Q: beats the gc can issue before the SSAD has taken them
+  u64 extra = 0;  ///< the compact table's 5 more gc pipeline stages (0 for the full table)
+  /// The SSAD slot (from the frame's first) that takes input beat m of a frame: rows above r
+  /// have W slots, the others W + r (the r flush columns).
+  u64 slot_of(u64 m) const {
+    const u64 p = m / G, g = m % G, y = p / W, x = p % W;
+    const u64 pos = y < r ? y * W + x : r * W + (y - r) * (W + r) + x;
+    return pos * G + g;
+  }
+};
+
+/// The slot of kind `k` that `from`'s output feeds (the chain's next module).
+const Slot* next_slot(const Board& b, const Slot& from) {
+  for (const Route& rt : b.routes) {
+    if (rt.from_slot != from.name || rt.to.empty()) continue;
+    return &b.slot(rt.to.front().first);
+  }
+  return nullptr;
+}
+
+std::vector<ChainModel> chain_models(const Board& b) {
+  std::vector<ChainModel> out;
+  const u64 L = u64(b.link_latency);
+  for (const Slot& s : b.slots) {
+    if (s.kind != Kind::Gc) continue;
+    const Slot* sad = next_slot(b, s);
+    const Slot* ssad = sad != nullptr ? next_slot(b, *sad) : nullptr;
+    ChainModel c;
+    c.W = u64(b.width);
+    c.rows = u64(matching_rows(b, s));
+    c.G = u64(lane_groups(s));
+    c.r = u64(window_radius(b));
+    c.beats = c.W * c.rows * c.G;
+    c.slots = c.G * (c.W * c.rows + c.r * (c.W + c.rows));
+    c.extra = s.compact ? 5 : 0;
+    // the gc's credit counter (its output FIFO) and the two FIFOs to the SSAD, link registers in
+    c.ahead = u64(beats::kGcFifoDepth) + c.extra + 2 * L;
+    c.ahead += sad != nullptr ? u64(sad->fifo_depth) : 0;
+    c.ahead += ssad != nullptr ? u64(ssad->fifo_depth) : 0;
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
+  const u64 W = u64(b.width), H = u64(b.height), R = u64(b.params.log_size / 2);
+  const u64 L = u64(b.link_latency);
+  const double ratio = b.clock_mhz / b.pixel_clock_mhz;
+  const u64 cam = u64(std::ceil(double(b.camera_frame_clocks()) * ratio - 1e-9));
+  // the digitizer's last pixel of a frame, from the frame's start
+  const u64 last_pixel = u64(std::floor(double((H - 1) * (W + u64(b.h_blank)) + (W - 1)) * ratio + 1e-9));
+  // the gc can issue once the front's last code is stored: R W + R codes follow the last pixel
+  const u64 stored = last_pixel + R * W + R + 2 * L + kStoreCycles;
+  const std::vector<ChainModel> ch = chain_models(b);
+  const std::size_t C = ch.size(), F = std::size_t(std::max(frames, 0));
+  std::vector<u64> done(F, 0);
+  std::vector<u64> last_issue(C, 0), ssad_end(C, 0);
+  std::vector<std::vector<u64>> release(F, std::vector<u64>(C, 0));
+  const bool live = b.camera_mode == "live";
+  u64 start = 0, tick = 0;
+  for (std::size_t f = 0; f < F; ++f) {
+    u64 free_at = 0;  // both frame buffers of every gc: frame f - 2's released
+    if (f >= 2) {
+      for (std::size_t c = 0; c < C; ++c) free_at = std::max(free_at, release[f - 2][c]);
+    }
+    if (live) {  // the next camera frame that finds a free buffer
+      if (f > 0) ++tick;
+      tick = std::max(tick, (free_at + cam - 1) / cam);
+      start = tick * cam;
+    } else {
+      start = f == 0 ? 0 : std::max(start + cam, free_at);
+    }
+    for (std::size_t c = 0; c < C; ++c) {
+      const ChainModel& m = ch[c];
+      const u64 issue0 = f == 0 ? start + stored : std::max(start + stored, last_issue[c] + 1);
+      const u64 arrive = issue0 + kIssueToSsad + 2 * L + m.extra;
+      const u64 first = f == 0 ? arrive : std::max(ssad_end[c] + 1, arrive);
+      ssad_end[c] = first + m.slots - 1;
+      last_issue[c] = issue0 + m.beats - 1;
+      if (m.beats > m.ahead) {  // the gc waits for the SSAD to take its beats
+        last_issue[c] = std::max(last_issue[c], first + m.slot_of(m.beats - 1 - m.ahead) + 1);
+      }
+      release[f][c] = last_issue[c] + m.extra;
+      done[f] = std::max(done[f], ssad_end[c]);
+    }
+  }
+  return done;
+}
+
+namespace {
+
+/// The terms: every part's own cycles per frame.
+std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string>& not_modelled) {
+  std::vector<AnalyticTerm> t;
+  const u64 W = u64(b.width), H = u64(b.height), r = u64(window_radius(b));
+  const double ratio = b.clock_mhz / b.pixel_clock_mhz;
+  const u64 cam = u64(std::ceil(double(b.camera_frame_clocks()) * ratio - 1e-9));
+  t.push_back({"camera", cam,
+               fmt("ceil((%g + %g) x (%g + %g) x %g MHz / %g MHz)", double(W), b.h_blank,
+                   double(H), b.v_blank, b.clock_mhz) +
+                   fmt(" / %g MHz)", b.pixel_clock_mhz)});
+  t.push_back({"front", W * H, fmt("%g x %g beats", double(W), double(H))});
+  u64 merge_rows = 0;
+  std::vector<std::pair<int, int>> stripes;
+  bool merge = false;
+  for (const Slot& s : b.slots) {
+    merge = merge || s.kind == Kind::Merge;
+    const bool matching = s.kind == Kind::Gc || s.kind == Kind::Ssad;
+    const u64 rows = matching ? u64(matching_rows(b, s)) : 0;
+    const u64 G = matching ? u64(lane_groups(s)) : 0;
+    if (s.kind == Kind::Ssad) {
+      t.push_back({s.name, G * (W * rows + r * (W + rows)),
+                   fmt("ceil(%g / %g) = %g groups x (%g x %g", s.d1 - s.d0, s.lanes, double(G),
+                       double(W), double(rows)) +
+                       fmt(" + %g x (%g + %g)) slots", double(r), double(W), double(rows))});
+      if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) ==
+          stripes.end()) {
+        stripes.push_back({s.y0, s.y1});
+        merge_rows += rows;
+      }
+    }
+    if (s.kind == Kind::Gc && s.table_ports > 0) {
+      const u64 reads = 1 + u64(s.lanes) * u64(b.cameras - 1);
+      const u64 ii = (reads + u64(s.table_ports) - 1) / u64(s.table_ports);
+      if (ii > 1) {
+        t.push_back({s.name, W * rows * G * ii,
+                     fmt("%g x %g rows x %g groups x ceil(%g reads / %g ports)", double(W),
+                         double(rows), double(G), double(reads), s.table_ports)});
+        not_modelled.push_back(s.name + ".table_ports = " + std::to_string(s.table_ports));
+      }
+    }
+    if (s.kind == Kind::Gc && s.memory) {
+      const double beat = gc_beat_table_bytes(b, s), clk = b.clock_mhz * 1e6;
+      const double per_s = std::min(s.memory->mbytes_s * 1e6 / beat, clk);
+      t.push_back({s.name + " memory", u64(std::ceil(double(W * rows * G) * clk / per_s - 1e-9)),
+                   fmt("%g beats x %g MHz / min(%g MB/s / %g bytes per beat, clock)",
+                       double(W * rows * G), b.clock_mhz, s.memory->mbytes_s, beat)});
+      not_modelled.push_back(s.name + " memory bandwidth");
+    }
+    if (s.kind == Kind::DspLink && s.link_mbytes_s > 0) {
+      const double bytes = (beat_bits(Stream::MinFind, b.cameras, 1, false) + 7) / 8;
+      const double per_cycle = std::min(1.0, s.link_mbytes_s / (bytes * b.clock_mhz));
+      t.push_back({"link", u64(std::ceil(double(W * H) / per_cycle - 1e-9)),
+                   fmt("%g x %g results / (%g MB/s / (%g bytes x clock))", double(W), double(H),
+                       s.link_mbytes_s, bytes)});
+      not_modelled.push_back(s.name + ".link_mbytes_s = " + fmt("%g", s.link_mbytes_s));
+    }
+  }
+  if (merge) t.push_back({"merge", W * merge_rows, fmt("%g x %g beats", double(W), double(merge_rows))});
+  if (stripes.size() > 1) not_modelled.push_back("the merge's line arbitration between stripes");
+  return t;
+}
+
+}  // namespace
+
+Analytic analytic_frame(const Board& b) {
+  if (b.frames < 2) throw std::invalid_argument("board.frames = " + std::to_string(b.frames) + ": a frame rate needs at least 2 frames");
+  Analytic a;
+  a.terms = analytic_terms(b, a.not_modelled);
+  for (const Slot& s : b.slots) {
+    if (s.kind != Kind::Digitizer && s.fifo_depth + b.link_latency < b.link_latency + 2) {
+      a.not_modelled.push_back(s.name + " input FIFO depth " + std::to_string(s.fifo_depth) + " (below 2 a FIFO cannot pass a beat every cycle)");
+    }
+  }
+  const auto top = std::max_element(
+      a.terms.begin(), a.terms.end(),
+      [](const AnalyticTerm& x, const AnalyticTerm& y) { return x.cycles < y.cycles; });
+  a.largest_term = top->cycles;
+  a.limit = top->name;
+  const std::vector<u64> ends = analytic_frame_ends(b, b.frames);
+  a.cycles_per_frame = double(ends.back() - ends.front()) / double(b.frames - 1);
+  if (a.cycles_per_frame < double(a.largest_term) && !a.not_modelled.empty()) {
+    a.cycles_per_frame = double(a.largest_term);
+  } else if (a.cycles_per_frame > double(a.largest_term)) {
+    a.limit = "frame buffers";
+  }
+  a.fps = b.clock_mhz * 1e6 / a.cycles_per_frame;
+  a.mpds = double(b.width) * b.height * b.params.disparities * a.fps / 1e6;
+  return a;
+}
+
+}  // namespace sm::board
