@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "sim_common.hpp"
+#include "sm/board/analytic.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/output.hpp"
 #include "sm/sw/post.hpp"
@@ -34,6 +35,7 @@ struct SimOptions {
   std::string out_dir = "out";
   std::string prefix = "sim";
   bool no_progress = false;
+  std::string mode = "simulate";  ///< simulate or analytic (docs/board.md "Analytic mode")
 };
 
 /// Refuses a --trace path that cannot be created, before the run: it must end in .fst and its
@@ -74,9 +76,56 @@ std::unique_ptr<sm::board::BoardSim> build(const sm::board::Board& b,
   }
 }
 
+/// simulate --mode analytic: the frame recurrence's figures, printed and in PREFIX_analytic.json.
+int analytic(const SimOptions& o, const sm::board::Board& b) {
+  if (!o.images.empty() || !o.trace.empty()) {
+    throw InputError(std::string(o.images.empty() ? "--trace" : "images") +
+                     " given with --mode analytic, which runs no simulation");
+  }
+  if (b.frames < 2) {
+    throw InputError("board.frames = " + std::to_string(b.frames) +
+                     ": --mode analytic gives a frame rate, which needs at least 2 frames");
+  }
+  const fs::path f = fs::path(o.out_dir) / (o.prefix + "_analytic.json");
+  sm::io::OutputTransaction::check_target(f);
+  const sm::board::Analytic a = sm::board::analytic_frame(b);
+  nlohmann::json terms = nlohmann::json::array();
+  std::printf("stereomachine simulate --mode analytic: board '%s' (%s)\n", b.name.c_str(),
+              b.source.c_str());
+  for (const auto& t : a.terms) {
+    terms.push_back({{"name", t.name}, {"cycles", t.cycles}, {"formula", t.formula}});
+    std::printf("  %-12s %12llu cycles/frame  %s%s\n", t.name.c_str(),
+                static_cast<unsigned long long>(t.cycles), t.formula.c_str(),
+                t.name == a.limit ? "  <- limit" : "");
+  }
+  std::printf(
+      "  cycles/frame %.2f over %d frames (limit: %s)   frame rate %.2f frames/s   %.1f "
+      "Mpds/s\n",
+      a.cycles_per_frame, b.frames, a.limit.c_str(), a.fps, a.mpds);
+  for (const auto& n : a.not_modelled) std::printf("  not modelled (an estimate): %s\n", n.c_str());
+  const nlohmann::json j{{"tool", "stereomachine simulate"},
+                         {"mode", "analytic"},
+                         {"board", b.name},
+                         {"frames", b.frames},
+                         {"cycles_per_frame", a.cycles_per_frame},
+                         {"fps", a.fps},
+                         {"mpds_per_s", a.mpds},
+                         {"limit", a.limit},
+                         {"largest_term", a.largest_term},
+                         {"terms", terms},
+                         {"not_modelled", a.not_modelled}};
+  sm::io::OutputTransaction out;
+  out.add(f.string(), j.dump(2) + "\n");
+  out.commit();
+  std::printf("  wrote %s\n", f.c_str());
+  return 0;
+}
+
 int cmd_simulate(const SimOptions& o) {
+  sm::board::app::check_mode(o.mode);
   const sm::board::Board b =
       sm::board::app::load(o.board, sm::board::app::parse_sets(o.sets), o.frames);
+  if (o.mode == "analytic") return analytic(o, b);
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   check_trace(o.trace);
   const fs::path dir(o.out_dir);
@@ -157,6 +206,7 @@ const sm::cli::Registrar kSimulate(
           ->capture_default_str()
           ->check(sm::cli::non_empty());
       sub.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
+      sm::board::app::add_mode_option(sub, o->mode);
       return [o, q] {
         o->quantum_given = q->count() > 0;
         return cmd_simulate(*o);

@@ -3,8 +3,11 @@
 // board (--board BASE --set key=v1,v2,... [--set ...]) and writes a table, JSON and a PNG plot of
 // frame rate and Mpds/s against the swept parameter. With the SystemC engine every point runs in
 // a forked child (SystemC elaborates once per process); --engine direct runs them in-process.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -15,6 +18,7 @@
 #include <unistd.h>
 
 #include "sim_common.hpp"
+#include "sm/board/analytic.hpp"
 #include "sm/board/plot.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/output.hpp"
@@ -32,6 +36,8 @@ struct SweepOptions {
   unsigned quantum = sm::board::app::kDefaultQuantum;
   bool quantum_given = false;  ///< --quantum on the command line
   std::string out_dir = "out/sweep";
+  std::string mode = "simulate";  ///< simulate or analytic (docs/board.md "Analytic mode")
+  unsigned seed = 1;              ///< picks the points an analytic sweep also simulates
 };
 
 struct Point {
@@ -68,6 +74,25 @@ json run_point(const Point& p, std::optional<int> frames, const std::string& eng
   sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
   const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
   return r.to_json();
+}
+
+/// One point in analytic mode: the report's figures from the frame recurrence, no simulation.
+json analytic_point(const Point& p, std::optional<int> frames) {
+  const sm::board::Board b = point_board(p, frames);
+  const sm::board::Analytic a = sm::board::analytic_frame(b);
+  const sm::board::Bound& lowest = sm::board::board_bounds(b).lowest();
+  json terms = json::array();
+  for (const auto& t : a.terms) {
+    terms.push_back({{"name", t.name}, {"cycles", t.cycles}, {"formula", t.formula}});
+  }
+  return json{{"mode", "analytic"},
+              {"cycles_per_frame", a.cycles_per_frame},
+              {"fps", a.fps},
+              {"mpds_per_s", a.mpds},
+              {"ratio", a.fps / lowest.fps},
+              {"bottleneck", a.limit},
+              {"analytic_terms", terms},
+              {"not_modelled", a.not_modelled}};
 }
 
 /// Runs one point in a child process; returns its report (or {"error": ...}).
@@ -227,7 +252,8 @@ struct SweepFiles {
   }
   /// Records point `r` (its status and, for a failed one, its error) and fills `sp` for the plot.
   void add(json& r, const sm::board::Bound& lowest, sm::board::SweepPoint& sp) {
-    const bool ok = !r.contains("error") && r["bit_exact"].get<bool>();
+    const bool analytic = r.value("mode", "") == "analytic";
+    const bool ok = !r.contains("error") && (analytic || r["bit_exact"].get<bool>());
     r["status"] = ok ? "ok" : "failed";
     r["bound_fps"] = lowest.fps;
     r["limit"] = lowest.name;
@@ -246,8 +272,11 @@ struct SweepFiles {
     sp.mpds = r["mpds_per_s"].get<double>();
     row(label, r["status"], num("%.0f", r["cycles_per_frame"].get<double>()), num("%.2f", *sp.fps),
         num("%.1f", *sp.mpds), bound, lowest.name, num("%.4f", r["ratio"].get<double>()),
-        r["bit_exact"].get<bool>() ? "yes" : "no", r["bottleneck"].get<std::string>(),
-        ok ? "" : r["error"].get<std::string>(), cost_columns(r));
+        analytic                     ? "-"
+        : r["bit_exact"].get<bool>() ? "yes"
+                                     : "no",
+        r["bottleneck"].get<std::string>(), ok ? "" : r["error"].get<std::string>(),
+        cost_columns(r));
   }
   static std::string num(const char* f, double v) {
     char b[64];
@@ -256,9 +285,59 @@ struct SweepFiles {
   }
 };
 
+/// An analytic sweep simulates a random 5 % of its points (at least 2, --seed picks them) and
+/// records each difference and the largest in the points, the table and the summary.
+json check_analytic(const std::vector<Point>& points, const SweepOptions& o, json& all,
+                    std::ostringstream& table) {
+  std::vector<std::size_t> idx(points.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::mt19937 rng(o.seed);
+  std::shuffle(idx.begin(), idx.end(), rng);
+  const std::size_t n =
+      std::min(points.size(), std::max<std::size_t>(2, (points.size() * 5 + 99) / 100));
+  idx.resize(n);
+  std::sort(idx.begin(), idx.end());
+  double worst = 0;
+  std::string worst_label;
+  json checked = json::array();
+  for (std::size_t i : idx) {
+    std::fprintf(stderr, "  simulating analytic point %s ...\n", points[i].label.c_str());
+    const json r = run_any(points[i], o);
+    json& a = all[i];
+    if (r.contains("error")) {
+      a["simulated_error"] = r["error"];
+      checked.push_back({{"label", points[i].label}, {"error", r["error"]}});
+      continue;
+    }
+    const double sim = r["cycles_per_frame"].get<double>();
+    const double diff = (a["cycles_per_frame"].get<double>() - sim) / sim;
+    a["simulated_cycles_per_frame"] = sim;
+    a["analytic_minus_simulated"] = diff;
+    checked.push_back({{"label", points[i].label},
+                       {"simulated_cycles_per_frame", sim},
+                       {"analytic_minus_simulated", diff}});
+    if (worst_label.empty() || std::abs(diff) > std::abs(worst)) {
+      worst = diff;
+      worst_label = points[i].label;
+    }
+  }
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "analytic check: %zu of %zu point(s) simulated (--seed %u); largest difference "
+                "%+.4f %% (analytic vs simulated cycles/frame) at %s\n",
+                n, points.size(), o.seed, 100 * worst,
+                worst_label.empty() ? "-" : worst_label.c_str());
+  table << line;
+  return json{{"simulated", checked},
+              {"largest_difference", worst},
+              {"largest_at", worst_label},
+              {"seed", o.seed}};
+}
+
 int cmd_sweep(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
+  sm::board::app::check_mode(o.mode);
   std::string xlabel;
   const std::vector<Point> points = sweep_points(o, xlabel);
   // check every point before running any (bad input: exit 2, nothing written)
@@ -273,25 +352,27 @@ int cmd_sweep(const SweepOptions& o) {
   json all = json::array();
   std::vector<sm::board::SweepPoint> plot;
   SweepFiles files(xlabel);
+  const bool analytic = o.mode == "analytic";
   for (std::size_t i = 0; i < points.size(); ++i) {
-    std::fprintf(stderr, "  sweep point %s ...\n", points[i].label.c_str());
-    json r = run_any(points[i], o);
+    if (!analytic) std::fprintf(stderr, "  sweep point %s ...\n", points[i].label.c_str());
+    json r = analytic ? analytic_point(points[i], o.frames) : run_any(points[i], o);
     r["label"] = points[i].label;
     sm::board::SweepPoint sp{points[i].label, {}, {}, lowest[i].fps, lowest[i].name};
     files.add(r, lowest[i], sp);
     plot.push_back(sp);
     all.push_back(r);
   }
+  json check;
+  if (analytic) check = check_analytic(points, o, all, files.table);
   if (files.failed > 0) {
     files.table << files.failed << " of " << points.size()
                 << " point(s) failed: see the status column\n";
   }
   const fs::path dir(o.out_dir);
-  const json summary{{"tool", "stereomachine sweep"},
-                     {"board", board_name},
-                     {"x", xlabel},
-                     {"failed", files.failed},
-                     {"points", all}};
+  json summary{
+      {"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel}, {"mode", o.mode},
+      {"failed", files.failed},        {"points", all}};
+  if (analytic) summary["analytic_check"] = check;
   sm::io::OutputTransaction out;  // all files or none
   out.add((dir / "sweep.txt").string(), files.table.str());
   out.add((dir / "sweep.csv").string(), files.csv.str());
@@ -317,6 +398,10 @@ const sm::cli::Registrar kSweep(
                      "frames per point, 2..1000 (overrides board.frames; a rate needs 2 frames)")
           ->check(sm::cli::in_range(2, 1000));
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
+      sm::board::app::add_mode_option(sub, o->mode);
+      sub.add_option("--seed", o->seed,
+                     "seed of the random choices: the points an analytic sweep also simulates")
+          ->capture_default_str();
       sub.add_option("-o,--out", o->out_dir, "output directory")
           ->capture_default_str()
           ->check(sm::cli::non_empty());

@@ -64,6 +64,22 @@ inline Report run_engine(BoardSim& sim, const std::string& engine, unsigned quan
   return r;
 }
 
+/// --mode, shared by simulate and sweep.
+inline void add_mode_option(CLI::App& sub, std::string& mode) {
+  sub.add_option("--mode", mode,
+                 "simulate (cycle by cycle) or analytic (the closed-form frame recurrence of "
+                 "docs/board.md \"Analytic mode\": cycles per frame, frame rate and limit without "
+                 "simulating; a sweep also simulates a random 5 % of its points)")
+      ->capture_default_str();
+}
+
+/// The --mode name.
+inline void check_mode(const std::string& mode) {
+  if (mode != "simulate" && mode != "analytic") {
+    throw cli::InputError("--mode = '" + mode + "' is not 'simulate' or 'analytic'");
+  }
+}
+
 /// The --engine name and whether --quantum applies (its range is the option's own check).
 inline void check_engine(const std::string& engine, unsigned quantum, bool quantum_given) {
   if (engine != "systemc" && engine != "systemc-fused" && engine != "direct") {

@@ -91,7 +91,8 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
   const double ratio = b.clock_mhz / b.pixel_clock_mhz;
   const u64 cam = u64(std::ceil(double(b.camera_frame_clocks()) * ratio - 1e-9));
   // the digitizer's last pixel of a frame, from the frame's start
-  const u64 last_pixel = u64(std::floor(double((H - 1) * (W + u64(b.h_blank)) + (W - 1)) * ratio + 1e-9));
+  const u64 last_pixel =
+      u64(std::floor(double((H - 1) * (W + u64(b.h_blank)) + (W - 1)) * ratio + 1e-9));
   // the gc can issue once the front's last code is stored: R W + R codes follow the last pixel
   const u64 stored = last_pixel + R * W + R + 2 * L + kStoreCycles;
   const std::vector<ChainModel> ch = chain_models(b);
@@ -139,7 +140,7 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
   const double ratio = b.clock_mhz / b.pixel_clock_mhz;
   const u64 cam = u64(std::ceil(double(b.camera_frame_clocks()) * ratio - 1e-9));
   t.push_back({"camera", cam,
-               fmt("ceil((%g + %g) x (%g + %g) x %g MHz / %g MHz)", double(W), b.h_blank,
+               fmt("ceil((%g + %g) x (%g + %g) pixel clocks x %g MHz", double(W), b.h_blank,
                    double(H), b.v_blank, b.clock_mhz) +
                    fmt(" / %g MHz)", b.pixel_clock_mhz)});
   t.push_back({"front", W * H, fmt("%g x %g beats", double(W), double(H))});
@@ -156,8 +157,7 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
                    fmt("ceil(%g / %g) = %g groups x (%g x %g", s.d1 - s.d0, s.lanes, double(G),
                        double(W), double(rows)) +
                        fmt(" + %g x (%g + %g)) slots", double(r), double(W), double(rows))});
-      if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) ==
-          stripes.end()) {
+      if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
         stripes.push_back({s.y0, s.y1});
         merge_rows += rows;
       }
@@ -189,7 +189,8 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
       not_modelled.push_back(s.name + ".link_mbytes_s = " + fmt("%g", s.link_mbytes_s));
     }
   }
-  if (merge) t.push_back({"merge", W * merge_rows, fmt("%g x %g beats", double(W), double(merge_rows))});
+  if (merge)
+    t.push_back({"merge", W * merge_rows, fmt("%g x %g beats", double(W), double(merge_rows))});
   if (stripes.size() > 1) not_modelled.push_back("the merge's line arbitration between stripes");
   return t;
 }
@@ -197,12 +198,15 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
 }  // namespace
 
 Analytic analytic_frame(const Board& b) {
-  if (b.frames < 2) throw std::invalid_argument("board.frames = " + std::to_string(b.frames) + ": a frame rate needs at least 2 frames");
+  if (b.frames < 2)
+    throw std::invalid_argument("board.frames = " + std::to_string(b.frames) +
+                                ": a frame rate needs at least 2 frames");
   Analytic a;
   a.terms = analytic_terms(b, a.not_modelled);
   for (const Slot& s : b.slots) {
     if (s.kind != Kind::Digitizer && s.fifo_depth + b.link_latency < b.link_latency + 2) {
-      a.not_modelled.push_back(s.name + " input FIFO depth " + std::to_string(s.fifo_depth) + " (below 2 a FIFO cannot pass a beat every cycle)");
+      a.not_modelled.push_back(s.name + " input FIFO depth " + std::to_string(s.fifo_depth) +
+                               " (below 2 a FIFO cannot pass a beat every cycle)");
     }
   }
   const auto top = std::max_element(

@@ -27,13 +27,12 @@ bool random_board(std::mt19937& rng, const std::string& split, Board& out) {
   const int D = pick(1, 24);
   const int chains = pick(1, std::min(4, stripes ? 4 : D));
   const int pix = pick(1, 4) == 1 ? 100 : pick(20, 100);
-  std::string t = "name: random\nboard: {clock_mhz: 100, frames: " + std::to_string(pick(2, 5)) +
-                  "}\ncameras: {count: " + std::to_string(pick(2, 6)) +
-                  ", width: " + std::to_string(W) + ", height: " + std::to_string(H) +
-                  ", pixel_clock_mhz: " + std::to_string(pix) +
-                  ", h_blank: " + std::to_string(pick(0, 8)) +
-                  ", v_blank: " + std::to_string(pick(0, 6)) +
-                  ", mode: " + (pick(0, 1) ? "live" : "trigger") + "}\n";
+  std::string t =
+      "name: random\nboard: {clock_mhz: 100, frames: " + std::to_string(pick(2, 5)) +
+      "}\ncameras: {count: " + std::to_string(pick(2, 6)) + ", width: " + std::to_string(W) +
+      ", height: " + std::to_string(H) + ", pixel_clock_mhz: " + std::to_string(pix) +
+      ", h_blank: " + std::to_string(pick(0, 8)) + ", v_blank: " + std::to_string(pick(0, 6)) +
+      ", mode: " + (pick(0, 1) ? "live" : "trigger") + "}\n";
   t += "pipeline: {disparities: " + std::to_string(D) +
        ", window: " + std::to_string(2 * pick(1, 4) + 1) +
        ", log_size: " + std::to_string(2 * pick(1, 5) + 1) + "}\n";
@@ -64,19 +63,18 @@ double simulated(const Board& b) {
 
 std::string describe(const Board& b) {
   std::string s = std::to_string(b.width) + "x" + std::to_string(b.height) + ", " +
-                  std::to_string(b.cameras) + " cameras, " +
-                  std::to_string(b.params.disparities) + " disparities, window " +
-                  std::to_string(b.params.window) + ", log " + std::to_string(b.params.log_size) +
-                  ", " + b.camera_mode + ", pixel clock " + std::to_string(b.pixel_clock_mhz) +
-                  ", blank " + std::to_string(b.h_blank) + "/" + std::to_string(b.v_blank) +
-                  ", latency " + std::to_string(b.link_latency) + ", frames " +
-                  std::to_string(b.frames) + "; slots:";
+                  std::to_string(b.cameras) + " cameras, " + std::to_string(b.params.disparities) +
+                  " disparities, window " + std::to_string(b.params.window) + ", log " +
+                  std::to_string(b.params.log_size) + ", " + b.camera_mode + ", pixel clock " +
+                  std::to_string(b.pixel_clock_mhz) + ", blank " + std::to_string(b.h_blank) + "/" +
+                  std::to_string(b.v_blank) + ", latency " + std::to_string(b.link_latency) +
+                  ", frames " + std::to_string(b.frames) + "; slots:";
   for (const Slot& x : b.slots) {
     s += " " + x.name + "(depth " + std::to_string(x.fifo_depth);
     if (x.kind == Kind::Gc) {
       s += ", lanes " + std::to_string(x.lanes) + ", [" + std::to_string(x.d0) + ", " +
-           std::to_string(x.d1) + "), rows [" + std::to_string(x.y0) + ", " +
-           std::to_string(x.y1) + ")" + (x.compact ? ", compact" : "");
+           std::to_string(x.d1) + "), rows [" + std::to_string(x.y0) + ", " + std::to_string(x.y1) +
+           ")" + (x.compact ? ", compact" : "");
     }
     s += ")";
   }

@@ -14,7 +14,7 @@ namespace sm::board {
 
 /// One term of the analytic frame period: the cycles per frame one part of the board needs.
 struct AnalyticTerm {
-  std::string name;     ///< camera, front, a chain's gc or ssad slot, merge, link
+  std::string name;  ///< camera, front, a chain's gc or ssad slot, merge, link
   std::uint64_t cycles = 0;
   std::string formula;  ///< the formula with the board's numbers
 };
