@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MIT
 // stereomachine sweep: runs a list of boards (--board A --board B ...) or a grid over one base
 // board (--board BASE --set key=v1,v2,... [--set ...]) and writes a table, JSON and a PNG plot of
-// frame rate and Mpds/s against the swept parameter. With the SystemC engine every point runs in
-// a forked child (SystemC elaborates once per process); --engine direct runs them in-process.
+// frame rate and Mpds/s against the swept parameter; with -o DIR also sweep.csv / sweep.jsonl
+// (every figure of every point), --sample N over ranges, --require constraints, a --pareto front
+// and its scatter plot, --mode analytic, -j N points at once, and --emit-jobs / --collect for
+// GNU parallel or Slurm. With the SystemC engines every point runs in a forked child (SystemC
+// elaborates once per process); --engine direct runs them in-process (in threads with -j).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <memory>
 #include <optional>
@@ -14,14 +18,22 @@
 #include <string>
 #include <vector>
 
+#include <atomic>
+#include <mutex>
+#include <thread>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "sim_common.hpp"
+#include "opencv2/core.hpp"
 #include "sm/board/analytic.hpp"
 #include "sm/board/plot.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/output.hpp"
+#include "sweep_jobs.hpp"
+#include "sweep_results.hpp"
+#include "sweep_spec.hpp"
 
 namespace {
 
@@ -29,16 +41,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using sm::cli::InputError;
 
-struct SweepOptions {
-  std::vector<std::string> boards, sets;
-  std::optional<int> frames;  ///< --frames (not given: each board's own board.frames)
-  std::string engine = "systemc-fused";
-  unsigned quantum = sm::board::app::kDefaultQuantum;
-  bool quantum_given = false;  ///< --quantum on the command line
-  std::string out_dir = "out/sweep";
-  std::string mode = "simulate";  ///< simulate or analytic (docs/board.md "Analytic mode")
-  unsigned seed = 1;              ///< picks the points an analytic sweep also simulates
-};
+using SweepOptions = sm::sweep::Options;
 
 struct Point {
   std::string label;
@@ -55,14 +58,6 @@ sm::board::Board point_board(const Point& p, std::optional<int> frames) {
   }
   sm::board::app::check_memory(b);
   return b;
-}
-
-/// A CSV field, quoted when it holds a comma, quote or newline.
-std::string csv_field(const std::string& v) {
-  if (v.find_first_of(",\"\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 
 json run_point(const Point& p, std::optional<int> frames, const std::string& engine,
@@ -139,46 +134,27 @@ json run_forked(const Point& p, std::optional<int> frames, const std::string& en
   return json::parse(text);
 }
 
-/// The points: the listed boards, or the cartesian grid of every --set key=v1,v2,... over one
-/// base board; `xlabel` becomes the first key (or "board").
-std::vector<Point> sweep_points(const SweepOptions& o, std::string& xlabel) {
+/// The points: the listed boards, the grid of the --set axes over one base board, or --sample N
+/// points drawn from them; `keys` gets the axis keys, `xlabel` the first (or "board").
+std::vector<Point> sweep_points(const SweepOptions& o, std::vector<std::string>& keys,
+                                std::string& xlabel) {
   std::vector<Point> points;
   xlabel = "board";
   if (o.sets.empty()) {
+    if (o.sample) throw InputError("--sample = " + std::to_string(*o.sample) + " needs --set axes");
     for (const auto& f : o.boards) points.push_back(Point{fs::path(f).stem().string(), f, {}});
     return points;
   }
   if (o.boards.size() != 1) throw InputError("--set (a grid) takes exactly one --board (the base)");
-  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+  std::vector<sm::sweep::Axis> axes;
   for (const auto& s : o.sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--set '" + s + "' is not key=v1,v2,...");
-    }
-    std::vector<std::string> vals;
-    std::stringstream ss(s.substr(eq + 1));
-    std::string v;
-    while (std::getline(ss, v, ',')) vals.push_back(v);
-    if (vals.empty()) throw InputError("--set '" + s + "' has no values");
-    axes.push_back({s.substr(0, eq), vals});
+    axes.push_back(sm::sweep::parse_axis(s));
+    keys.push_back(axes.back().key);
   }
-  xlabel = axes[0].first;
-  std::size_t total = 1;
-  for (const auto& ax : axes) total *= ax.second.size();
-  for (std::size_t i = 0; i < total; ++i) {
-    Point p{"", o.boards[0], {}};
-    std::size_t rest = i;
-    std::vector<std::size_t> idx(axes.size());
-    for (std::size_t a = axes.size(); a-- > 0;) {
-      idx[a] = rest % axes[a].second.size();
-      rest /= axes[a].second.size();
-    }
-    for (std::size_t a = 0; a < axes.size(); ++a) {
-      p.kv.push_back({axes[a].first, axes[a].second[idx[a]]});
-      p.label += (a ? "/" : "") + axes[a].second[idx[a]];
-    }
-    points.push_back(p);
-  }
+  xlabel = axes[0].key;
+  const std::vector<sm::sweep::Draw> draws =
+      o.sample ? sm::sweep::sample(axes, *o.sample, o.seed) : sm::sweep::grid(axes);
+  for (const auto& d : draws) points.push_back(Point{d.label, o.boards[0], d.kv});
   return points;
 }
 
@@ -193,41 +169,25 @@ json run_any(const Point& p, const SweepOptions& o) {
   }
 }
 
-/// The table and CSV of a sweep, one row per point with its status.
+/// The table of a sweep, one row per point with its status.
 struct SweepFiles {
-  std::ostringstream table, csv;
+  std::ostringstream table;
   int failed = 0;
 
   explicit SweepFiles(const std::string& xlabel) {
     row(xlabel, "status", "cycles/frame", "frames/s", "Mpds/s", "bound f/s", "limit", "ratio",
         "bit-exact", "bottleneck / error", "", {"LUT", "BRAM36", "mJ/frame", "device"});
-    csv << "label,status,cycles_per_frame,fps,mpds_per_s,bound_fps,limit,ratio,bit_exact,"
-           "bottleneck,error,lut,ff,bram36,dsp,onchip_bits,table_bytes,bandwidth_bytes_s,"
-           "energy_mj_per_frame,power_w,device\n";
   }
-  /// The cost columns of a report (docs/cost.md): the table's four, then the CSV's ten.
+  /// The table's cost columns of a report (docs/cost.md).
   static std::vector<std::string> cost_columns(const json& r) {
-    if (!r.contains("cost")) return std::vector<std::string>(14);
+    if (!r.contains("cost")) return std::vector<std::string>(4);
     const json& t = r["cost"]["total"];
     const json& d = r["cost"]["device"];
     const std::string dev = d.is_null() ? "none" : d.get<std::string>();
     const auto v = [&t](const char* k, const char* f) {
       return t[k].is_null() ? std::string() : num(f, t[k].get<double>());
     };
-    return {v("lut", "%.0f"),
-            v("bram36", "%.1f"),
-            v("energy_mj_per_frame", "%.4f"),
-            dev,
-            v("lut", "%.0f"),
-            v("ff", "%.0f"),
-            v("bram36", "%.1f"),
-            v("dsp", "%.0f"),
-            v("onchip_bits", "%.0f"),
-            v("table_bytes", "%.0f"),
-            v("bandwidth_bytes_s", "%.6g"),
-            v("energy_mj_per_frame", "%.6g"),
-            v("power_w", "%.6g"),
-            dev};
+    return {v("lut", "%.0f"), v("bram36", "%.1f"), v("energy_mj_per_frame", "%.4f"), dev};
   }
   void row(const std::string& a, const std::string& st, const std::string& cpf,
            const std::string& fps, const std::string& mpds, const std::string& bound,
@@ -235,7 +195,7 @@ struct SweepFiles {
            const std::string& bottleneck, const std::string& error = "",
            std::vector<std::string> cost = {}) {
     const std::string why = error.empty() ? bottleneck : "error: " + error;
-    cost.resize(14);
+    cost.resize(4);
     char line[1024];
     std::snprintf(line, sizeof line,
                   "%-20s %-7s %12s %10s %10s %10s %-9s %7s  %-9s %8s %8s %9s %-9s %s\n", a.c_str(),
@@ -243,12 +203,6 @@ struct SweepFiles {
                   ratio.c_str(), exact.c_str(), cost[0].c_str(), cost[1].c_str(), cost[2].c_str(),
                   cost[3].c_str(), why.c_str());
     table << line;
-    if (st == "status") return;  // the header
-    csv << csv_field(a) << "," << st << "," << cpf << "," << fps << "," << mpds << "," << bound
-        << "," << limit << "," << ratio << "," << exact << "," << csv_field(bottleneck) << ","
-        << csv_field(error);
-    for (std::size_t k = 4; k < cost.size(); ++k) csv << "," << csv_field(cost[k]);
-    csv << "\n";
   }
   /// Records point `r` (its status and, for a failed one, its error) and fills `sp` for the plot.
   void add(json& r, const sm::board::Bound& lowest, sm::board::SweepPoint& sp) {
@@ -287,8 +241,13 @@ struct SweepFiles {
 
 /// An analytic sweep simulates a random 5 % of its points (at least 2, --seed picks them) and
 /// records each difference and the largest in the points, the table and the summary.
-json check_analytic(const std::vector<Point>& points, const SweepOptions& o, json& all,
-                    std::ostringstream& table) {
+struct Plan;
+std::vector<json> run_points(const Plan& pl, const SweepOptions& o,
+                             const std::vector<std::size_t>& which);
+const std::vector<Point>& plan_points(const Plan& pl);
+
+json check_analytic(const Plan& pl, const SweepOptions& o, json& all, std::ostringstream& table) {
+  const std::vector<Point>& points = plan_points(pl);
   std::vector<std::size_t> idx(points.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
   std::mt19937 rng(o.seed);
@@ -300,9 +259,12 @@ json check_analytic(const std::vector<Point>& points, const SweepOptions& o, jso
   double worst = 0;
   std::string worst_label;
   json checked = json::array();
-  for (std::size_t i : idx) {
-    std::fprintf(stderr, "  simulating analytic point %s ...\n", points[i].label.c_str());
-    const json r = run_any(points[i], o);
+  SweepOptions simulate = o;
+  simulate.mode = "simulate";
+  const std::vector<json> reports = run_points(pl, simulate, idx);
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const std::size_t i = idx[k];
+    const json& r = reports[k];
     json& a = all[i];
     if (r.contains("error")) {
       a["simulated_error"] = r["error"];
@@ -334,79 +296,307 @@ json check_analytic(const std::vector<Point>& points, const SweepOptions& o, jso
               {"seed", o.seed}};
 }
 
-int cmd_sweep(const SweepOptions& o) {
+/// What a sweep runs and keeps, all checked before the first point runs.
+struct Plan {
+  std::vector<Point> points;
+  std::vector<std::string> keys;  ///< the --set keys
+  std::string xlabel, board_name;
+  std::vector<sm::board::Bound> lowest;  ///< per point, known without running it
+  std::vector<std::string> columns;      ///< of sweep.csv / sweep.jsonl
+  std::vector<sm::sweep::Require>
+  requires;
+  std::vector<std::pair<std::string, bool>> objectives;  ///< --pareto: column, maximise
+};
+
+/// The --pareto objectives: comma-separated numeric columns, '-' in front to minimise.
+std::vector<std::pair<std::string, bool>> parse_pareto(const std::string& spec,
+                                                       const std::vector<std::string>& columns) {
+  std::vector<std::pair<std::string, bool>> out;
+  std::stringstream ss(spec);
+  std::string item;
+  const std::vector<std::string> text{"label",     "status",     "mode",  "limit",
+                                      "bit_exact", "bottleneck", "error", "device"};
+  while (std::getline(ss, item, ',')) {
+    const bool minimise = !item.empty() && item[0] == '-';
+    const std::string c = minimise || (!item.empty() && item[0] == '+') ? item.substr(1) : item;
+    if (std::find(columns.begin(), columns.end(), c) == columns.end() ||
+        std::find(text.begin(), text.end(), c) != text.end()) {
+      throw InputError("--pareto '" + spec + "': column = '" + c +
+                       "' is not a numeric column of the sweep (e.g. fps, cycles_per_frame, "
+                       "lut, bram36, power_w, energy_mj_per_frame, or a --set key)");
+    }
+    out.push_back({c, !minimise});
+  }
+  if (out.size() < 2) {
+    throw InputError("--pareto = '" + spec + "' names " + std::to_string(out.size()) +
+                     " objective(s): a front needs at least 2 (e.g. fps,-lut)");
+  }
+  return out;
+}
+
+Plan make_plan(const SweepOptions& o) {
   if (o.boards.empty()) throw InputError("--board: give at least one board file");
   sm::board::app::check_engine(o.engine, o.quantum, o.quantum_given);
   sm::board::app::check_mode(o.mode);
-  std::string xlabel;
-  const std::vector<Point> points = sweep_points(o, xlabel);
-  // check every point before running any (bad input: exit 2, nothing written)
-  std::string board_name;
-  std::vector<sm::board::Bound> lowest;  // per point, known without running it
-  for (const Point& p : points) {
+  Plan pl;
+  pl.points = sweep_points(o, pl.keys, pl.xlabel);
+  if (pl.points.empty()) throw InputError("sweep: no points");
+  for (const Point& p : pl.points) {  // bad input: exit 2 before any point runs
     const sm::board::Board b = point_board(p, o.frames);
-    board_name = b.name;
-    lowest.push_back(sm::board::board_bounds(b).lowest());
+    pl.board_name = b.name;
+    pl.lowest.push_back(sm::board::board_bounds(b).lowest());
+    if (o.jobs > 1 && o.engine == "direct") {
+      for (const sm::board::Slot& s : b.slots) {
+        if (s.impl == "rtl") {
+          throw InputError("-j = " + std::to_string(o.jobs) + " with --engine direct: slot " +
+                           s.name + " (" + p.label + ") is impl: rtl, and Verilated models " +
+                           "share one global context; use a systemc engine (forked points)");
+        }
+      }
+    }
   }
-  if (o.boards.size() > 1) board_name = "list of " + std::to_string(o.boards.size()) + " boards";
+  if (o.boards.size() > 1) pl.board_name = "list of " + std::to_string(o.boards.size()) + " boards";
+  pl.columns = {"label", "status"};
+  for (const auto& k : pl.keys) pl.columns.push_back(k);
+  for (const auto& c : sm::sweep::figure_columns()) pl.columns.push_back(c);
+  for (const auto& r : o.requires) pl.requires.push_back(sm::sweep::parse_require(r, pl.columns));
+  if (!o.pareto.empty()) {
+    pl.objectives = parse_pareto(o.pareto, pl.columns);
+    pl.columns.push_back("pareto");
+  }
+  return pl;
+}
+
+/// Runs points `which` of the plan, -j at a time (threads; each SystemC point in its own
+/// forked child); their reports in the order of `which`.
+std::vector<json> run_points(const Plan& pl, const SweepOptions& o,
+                             const std::vector<std::size_t>& which) {
+  sm::board::install_rtl_units();  // once, before any thread
+  std::vector<json> out(which.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex log;
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < which.size(); k = next++) {
+      {
+        std::lock_guard<std::mutex> lock(log);
+        std::fprintf(stderr, "  sweep point %s ...\n", pl.points[which[k]].label.c_str());
+      }
+      out[k] = run_any(pl.points[which[k]], o);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(o.jobs, int(which.size())); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+/// Marks the Pareto front of the kept rows (column "pareto") and returns the scatter plot.
+cv::Mat mark_pareto(const Plan& pl, std::vector<json>& rows, std::ostringstream& table) {
+  std::vector<std::vector<double>> v;
+  std::vector<bool> maximise;
+  for (const auto& ob : pl.objectives) maximise.push_back(ob.second);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const json& r : rows) {
+    std::vector<double> p;
+    for (const auto& ob : pl.objectives) {
+      p.push_back(r[ob.first].is_number() ? r[ob.first].get<double>() : nan);
+    }
+    v.push_back(p);
+  }
+  const std::vector<bool> front = sm::board::pareto_front(v, maximise);
+  std::vector<sm::board::ScatterPoint> pts;
+  std::string names;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i]["pareto"] = bool(front[i]);
+    pts.push_back({v[i][0], v[i][1], rows[i]["label"].get<std::string>(), bool(front[i])});
+    if (front[i]) names += (names.empty() ? "" : ", ") + rows[i]["label"].get<std::string>();
+  }
+  table << "Pareto front (" << pl.objectives.size()
+        << " objectives): " << std::count(front.begin(), front.end(), true) << " of " << rows.size()
+        << " point(s): " << names << "\n";
+  const auto axis = [](const std::pair<std::string, bool>& ob) {
+    const std::string u = sm::sweep::column_unit(ob.first);
+    return ob.first + (u.empty() ? "" : " (" + u + ")") +
+           (ob.second ? ", higher is better" : ", lower is better");
+  };
+  std::string title, keys;
+  for (const auto& ob : pl.objectives) {
+    title += (title.empty() ? "" : ", ") + std::string(ob.second ? "" : "-") + ob.first;
+  }
+  for (const auto& k : pl.keys) keys += (keys.empty() ? "" : "/") + k;
+  if (!keys.empty()) title += " (points labelled " + keys + ")";
+  return sm::board::pareto_plot(pl.board_name, title, axis(pl.objectives[0]),
+                                axis(pl.objectives[1]), pts);
+}
+
+/// The rows that meet every --require; the others are marked in their reports.
+std::vector<std::size_t> kept_points(const Plan& pl, std::vector<json>& rows, json& all,
+                                     std::ostringstream& table) {
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::string failed;
+    for (const auto& r : pl.requires) {
+      if (failed.empty() && !sm::sweep::meets(r, rows[i])) failed = r.spec;
+    }
+    if (failed.empty()) {
+      kept.push_back(i);
+    } else {
+      all[i]["dropped_by"] = failed;
+    }
+  }
+  if (!pl.requires.empty()) {
+    table << rows.size() - kept.size() << " of " << rows.size()
+          << " point(s) dropped by --require (not in sweep.csv, sweep.jsonl or the plots)\n";
+  }
+  return kept;
+}
+
+/// The table, rows, constraints, front and every output file of a run (or collected) sweep.
+const std::vector<Point>& plan_points(const Plan& pl) { return pl.points; }
+
+int finish(const Plan& pl, const SweepOptions& o, std::vector<json> reports) {
   json all = json::array();
-  std::vector<sm::board::SweepPoint> plot;
-  SweepFiles files(xlabel);
-  const bool analytic = o.mode == "analytic";
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!analytic) std::fprintf(stderr, "  sweep point %s ...\n", points[i].label.c_str());
-    json r = analytic ? analytic_point(points[i], o.frames) : run_any(points[i], o);
-    r["label"] = points[i].label;
-    sm::board::SweepPoint sp{points[i].label, {}, {}, lowest[i].fps, lowest[i].name};
-    files.add(r, lowest[i], sp);
-    plot.push_back(sp);
+  SweepFiles files(pl.xlabel);
+  std::vector<sm::board::SweepPoint> plot_all;
+  for (std::size_t i = 0; i < pl.points.size(); ++i) {
+    json& r = reports[i];
+    r["label"] = pl.points[i].label;
+    sm::board::SweepPoint sp{pl.points[i].label, {}, {}, pl.lowest[i].fps, pl.lowest[i].name};
+    files.add(r, pl.lowest[i], sp);
+    plot_all.push_back(sp);
     all.push_back(r);
   }
   json check;
-  if (analytic) check = check_analytic(points, o, all, files.table);
+  if (o.mode == "analytic") check = check_analytic(pl, o, all, files.table);
   if (files.failed > 0) {
-    files.table << files.failed << " of " << points.size()
+    files.table << files.failed << " of " << pl.points.size()
                 << " point(s) failed: see the status column\n";
   }
+  std::vector<json> rows;
+  for (std::size_t i = 0; i < pl.points.size(); ++i) {
+    rows.push_back(sm::sweep::make_row(all[i], pl.points[i].kv));
+  }
+  const std::vector<std::size_t> kept = kept_points(pl, rows, all, files.table);
+  std::vector<json> kept_rows;
+  std::vector<sm::board::SweepPoint> plot;
+  for (std::size_t i : kept) {
+    kept_rows.push_back(rows[i]);
+    plot.push_back(plot_all[i]);
+  }
   const fs::path dir(o.out_dir);
-  json summary{
-      {"tool", "stereomachine sweep"}, {"board", board_name}, {"x", xlabel}, {"mode", o.mode},
-      {"failed", files.failed},        {"points", all}};
-  if (analytic) summary["analytic_check"] = check;
   sm::io::OutputTransaction out;  // all files or none
+  std::vector<std::string> wrote{"sweep.txt", "sweep.csv", "sweep.jsonl", "sweep.json"};
+  if (!pl.objectives.empty() && !kept_rows.empty()) {
+    out.add_png((dir / "sweep_pareto.png").string(), mark_pareto(pl, kept_rows, files.table));
+    wrote.push_back("sweep_pareto.png");
+  }
+  if (!plot.empty()) {
+    out.add_png((dir / "sweep.png").string(),
+                sm::board::sweep_plot(pl.board_name, pl.xlabel, plot));
+    wrote.push_back("sweep.png");
+  }
+  json summary{
+      {"tool", "stereomachine sweep"}, {"board", pl.board_name}, {"x", pl.xlabel}, {"mode", o.mode},
+      {"failed", files.failed},        {"points", all}};
+  if (o.mode == "analytic") summary["analytic_check"] = check;
   out.add((dir / "sweep.txt").string(), files.table.str());
-  out.add((dir / "sweep.csv").string(), files.csv.str());
+  out.add((dir / "sweep.csv").string(), sm::sweep::to_csv(pl.columns, kept_rows));
+  out.add((dir / "sweep.jsonl").string(), sm::sweep::to_jsonl(pl.columns, kept_rows));
   out.add((dir / "sweep.json").string(), summary.dump(2) + "\n");
-  out.add_png((dir / "sweep.png").string(), sm::board::sweep_plot(board_name, xlabel, plot));
   out.commit();
-  std::printf("%s  wrote %s, %s, %s, %s\n", files.table.str().c_str(), (dir / "sweep.txt").c_str(),
-              (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str(),
-              (dir / "sweep.png").c_str());
+  std::string list;
+  for (const auto& w : wrote) list += (list.empty() ? "" : ", ") + (dir / w).string();
+  std::printf("%s  wrote %s\n", files.table.str().c_str(), list.c_str());
   return files.failed > 0 ? 1 : 0;
+}
+
+int cmd_sweep(const SweepOptions& o) {
+  if (!o.collect.empty()) {
+    SweepOptions c = sm::sweep::collect_options(o.collect, o);
+    const Plan pl = make_plan(c);
+    return finish(pl, c, sm::sweep::collect_reports(o.collect, pl.points.size()));
+  }
+  const Plan pl = make_plan(o);
+  if (!o.emit_jobs.empty()) {
+    std::vector<sm::sweep::Job> jobs;
+    for (const Point& p : pl.points) jobs.push_back({p.label, p.board, p.kv});
+    return sm::sweep::emit_jobs(o.emit_jobs, o, jobs);
+  }
+  std::vector<std::size_t> all(pl.points.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  std::vector<json> reports;
+  if (o.mode == "analytic") {
+    for (const Point& p : pl.points) reports.push_back(analytic_point(p, o.frames));
+  } else {
+    reports = run_points(pl, o, all);
+  }
+  return finish(pl, o, std::move(reports));
+}
+
+/// The options that choose the points and what is kept of them.
+void add_point_options(CLI::App& sub, SweepOptions& o) {
+  sub.add_option("--set", o.sets,
+                 "axis key=v1,v2,... (a list), key=a..b (the integers a to b) or key=x.x..y.y "
+                 "(reals, --sample only); repeat for more axes: their grid, or --sample N of it")
+      ->type_name("KEY=VALUES");
+  sub.add_option("--sample", o.sample,
+                 "N points drawn at random from the --set axes (each uniformly from its list or "
+                 "range, N distinct ones or every combination if fewer), instead of the grid")
+      ->check(sm::cli::in_range(1, 1000000));
+  sub.add_option("--seed", o.seed,
+                 "seed of --sample and of the points an analytic sweep also simulates")
+      ->capture_default_str();
+  sub.add_option("--require", o.requires,
+                 "keep only points with COLUMN OP VALUE, OP one of >=, <=, >, <, == (e.g. "
+                 "'fps>=30', 'lut<=63400', 'limit==camera'); any column of sweep.csv; repeat");
+  sub.add_option("--pareto", o.pareto,
+                 "mark the Pareto front over these numeric columns, '-' to minimise (e.g. "
+                 "fps,-lut,-power_w): column pareto in sweep.csv/jsonl and sweep_pareto.png "
+                 "(the first two objectives as x and y)");
 }
 
 const sm::cli::Registrar kSweep(
     "sweep",
-    "Run a list of boards or a grid of one board's fields (--set key=v1,v2,...) and write a table, "
-    "JSON and a PNG plot of frame rate and Mpds/s against the swept parameter",
+    "Run a list of boards, a grid of one board's fields (--set key=v1,v2,...) or a random sample "
+    "of them (--sample N), simulated or analytic, on this machine (-j N) or as jobs for GNU "
+    "parallel / Slurm (--emit-jobs, --collect); write a table, sweep.csv, sweep.jsonl, JSON, "
+    "a plot of frame rate against the swept parameter and a Pareto plot",
     [](CLI::App& sub) -> std::function<int()> {
       auto o = std::make_shared<SweepOptions>();
-      sub.add_option("--board", o->boards, "board file(s): a list, or the base of a --set grid")
-          ->required();
-      sub.add_option("--set", o->sets, "grid axis key=v1,v2,... (e.g. matching.chains=1,2,4)");
+      sub.add_option("--board", o->boards, "board file(s): a list, or the base of a --set grid");
+      add_point_options(sub, *o);
       sub.add_option("--frames", o->frames,
                      "frames per point, 2..1000 (overrides board.frames; a rate needs 2 frames)")
           ->check(sm::cli::in_range(2, 1000));
       CLI::Option* q = sm::board::app::add_engine_options(sub, o->engine, o->quantum);
       sm::board::app::add_mode_option(sub, o->mode);
-      sub.add_option("--seed", o->seed,
-                     "seed of the random choices: the points an analytic sweep also simulates")
-          ->capture_default_str();
+      sub.add_option("-j,--jobs", o->jobs,
+                     "points run at once, 1..256: threads; every engine runs in parallel (the "
+                     "SystemC engines each point in its own forked process, as SystemC "
+                     "elaborates once per process; direct in threads, cycle models only)")
+          ->capture_default_str()
+          ->check(sm::cli::in_range(1, 256));
+      sub.add_option("--emit-jobs", o->emit_jobs,
+                     "write one job per point to DIR (its board file and command line), "
+                     "DIR/jobs.txt for GNU parallel and DIR/slurm.sh for sbatch; run nothing")
+          ->type_name("DIR");
+      sub.add_option("--collect", o->collect,
+                     "merge the results of the jobs in DIR (from --emit-jobs) into -o as an "
+                     "in-process sweep would write them (--require, --pareto apply here)")
+          ->type_name("DIR");
       sub.add_option("-o,--out", o->out_dir, "output directory")
           ->capture_default_str()
           ->check(sm::cli::non_empty());
       return [o, q] {
         o->quantum_given = q->count() > 0;
+        if (o->collect.empty() && o->boards.empty()) {
+          throw InputError("--board: give at least one board file (or --collect DIR)");
+        }
+        if (!o->collect.empty() && (!o->boards.empty() || !o->sets.empty())) {
+          throw InputError("--collect = '" + o->collect +
+                           "' takes its boards and --set axes from the jobs (give neither)");
+        }
         return cmd_sweep(*o);
       };
     });

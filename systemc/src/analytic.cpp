@@ -83,6 +83,21 @@ std::vector<ChainModel> chain_models(const Board& b) {
   return out;
 }
 
+/// The beats a striped merge takes per frame, W times the rows of every stripe (0 without
+/// stripes).
+u64 striped_merge_beats(const Board& b) {
+  std::vector<std::pair<int, int>> stripes;
+  u64 rows = 0;
+  for (const Slot& s : b.slots) {
+    if (s.kind != Kind::Gc) continue;
+    if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
+      stripes.push_back({s.y0, s.y1});
+      rows += u64(matching_rows(b, s));
+    }
+  }
+  return stripes.size() > 1 ? u64(b.width) * rows : 0;
+}
+
 }  // namespace
 
 std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
@@ -101,7 +116,8 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
   std::vector<u64> last_issue(C, 0), ssad_end(C, 0);
   std::vector<std::vector<u64>> release(F, std::vector<u64>(C, 0));
   const bool live = b.camera_mode == "live";
-  u64 start = 0, tick = 0;
+  const u64 merge_beats = striped_merge_beats(b);  // 0: no striped merge
+  u64 start = 0, tick = 0, merge_end = 0;
   for (std::size_t f = 0; f < F; ++f) {
     u64 free_at = 0;  // both frame buffers of every gc: frame f - 2's released
     if (f >= 2) {
@@ -114,11 +130,13 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
     } else {
       start = f == 0 ? 0 : std::max(start + cam, free_at);
     }
+    u64 earliest = ~u64(0);  // the first SSAD slot of the frame on any chain
     for (std::size_t c = 0; c < C; ++c) {
       const ChainModel& m = ch[c];
       const u64 issue0 = f == 0 ? start + stored : std::max(start + stored, last_issue[c] + 1);
       const u64 arrive = issue0 + kIssueToSsad + 2 * L + m.extra;
       const u64 first = f == 0 ? arrive : std::max(ssad_end[c] + 1, arrive);
+      earliest = std::min(earliest, first);
       ssad_end[c] = first + m.slots - 1;
       last_issue[c] = issue0 + m.beats - 1;
       if (m.beats > m.ahead) {  // the gc waits for the SSAD to take its beats
@@ -126,6 +144,16 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
       }
       release[f][c] = last_issue[c] + m.extra;
       done[f] = std::max(done[f], ssad_end[c]);
+    }
+    if (merge_beats > 0) {  // the merge takes W rows_k beats of every stripe k, one a cycle
+      const u64 end = std::max({done[f], (f == 0 ? earliest : merge_end) + merge_beats});
+      const u64 held = end - done[f];  // the chains wait for the merge by as much
+      for (std::size_t c = 0; c < C; ++c) {
+        ssad_end[c] += held;
+        last_issue[c] += held;
+        release[f][c] += held;
+      }
+      done[f] = merge_end = end;
     }
   }
   return done;

@@ -2,7 +2,9 @@
 // Sweep plot: see plot.hpp.
 #include "sm/board/plot.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <cstdlib>
 #include <limits>
 
@@ -79,6 +81,67 @@ cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
   // the bound last: dashed over the measured line, visible where they meet
   f.series = {mpds, fps, bound};
   if (!failed.x.empty()) f.series.push_back(failed);
+  return plot::render(f);
+}
+
+std::vector<bool> pareto_front(const std::vector<std::vector<double>>& v,
+                               const std::vector<bool>& maximise) {
+  const auto finite = [](const std::vector<double>& p) {
+    for (double x : p) {
+      if (!std::isfinite(x)) return false;
+    }
+    return true;
+  };
+  // a dominates b: at least as good in every objective, better in one
+  const auto dominates = [&maximise](const std::vector<double>& a, const std::vector<double>& b) {
+    bool better = false;
+    for (std::size_t k = 0; k < maximise.size(); ++k) {
+      const double ga = maximise[k] ? a[k] : -a[k], gb = maximise[k] ? b[k] : -b[k];
+      if (ga < gb) return false;
+      better = better || ga > gb;
+    }
+    return better;
+  };
+  std::vector<bool> front(v.size(), false);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!finite(v[i])) continue;
+    front[i] = true;
+    for (std::size_t j = 0; j < v.size() && front[i]; ++j) {
+      if (j != i && finite(v[j]) && dominates(v[j], v[i])) front[i] = false;
+    }
+  }
+  return front;
+}
+
+cv::Mat pareto_plot(const std::string& board, const std::string& objectives,
+                    const std::string& xlabel, const std::string& ylabel,
+                    const std::vector<ScatterPoint>& pts) {
+  plot::Figure f;
+  f.title = "stereomachine sweep of board '" + board + "': Pareto front of " + objectives;
+  f.x.label = xlabel;
+  f.y.label = ylabel;
+  plot::Series all{{},  {},   "point", {120, 120, 120}, plot::Line::none, plot::Marker::circle,
+                   1.0, false};
+  plot::Series front{
+      {},  {},   "Pareto front (labelled)", {210, 0, 0}, plot::Line::none, plot::Marker::square,
+      2.0, false};
+  std::vector<const ScatterPoint*> on;
+  for (const auto& p : pts) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    all.x.push_back(p.x);
+    all.y.push_back(p.y);
+    if (p.front) on.push_back(&p);
+  }
+  std::sort(on.begin(), on.end(), [](const ScatterPoint* a, const ScatterPoint* b) {
+    return a->x < b->x || (a->x == b->x && a->y < b->y);
+  });
+  for (const ScatterPoint* p : on) {
+    front.x.push_back(p->x);
+    front.y.push_back(p->y);
+    f.notes.push_back({p->x, p->y, p->label, {210, 0, 0}});
+  }
+  if (all.x.empty()) throw std::invalid_argument("pareto plot: no point has both objectives");
+  f.series = {all, front};
   return plot::render(f);
 }
 

@@ -33,4 +33,25 @@ SweepAxis sweep_axis(const std::vector<SweepPoint>& points);
 cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
                    const std::vector<SweepPoint>& points);
 
+/// The Pareto front of points with several objectives: v[i][k] is objective k of point i,
+/// maximise[k] its sense. Point i is on the front unless another point is at least as good in
+/// every objective and better in one; a point with a non-finite objective is never on it (and
+/// dominates none).
+std::vector<bool> pareto_front(const std::vector<std::vector<double>>& v,
+                               const std::vector<bool>& maximise);
+
+/// One point of the Pareto scatter plot.
+struct ScatterPoint {
+  double x = 0, y = 0;
+  std::string label;
+  bool front = false;  ///< on the Pareto front: highlighted and labelled
+};
+
+/// The scatter plot (BGR image) of two objectives, titled with the board and the objectives
+/// (`objectives`, e.g. "fps, -lut, -power_w"): every point, the front's points highlighted,
+/// joined in order of x and labelled, a legend; the axis labels carry their units.
+cv::Mat pareto_plot(const std::string& board, const std::string& objectives,
+                    const std::string& xlabel, const std::string& ylabel,
+                    const std::vector<ScatterPoint>& points);
+
 }  // namespace sm::board
