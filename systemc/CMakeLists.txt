@@ -115,4 +115,11 @@ if(TARGET sm_test_main)
                              SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")
   add_dependencies(test_sc_engine stereomachine)
   catch_discover_tests(test_sc_engine PROPERTIES LABELS sc SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+  add_executable(test_sweep ${SM_SC_TESTS}/test_sweep.cpp)
+  target_link_libraries(test_sweep PRIVATE sm_test_main sm_board sm_warnings)
+  target_compile_definitions(test_sweep PRIVATE SM_CLI="$<TARGET_FILE:stereomachine>"
+                             SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")
+  add_dependencies(test_sweep stereomachine)
+  catch_discover_tests(test_sweep PROPERTIES LABELS sc SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()

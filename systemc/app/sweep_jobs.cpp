@@ -58,8 +58,9 @@ std::string slurm_script(const fs::path& dir, std::size_t n) {
 
 int emit_jobs(const std::string& where, const Options& o, const std::vector<Job>& jobs) {
   if (o.mode == "analytic") {
-    throw InputError("--emit-jobs with --mode = 'analytic': analytic points need no jobs (run the "
-                     "sweep in one process)");
+    throw InputError(
+        "--emit-jobs with --mode = 'analytic': analytic points need no jobs (run the "
+        "sweep in one process)");
   }
   if (!o.requires.empty() || !o.pareto.empty() || o.jobs > 1) {
     throw InputError(std::string(!o.requires.empty() ? "--require"

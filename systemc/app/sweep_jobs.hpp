@@ -27,7 +27,8 @@ struct Options {
   std::string mode = "simulate";  ///< simulate or analytic (docs/board.md "Analytic mode")
   unsigned seed = 1;              ///< --sample's draws and the points an analytic sweep checks
   std::optional<int> sample;      ///< --sample N (not given: the grid)
-  std::vector<std::string> requires;
+  std::vector<std::string>
+  requires;
   std::string pareto;     ///< --pareto objectives ("" not given)
   int jobs = 1;           ///< -j N
   std::string emit_jobs;  ///< --emit-jobs DIR ("" not given)

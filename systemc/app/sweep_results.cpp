@@ -17,9 +17,15 @@ using json = nlohmann::json;
 
 /// The cost columns and their keys in a report's cost.total (docs/cost.md).
 const std::vector<std::string>& cost_keys() {
-  static const std::vector<std::string> k{"lut",         "ff",          "bram36",
-                                          "dsp",         "onchip_bits", "table_bytes",
-                                          "bandwidth_bytes_s", "energy_mj_per_frame", "power_w"};
+  static const std::vector<std::string> k{"lut",
+                                          "ff",
+                                          "bram36",
+                                          "dsp",
+                                          "onchip_bits",
+                                          "table_bytes",
+                                          "bandwidth_bytes_s",
+                                          "energy_mj_per_frame",
+                                          "power_w"};
   return k;
 }
 
@@ -54,9 +60,9 @@ json value_of(const std::string& text) {
 }  // namespace
 
 std::vector<std::string> figure_columns() {
-  std::vector<std::string> c{"mode",      "cycles_per_frame", "fps",        "mpds_per_s",
-                             "bound_fps", "limit",            "ratio",      "bit_exact",
-                             "bottleneck", "error"};
+  std::vector<std::string> c{
+      "mode",  "cycles_per_frame", "fps",        "mpds_per_s", "bound_fps", "limit",
+      "ratio", "bit_exact",        "bottleneck", "error"};
   for (const auto& k : cost_keys()) c.push_back(k);
   c.push_back("device");
   c.push_back("simulated_cycles_per_frame");
@@ -65,21 +71,20 @@ std::vector<std::string> figure_columns() {
 }
 
 std::string column_unit(const std::string& column) {
-  static const std::map<std::string, std::string> u{
-      {"cycles_per_frame", "cycles"},
-      {"simulated_cycles_per_frame", "cycles"},
-      {"fps", "frames/s"},
-      {"bound_fps", "frames/s"},
-      {"mpds_per_s", "Mpds/s"},
-      {"lut", "LUTs"},
-      {"ff", "flip-flops"},
-      {"bram36", "BRAM36 blocks"},
-      {"dsp", "DSP slices"},
-      {"onchip_bits", "bits"},
-      {"table_bytes", "bytes"},
-      {"bandwidth_bytes_s", "bytes/s"},
-      {"energy_mj_per_frame", "mJ/frame"},
-      {"power_w", "W"}};
+  static const std::map<std::string, std::string> u{{"cycles_per_frame", "cycles"},
+                                                    {"simulated_cycles_per_frame", "cycles"},
+                                                    {"fps", "frames/s"},
+                                                    {"bound_fps", "frames/s"},
+                                                    {"mpds_per_s", "Mpds/s"},
+                                                    {"lut", "LUTs"},
+                                                    {"ff", "flip-flops"},
+                                                    {"bram36", "BRAM36 blocks"},
+                                                    {"dsp", "DSP slices"},
+                                                    {"onchip_bits", "bits"},
+                                                    {"table_bytes", "bytes"},
+                                                    {"bandwidth_bytes_s", "bytes/s"},
+                                                    {"energy_mj_per_frame", "mJ/frame"},
+                                                    {"power_w", "W"}};
   const auto it = u.find(column);
   return it == u.end() ? "" : it->second;
 }
@@ -91,16 +96,16 @@ json make_row(const json& r, const std::vector<std::pair<std::string, std::strin
   for (const auto& [k, v] : kv) row[k] = value_of(v);
   auto get = [&r](const char* k) { return r.contains(k) ? r[k] : json(); };
   row["mode"] = r.value("mode", "simulate");
-  for (const char* k : {"cycles_per_frame", "fps", "mpds_per_s", "bound_fps", "limit", "ratio",
-                        "bit_exact", "bottleneck", "error", "simulated_cycles_per_frame",
-                        "analytic_minus_simulated"}) {
+  for (const char* k :
+       {"cycles_per_frame", "fps", "mpds_per_s", "bound_fps", "limit", "ratio", "bit_exact",
+        "bottleneck", "error", "simulated_cycles_per_frame", "analytic_minus_simulated"}) {
     row[k] = get(k);
   }
   if (row["mode"] == "analytic") row["bit_exact"] = nullptr;  // nothing was compared
   const bool cost = r.contains("cost") && r["cost"].contains("total");
   for (const auto& k : cost_keys()) row[k] = cost ? r["cost"]["total"].value(k, json()) : json();
-  row["device"] = cost ? (r["cost"]["device"].is_null() ? json("none") : r["cost"]["device"])
-                       : json();
+  row["device"] =
+      cost ? (r["cost"]["device"].is_null() ? json("none") : r["cost"]["device"]) : json();
   return row;
 }
 

@@ -26,7 +26,8 @@ nlohmann::json make_row(const nlohmann::json& r,
 
 /// sweep.csv: a header naming every column, one line per row (empty fields for null, numbers
 /// with 10 significant digits, text quoted when it holds a comma, quote or newline).
-std::string to_csv(const std::vector<std::string>& columns, const std::vector<nlohmann::json>& rows);
+std::string to_csv(const std::vector<std::string>& columns,
+                   const std::vector<nlohmann::json>& rows);
 /// sweep.jsonl: one JSON object per row, its keys in column order.
 std::string to_jsonl(const std::vector<std::string>& columns,
                      const std::vector<nlohmann::json>& rows);

@@ -152,8 +152,8 @@ Require parse_require(const std::string& spec, const std::vector<std::string>& c
   if (value.empty()) throw InputError("--require '" + spec + "': value = '' is empty");
   r.number = number(value);
   if (!r.number && r.op != "==") {
-    throw InputError("--require '" + spec + "': value = '" + value + "' is not a number (" +
-                     r.op + " compares numbers; == also compares text)");
+    throw InputError("--require '" + spec + "': value = '" + value + "' is not a number (" + r.op +
+                     " compares numbers; == also compares text)");
   }
   r.text = value;
   return r;

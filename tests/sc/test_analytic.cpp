@@ -3,6 +3,8 @@
 // random boards without stripes, within 1 % with stripes.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -117,6 +119,20 @@ TEST_CASE("analytic: cycles per frame within 1 % of the simulated ones with stri
     INFO(describe(b));
     const double sim = simulated(b);
     CHECK(std::abs(a.cycles_per_frame - sim) <= 0.01 * sim);
+    if (std::getenv("SM_DEBUG") && std::abs(a.cycles_per_frame - sim) > 0.01 * sim) {
+      const BoardInput in = builtin_input(b);
+      BoardSim s2(b, make_config(b, in), digitize(in.cams));
+      const Report r = s2.run_direct();
+      std::printf("---- %s\n analytic %.1f sim %.1f limit %s bottleneck %s dropped %d\n",
+                  describe(b).c_str(), a.cycles_per_frame, sim, a.limit.c_str(),
+                  r.bottleneck.c_str(), r.frames_dropped);
+      for (const auto& t : a.terms)
+        std::printf("   %s %llu\n", t.name.c_str(), (unsigned long long)t.cycles);
+      const auto e = analytic_frame_ends(b, b.frames);
+      for (int i = 0; i < b.frames; ++i)
+        std::printf("   sim %llu  model %llu\n", (unsigned long long)s2.sink().frame_done(i),
+                    (unsigned long long)e[i]);
+    }
   }
 }
 
