@@ -29,6 +29,9 @@ using u64 = std::uint64_t;
 constexpr u64 kStoreCycles = 19;
 /// Cycles from a gc issue to the SSAD taking that beat, on top of the link registers.
 constexpr u64 kIssueToSsad = 8;
+/// Cycles from an SSAD slot to its result in the merge's line buffer (SSAD output register,
+/// min-finder), on top of the link registers.
+constexpr u64 kSsadToMerge = 4;
 
 }  // namespace
 
@@ -37,10 +40,12 @@ namespace {
 /// One matching chain as the recurrence sees it (its gc, SAD and SSAD slots).
 struct ChainModel {
   u64 W = 0, rows = 0, G = 0, r = 0;
-  u64 beats = 0;  ///< N = W rows G beats its gc issues per frame
-  u64 slots = 0;  ///< M = G (W rows + r (W + rows)) SSAD sequencer slots per frame
-  u64 ahead = 0;  ///< Q: beats the gc can issue before the SSAD has taken them
-  u64 extra = 0;  ///< the compact table's 5 more gc pipeline stages (0 for the full table)
+  u64 beats = 0;       ///< N = W rows G beats its gc issues per frame
+  u64 slots = 0;       ///< M = G (W rows + r (W + rows)) SSAD sequencer slots per frame
+  u64 ahead = 0;       ///< Q: beats the gc can issue before the SSAD has taken them
+  u64 extra = 0;       ///< the compact table's 5 more gc pipeline stages (0 for the full table)
+  int y0 = 0, y1 = 0;  ///< its stripe (output rows)
+  u64 last_core = 0;   ///< the line of its span (from the first) that is its stripe's last row
   /// The SSAD slot (from the frame's first) that takes input beat m of a frame: rows above r
   /// have W slots, the others W + r (the r flush columns).
   u64 slot_of(u64 m) const {
@@ -74,6 +79,9 @@ std::vector<ChainModel> chain_models(const Board& b) {
     c.beats = c.W * c.rows * c.G;
     c.slots = c.G * (c.W * c.rows + c.r * (c.W + c.rows));
     c.extra = s.compact ? 5 : 0;
+    c.y0 = s.y0;
+    c.y1 = s.y1;
+    c.last_core = u64(s.y1 - 1 - matching_span(b, s).first);
     // the gc's credit counter (its output FIFO) and the two FIFOs to the SSAD, link registers in
     c.ahead = u64(beats::kGcFifoDepth) + c.extra + 2 * L;
     c.ahead += sad != nullptr ? u64(sad->fifo_depth) : 0;
@@ -83,20 +91,133 @@ std::vector<ChainModel> chain_models(const Board& b) {
   return out;
 }
 
-/// The beats a striped merge takes per frame, W times the rows of every stripe (0 without
-/// stripes).
-u64 striped_merge_beats(const Board& b) {
-  std::vector<std::pair<int, int>> stripes;
-  u64 rows = 0;
-  for (const Slot& s : b.slots) {
-    if (s.kind != Kind::Gc) continue;
-    if (std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
-      stripes.push_back({s.y0, s.y1});
-      rows += u64(matching_rows(b, s));
+/// The merge of a striped board, line by line: it grants a stripe a whole line (W beats, one a
+/// cycle) once the line is in the stripe's line buffer, the stripes in turn (round robin from the
+/// one after the last granted); a stripe whose next line would overflow its line buffer (W + 2 +
+/// L beats) before its line is granted waits (its chain is held for as long).
+class LineMerge {
+ public:
+  LineMerge(const Board& b, const std::vector<ChainModel>& ch)
+      : ch_(ch), W_(u64(b.width)), L_(u64(b.link_latency)) {
+    for (std::size_t c = 0; c < ch.size(); ++c) {
+      auto it = std::find_if(groups_.begin(), groups_.end(), [&](const Group& g) {
+        return ch[g.chains.front()].y0 == ch[c].y0 && ch[g.chains.front()].y1 == ch[c].y1;
+      });
+      if (it == groups_.end()) {
+        groups_.push_back(Group{{}, ch[c].rows, ch[c].last_core});
+        it = groups_.end() - 1;
+      }
+      it->chains.push_back(c);
     }
+    std::sort(groups_.begin(), groups_.end(), [&](const Group& a, const Group& g) {
+      return ch_[a.chains.front()].y0 < ch_[g.chains.front()].y0;
+    });
   }
-  return stripes.size() > 1 ? u64(b.width) * rows : 0;
-}
+  bool striped() const { return groups_.size() > 1; }
+
+  /// One frame, its chains' first SSAD slots `first`: returns the cycle its last core line
+  /// leaves the merge and adds to held[c] the cycles chain c waits for the merge.
+  u64 frame(const std::vector<u64>& first, std::vector<u64>& held) {
+    const std::size_t n = groups_.size();
+    std::vector<u64> next(n, 0), wait(n, 0);
+    u64 done = 0;
+    for (std::size_t left = 0; left < n;) {
+      std::size_t pick = n;
+      u64 soonest = ~u64(0);
+      for (std::size_t k = 0; k < n && pick == n; ++k) {
+        const std::size_t g = (rr_ + k) % n;
+        if (next[g] >= groups_[g].rows) continue;
+        const u64 t = ready(g, next[g], first) + wait[g];
+        if (t <= free_) pick = g;
+        soonest = std::min(soonest, t);
+      }
+      if (pick == n) {  // nothing ready: the merge idles until the first line is
+        free_ = soonest;
+        continue;
+      }
+      const u64 start = free_;
+      Group& g = groups_[pick];
+      lines_[pick].push_back(
+          {ready(pick, next[pick], first) + wait[pick], frame_, next[pick] == g.last_core});
+      if (next[pick] + 1 < g.rows) {  // the next line fills the buffer's 2 + L spare beats
+        const u64 room = ready(pick, next[pick] + 1, first) + wait[pick] -
+                         (W_ - 1) * group_g(pick) + (2 + L_) * group_g(pick);
+        if (room < start) wait[pick] += start - room;
+      }
+      free_ = start + W_;
+      rr_ = (pick + 1) % n;
+      if (next[pick] == g.last_core) done = std::max(done, free_);
+      if (++next[pick] == g.rows) ++left;
+    }
+    for (std::size_t g = 0; g < n; ++g) {
+      for (std::size_t c : groups_[g].chains) held[c] += wait[g];
+    }
+    ++frame_;
+    return done;
+  }
+
+  /// The frame ends again, with every frame's lines in one arbitration: the next frame's first
+  /// lines compete with the last ones of the frame before (frame() sees one frame at a time).
+  std::vector<u64> ends() const {
+    const std::size_t n = groups_.size();
+    std::vector<u64> done(frame_, 0);
+    std::vector<std::size_t> head(n, 0);
+    u64 free = 0;
+    std::size_t rr = 0, left = 0;
+    for (const auto& l : lines_) left += l.size();
+    while (left > 0) {
+      std::size_t pick = n;
+      u64 soonest = ~u64(0);
+      for (std::size_t k = 0; k < n && pick == n; ++k) {
+        const std::size_t g = (rr + k) % n;
+        if (head[g] == lines_[g].size()) continue;
+        const u64 t = lines_[g][head[g]].ready;
+        if (t <= free) pick = g;
+        soonest = std::min(soonest, t);
+      }
+      if (pick == n) {
+        free = soonest;
+        continue;
+      }
+      const Line& l = lines_[pick][head[pick]++];
+      free += W_;
+      if (l.last_core) done[l.frame] = std::max(done[l.frame], free);
+      rr = (pick + 1) % n;
+      --left;
+    }
+    return done;
+  }
+
+ private:
+  struct Group {
+    std::vector<std::size_t> chains;
+    u64 rows = 0, last_core = 0;
+  };
+  struct Line {
+    u64 ready = 0;  ///< in its line buffer, the waits for earlier grants included
+    std::size_t frame = 0;
+    bool last_core = false;  ///< its stripe's last output row
+  };
+  u64 group_g(std::size_t g) const { return ch_[groups_[g].chains.front()].G; }
+  /// When line j of group g is in its line buffer: its last pixel's SSAD slot (column W - 1 + r
+  /// of SSAD row j + r) on its slowest chain, then the min-finder and the FIFOs.
+  u64 ready(std::size_t g, u64 j, const std::vector<u64>& first) const {
+    u64 t = 0;
+    for (std::size_t c : groups_[g].chains) {
+      const ChainModel& m = ch_[c];
+      const u64 y = j + m.r, x = m.W - 1 + m.r;
+      const u64 pos = m.r * m.W + (y - m.r) * (m.W + m.r) + x;
+      t = std::max(t, first[c] + pos * m.G + m.G - 1);
+    }
+    return t + kSsadToMerge + 2 * L_;
+  }
+  const std::vector<ChainModel>& ch_;
+  std::vector<Group> groups_;
+  u64 W_, L_;
+  u64 free_ = 0;  ///< the first cycle the merge can grant a line
+  std::size_t rr_ = 0, frame_ = 0;
+  std::vector<std::vector<Line>> lines_ = std::vector<std::vector<Line>>(16);
+};
 
 }  // namespace
 
@@ -116,8 +237,9 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
   std::vector<u64> last_issue(C, 0), ssad_end(C, 0);
   std::vector<std::vector<u64>> release(F, std::vector<u64>(C, 0));
   const bool live = b.camera_mode == "live";
-  const u64 merge_beats = striped_merge_beats(b);  // 0: no striped merge
-  u64 start = 0, tick = 0, merge_end = 0;
+  LineMerge merge(b, ch);
+  std::vector<u64> first_slot(C, 0), held(C, 0);
+  u64 start = 0, tick = 0;
   for (std::size_t f = 0; f < F; ++f) {
     u64 free_at = 0;  // both frame buffers of every gc: frame f - 2's released
     if (f >= 2) {
@@ -130,13 +252,12 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
     } else {
       start = f == 0 ? 0 : std::max(start + cam, free_at);
     }
-    u64 earliest = ~u64(0);  // the first SSAD slot of the frame on any chain
     for (std::size_t c = 0; c < C; ++c) {
       const ChainModel& m = ch[c];
       const u64 issue0 = f == 0 ? start + stored : std::max(start + stored, last_issue[c] + 1);
       const u64 arrive = issue0 + kIssueToSsad + 2 * L + m.extra;
       const u64 first = f == 0 ? arrive : std::max(ssad_end[c] + 1, arrive);
-      earliest = std::min(earliest, first);
+      first_slot[c] = first;
       ssad_end[c] = first + m.slots - 1;
       last_issue[c] = issue0 + m.beats - 1;
       if (m.beats > m.ahead) {  // the gc waits for the SSAD to take its beats
@@ -145,17 +266,17 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
       release[f][c] = last_issue[c] + m.extra;
       done[f] = std::max(done[f], ssad_end[c]);
     }
-    if (merge_beats > 0) {  // the merge takes W rows_k beats of every stripe k, one a cycle
-      const u64 end = std::max({done[f], (f == 0 ? earliest : merge_end) + merge_beats});
-      const u64 held = end - done[f];  // the chains wait for the merge by as much
+    if (merge.striped()) {  // the chains wait for the merge's line grants
+      std::fill(held.begin(), held.end(), 0);
+      done[f] = merge.frame(first_slot, held);
       for (std::size_t c = 0; c < C; ++c) {
-        ssad_end[c] += held;
-        last_issue[c] += held;
-        release[f][c] += held;
+        ssad_end[c] += held[c];
+        last_issue[c] += held[c];
+        release[f][c] += held[c];
       }
-      done[f] = merge_end = end;
     }
   }
+  if (merge.striped()) done = merge.ends();
   return done;
 }
 
@@ -219,7 +340,6 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
   }
   if (merge)
     t.push_back({"merge", W * merge_rows, fmt("%g x %g beats", double(W), double(merge_rows))});
-  if (stripes.size() > 1) not_modelled.push_back("the merge's line arbitration between stripes");
   return t;
 }
 

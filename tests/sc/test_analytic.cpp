@@ -104,14 +104,12 @@ TEST_CASE("analytic: cycles per frame equal the simulated ones without stripes",
   CHECK(live_drops >= 5);
 }
 
-// Not met yet, hence hidden from the suite: on this draw 25 of 30 stripe boards are within 1 %,
-// 5 are not (up to 22 %): the recurrence has no stage for the merge's line arbitration, which
-// holds the stripes' chains back. Run it with: test_sc "[analytic-stripes]".
 TEST_CASE("analytic: cycles per frame within 1 % of the simulated ones with stripes",
-          "[.][analytic-stripes]") {
+          "[analytic]") {
   std::mt19937 rng(7);
   int boards = 0;
-  while (boards < 30) {
+  const int n = std::getenv("SM_ANALYTIC_STATS") ? 200 : 30;
+  while (boards < n) {
     Board b;
     if (!random_board(rng, "stripe", b)) continue;
     ++boards;
@@ -119,19 +117,10 @@ TEST_CASE("analytic: cycles per frame within 1 % of the simulated ones with stri
     INFO(describe(b));
     const double sim = simulated(b);
     CHECK(std::abs(a.cycles_per_frame - sim) <= 0.01 * sim);
-    if (std::getenv("SM_DEBUG") && std::abs(a.cycles_per_frame - sim) > 0.01 * sim) {
-      const BoardInput in = builtin_input(b);
-      BoardSim s2(b, make_config(b, in), digitize(in.cams));
-      const Report r = s2.run_direct();
-      std::printf("---- %s\n analytic %.1f sim %.1f limit %s bottleneck %s dropped %d\n",
-                  describe(b).c_str(), a.cycles_per_frame, sim, a.limit.c_str(),
-                  r.bottleneck.c_str(), r.frames_dropped);
-      for (const auto& t : a.terms)
-        std::printf("   %s %llu\n", t.name.c_str(), (unsigned long long)t.cycles);
-      const auto e = analytic_frame_ends(b, b.frames);
-      for (int i = 0; i < b.frames; ++i)
-        std::printf("   sim %llu  model %llu\n", (unsigned long long)s2.sink().frame_done(i),
-                    (unsigned long long)e[i]);
+    if (std::getenv("SM_ANALYTIC_STATS")) {
+      std::printf("stripes: analytic %.2f simulated %.2f (%+.3f %%) limit %s %s\n",
+                  a.cycles_per_frame, sim, 100 * (a.cycles_per_frame - sim) / sim, a.limit.c_str(),
+                  b.camera_mode.c_str());
     }
   }
 }

@@ -191,14 +191,13 @@ TEST_CASE("sweep: --require drops points; a bad column or operator is refused", 
 TEST_CASE("sweep: sweep.csv and sweep.jsonl carry every figure; the front is marked",
           "[sweep][cli]") {
   const Scratch s("files");
-  s.ok("--set matching.lanes=2,4 --set matching.chains=1,2 --engine direct --pareto fps,-lut",
-       "o");
+  s.ok("--set matching.lanes=2,4 --set matching.chains=1,2 --engine direct --pareto fps,-lut", "o");
   const std::string csv = slurp(s.dir / "o/sweep.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
-  for (const char* c : {"label", "status", "matching.lanes", "matching.chains", "cycles_per_frame",
-                        "fps", "mpds_per_s", "bound_fps", "limit", "ratio", "bit_exact",
-                        "bottleneck", "lut", "bram36", "energy_mj_per_frame", "power_w",
-                        "device", "pareto"}) {
+  for (const char* c :
+       {"label", "status", "matching.lanes", "matching.chains", "cycles_per_frame", "fps",
+        "mpds_per_s", "bound_fps", "limit", "ratio", "bit_exact", "bottleneck", "lut", "bram36",
+        "energy_mj_per_frame", "power_w", "device", "pareto"}) {
     CHECK(("," + header + ",").find(std::string(",") + c + ",") != std::string::npos);
   }
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 5);  // header + 4 points
@@ -215,13 +214,13 @@ TEST_CASE("sweep: sweep.csv and sweep.jsonl carry every figure; the front is mar
   CHECK(fs::exists(s.dir / "o/sweep_pareto.png"));
 }
 
-TEST_CASE("sweep --mode analytic: simulates 5 % of the points (at least 2), records the largest "
-          "difference",
-          "[sweep][cli]") {
+TEST_CASE(
+    "sweep --mode analytic: simulates 5 % of the points (at least 2), records the largest "
+    "difference",
+    "[sweep][cli]") {
   const Scratch s("analytic");
-  const Run r =
-      s.ok("--set matching.lanes=1..8 --set matching.chains=1,2 --engine direct --mode analytic",
-           "o");
+  const Run r = s.ok(
+      "--set matching.lanes=1..8 --set matching.chains=1,2 --engine direct --mode analytic", "o");
   const json j = json::parse(slurp(s.dir / "o/sweep.json"));
   const json& check = j["analytic_check"];
   REQUIRE(check["simulated"].size() == 2);  // 16 points: 5 % is 0.8, at least 2
@@ -230,9 +229,9 @@ TEST_CASE("sweep --mode analytic: simulates 5 % of the points (at least 2), reco
   for (const json& row : jsonl(s.dir / "o/sweep.jsonl")) {
     if (row["simulated_cycles_per_frame"].is_null()) continue;
     ++rows_with_sim;
-    const double d = (row["cycles_per_frame"].get<double>() -
-                      row["simulated_cycles_per_frame"].get<double>()) /
-                     row["simulated_cycles_per_frame"].get<double>();
+    const double d =
+        (row["cycles_per_frame"].get<double>() - row["simulated_cycles_per_frame"].get<double>()) /
+        row["simulated_cycles_per_frame"].get<double>();
     CHECK(row["analytic_minus_simulated"].get<double>() == Approx(d));
     worst = std::max(worst, std::abs(d));
   }
@@ -243,8 +242,8 @@ TEST_CASE("sweep --mode analytic: simulates 5 % of the points (at least 2), reco
 
 TEST_CASE("sweep -j 2 writes what -j 1 writes", "[sweep][cli]") {
   const Scratch s("jobs");
-  const std::string base = "--board " + s.board.string() +
-                           " --set matching.lanes=2,4,8 --set matching.chains=1,2 ";
+  const std::string base =
+      "--board " + s.board.string() + " --set matching.lanes=2,4,8 --set matching.chains=1,2 ";
   for (const char* engine : {"direct", "systemc-fused"}) {
     INFO(engine);
     REQUIRE(sweep(base + "--engine " + engine + " -j 1 -o " + s.out("one")).code == 0);
@@ -269,8 +268,8 @@ TEST_CASE("sweep --emit-jobs through GNU parallel, then --collect, gives the in-
                    {}, '\n') == 4);
   CHECK(fs::exists(s.dir / "jobs/slurm.sh"));
   CHECK(fs::exists(s.dir / "jobs/points/0003/board.yaml"));
-  REQUIRE(std::system(("parallel -j 2 < " + s.out("jobs") + "/jobs.txt > /dev/null 2>&1").c_str()) ==
-          0);
+  REQUIRE(std::system(
+              ("parallel -j 2 < " + s.out("jobs") + "/jobs.txt > /dev/null 2>&1").c_str()) == 0);
   const Run c = sweep("--collect " + s.out("jobs") + " -o " + s.out("col"));
   REQUIRE(c.code == 0);
   CHECK(slurp(s.dir / "in/sweep.csv") == slurp(s.dir / "col/sweep.csv"));
