@@ -80,7 +80,15 @@ json analytic_point(const Point& p, std::optional<int> frames) {
   for (const auto& t : a.terms) {
     terms.push_back({{"name", t.name}, {"cycles", t.cycles}, {"formula", t.formula}});
   }
+  json cost = sm::board::analytic_cost(b, a).to_json();
+  // no run: no activity, so no energy or power (docs/board.md "Analytic mode")
+  for (const char* k : {"energy_mj_per_frame", "power_w"}) cost["total"][k] = nullptr;
+  for (json& slot : cost["slots"]) slot["energy_mj_per_frame"] = nullptr;
+  cost["estimate"] =
+      "resources as docs/cost.md (FIFOs from the routes), no energy: analytic mode "
+      "runs nothing";
   return json{{"mode", "analytic"},
+              {"cost", cost},
               {"cycles_per_frame", a.cycles_per_frame},
               {"fps", a.fps},
               {"mpds_per_s", a.mpds},

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sm/board/board.hpp"
 #include "sm/board/cost.hpp"
 #include "sm/golden/beats.hpp"
 
@@ -372,6 +373,42 @@ Analytic analytic_frame(const Board& b) {
   a.fps = b.clock_mhz * 1e6 / a.cycles_per_frame;
   a.mpds = double(b.width) * b.height * b.params.disparities * a.fps / 1e6;
   return a;
+}
+
+CostReport analytic_cost(const Board& b, const Analytic& a) {
+  Report r;  // what board_cost reads: frames, frame rate, FIFOs, module names (no activity)
+  r.frames = b.frames;
+  r.fps = a.fps;
+  std::vector<std::pair<int, int>> stripes;
+  for (const Slot& s : b.slots) {
+    if (s.kind == Kind::MinFind &&
+        std::find(stripes.begin(), stripes.end(), std::make_pair(s.y0, s.y1)) == stripes.end()) {
+      stripes.push_back({s.y0, s.y1});
+    }
+    ModuleReport m;
+    m.name = s.name;
+    r.modules.push_back(m);
+  }
+  for (const Route& rt : b.routes) {  // as BoardSim builds its FIFOs
+    const Slot& from = b.slot(rt.from_slot);
+    const int bits =
+        beat_bits(output_ports(from.kind).front().second, b.cameras,
+                  from.lanes > 0 ? from.lanes : 1, b.split() && from.kind == Kind::MinFind);
+    for (const auto& [to, port] : rt.to) {
+      const Slot& d = b.slot(to);
+      int depth = d.fifo_depth > 0 ? d.fifo_depth : b.fifo_depth;
+      if (d.kind == Kind::Merge && stripes.size() > 1) depth = std::max(depth, b.width + 2);
+      FifoReport f;
+      f.name = rt.from_slot + "." + rt.from_port + "->" + to + "." + port;
+      f.depth = unsigned(depth + b.link_latency);
+      f.bits = bits;
+      r.fifos.push_back(f);
+    }
+  }
+  CostReport c = board_cost(b, r);
+  c.total.energy_mj = c.static_mj = c.power_w = 0;
+  for (SlotCost& s : c.slots) s.energy_mj = 0;
+  return c;
 }
 
 }  // namespace sm::board

@@ -54,14 +54,17 @@ bool random_board(std::mt19937& rng, const std::string& split, Board& out) {
   return true;
 }
 
-/// The simulated cycles per frame of `b` (plain loop, built-in scene).
-double simulated(const Board& b) {
+/// The run of `b` (plain loop, built-in scene).
+Report run(const Board& b) {
   const BoardInput in = builtin_input(b);
   BoardSim sim(b, make_config(b, in), digitize(in.cams));
   const Report r = sim.run_direct();
   REQUIRE(r.bit_exact);
-  return *r.cycles_per_frame;
+  return r;
 }
+
+/// The simulated cycles per frame of `b`.
+double simulated(const Board& b) { return *run(b).cycles_per_frame; }
 
 std::string describe(const Board& b) {
   std::string s = std::to_string(b.width) + "x" + std::to_string(b.height) + ", " +
@@ -95,7 +98,18 @@ TEST_CASE("analytic: cycles per frame equal the simulated ones without stripes",
     const Analytic a = analytic_frame(b);
     INFO(describe(b));
     REQUIRE(a.not_modelled.empty());
-    CHECK(a.cycles_per_frame == simulated(b));
+    const Report r = run(b);
+    CHECK(a.cycles_per_frame == *r.cycles_per_frame);
+    // the cost without a run: the run's resources, memories and table bandwidth
+    const CostReport c = analytic_cost(b, a);
+    CHECK(c.total.res.lut == r.cost.total.res.lut);
+    CHECK(c.total.res.ff == r.cost.total.res.ff);
+    CHECK(c.total.res.bram36 == r.cost.total.res.bram36);
+    CHECK(c.total.res.dsp == r.cost.total.res.dsp);
+    CHECK(c.total.onchip_bits == r.cost.total.onchip_bits);
+    CHECK(c.total.table_bytes == r.cost.total.table_bytes);
+    CHECK(c.total.bandwidth_bytes_s == Approx(r.cost.total.bandwidth_bytes_s).epsilon(1e-12));
+    CHECK(c.device == r.cost.device);
     gated += a.limit == "frame buffers";
     live_drops += b.camera_mode == "live" && a.largest_term > a.terms.front().cycles;
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sm/board/config.hpp"
+#include "sm/board/cost.hpp"
 
 namespace sm::board {
 
@@ -40,5 +41,10 @@ Analytic analytic_frame(const Board& b);
 /// The cycle at which each of `frames` frames ends at the host link, up to a constant offset:
 /// the frame recurrence of docs/board.md "Analytic mode".
 std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames);
+
+/// The cost of board `b` at the analytic frame rate `a` without a run: the resources, on-chip
+/// bits, table bytes and table bandwidth of docs/cost.md (the FIFOs from the routes, as the
+/// board builds them). The energy needs a run's activity: energy and power are left out (0).
+CostReport analytic_cost(const Board& b, const Analytic& a);
 
 }  // namespace sm::board
