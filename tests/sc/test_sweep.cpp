@@ -32,9 +32,10 @@ struct Run {
   std::string out;
 };
 
-Run sweep(const std::string& args) {
+/// stereomachine COMMAND ARGS (stdout and stderr together).
+Run cli(const std::string& command, const std::string& args) {
   Run r;
-  const std::string cmd = std::string(SM_CLI) + " sweep " + args + " 2>&1";
+  const std::string cmd = std::string(SM_CLI) + " " + command + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::array<char, 4096> buf{};
@@ -44,6 +45,8 @@ Run sweep(const std::string& args) {
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+Run sweep(const std::string& args) { return cli("sweep", args); }
 
 std::string slurp(const fs::path& f) {
   std::ifstream in(f);
@@ -279,4 +282,24 @@ TEST_CASE("sweep --emit-jobs through GNU parallel, then --collect, gives the in-
   const Run m = sweep("--collect " + s.out("jobs") + " -o " + s.out("col2"));
   CHECK(m.code == 1);
   CHECK(slurp(s.dir / "col2/sweep.csv").find("no result: job 2 of jobs.txt") != std::string::npos);
+}
+
+TEST_CASE("simulate --mode analytic: the simulated cycles per frame, without a run",
+          "[sweep][cli]") {
+  const Scratch s("simulate");
+  const std::string board = "--board " + s.board.string() + " --engine direct";
+  REQUIRE(cli("simulate", board + " -o " + s.out("sim")).code == 0);
+  const Run a =
+      cli("simulate", "--board " + s.board.string() + " --mode analytic -o " + s.out("an"));
+  REQUIRE(a.code == 0);
+  CHECK(a.out.find("cycles/frame") != std::string::npos);
+  const json sim = json::parse(slurp(s.dir / "sim/sim_report.json"));
+  const json an = json::parse(slurp(s.dir / "an/sim_analytic.json"));
+  CHECK(an["cycles_per_frame"].get<double>() == sim["cycles_per_frame"].get<double>());
+  CHECK(an["limit"] == "ssad0");
+  const Run bad = cli("simulate", "--board " + s.board.string() + " --mode analytic --trace " +
+                                      s.out("bad") + "/w.fst -o " + s.out("bad"));
+  CHECK(bad.code == 2);
+  CHECK(bad.out.find("error: --trace given with --mode analytic") != std::string::npos);
+  CHECK_FALSE(fs::exists(s.dir / "bad"));
 }
