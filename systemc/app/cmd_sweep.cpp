@@ -65,7 +65,6 @@ json run_point(const Point& p, std::optional<int> frames, const std::string& eng
   const sm::board::Board b = point_board(p, frames);
   const sm::board::BoardInput in = sm::board::builtin_input(b);
   const sm::PipelineConfig config = sm::board::make_config(b, in);
-  sm::board::install_rtl_units();
   sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
   const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
   return r.to_json();
@@ -349,8 +348,10 @@ Plan make_plan(const SweepOptions& o) {
   Plan pl;
   pl.points = sweep_points(o, pl.keys, pl.xlabel);
   if (pl.points.empty()) throw InputError("sweep: no points");
+  std::uint64_t largest = 0;          // the memory of the largest point
   for (const Point& p : pl.points) {  // bad input: exit 2 before any point runs
     const sm::board::Board b = point_board(p, o.frames);
+    largest = std::max(largest, sm::board::memory_estimate(b));
     pl.board_name = b.name;
     pl.lowest.push_back(sm::board::board_bounds(b).lowest());
     if (o.jobs > 1 && o.engine == "direct") {
@@ -362,6 +363,13 @@ Plan make_plan(const SweepOptions& o) {
         }
       }
     }
+  }
+  const std::uint64_t have = sm::board::memory_available();
+  if (o.mode != "analytic" && o.jobs > 1 && largest * std::uint64_t(o.jobs) > have) {
+    throw InputError("-j = " + std::to_string(o.jobs) + ": " + std::to_string(o.jobs) +
+                     " points at once may need " + sm::board::app::gib(largest * o.jobs) +
+                     " (the largest point " + sm::board::app::gib(largest) + " each) but only " +
+                     sm::board::app::gib(have) + " is available; give a smaller -j");
   }
   if (o.boards.size() > 1) pl.board_name = "list of " + std::to_string(o.boards.size()) + " boards";
   pl.columns = {"label", "status"};
@@ -432,8 +440,8 @@ cv::Mat mark_pareto(const Plan& pl, std::vector<json>& rows, std::ostringstream&
   for (const auto& ob : pl.objectives) {
     title += (title.empty() ? "" : ", ") + std::string(ob.second ? "" : "-") + ob.first;
   }
-  for (const auto& k : pl.keys) keys += (keys.empty() ? "" : "/") + k;
-  if (!keys.empty()) title += " (points labelled " + keys + ")";
+  for (const auto& k : pl.keys) keys += (keys.empty() ? "" : "/") + k.substr(k.rfind('.') + 1);
+  if (!keys.empty()) title += "; labels " + keys;
   return sm::board::pareto_plot(pl.board_name, title, axis(pl.objectives[0]),
                                 axis(pl.objectives[1]), pts);
 }

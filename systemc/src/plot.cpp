@@ -117,14 +117,21 @@ cv::Mat pareto_plot(const std::string& board, const std::string& objectives,
                     const std::string& xlabel, const std::string& ylabel,
                     const std::vector<ScatterPoint>& pts) {
   plot::Figure f;
-  f.title = "stereomachine sweep of board '" + board + "': Pareto front of " + objectives;
+  f.title = "board '" + board + "': Pareto front of " + objectives;
+  f.width = 1100;
+  f.height = 680;
   f.x.label = xlabel;
   f.y.label = ylabel;
   plot::Series all{{},  {},   "point", {120, 120, 120}, plot::Line::none, plot::Marker::circle,
                    1.0, false};
-  plot::Series front{
-      {},  {},   "Pareto front (labelled)", {210, 0, 0}, plot::Line::none, plot::Marker::square,
-      2.0, false};
+  plot::Series front{{},
+                     {},
+                     "Pareto front (labelled where there is room)",
+                     {210, 0, 0},
+                     plot::Line::none,
+                     plot::Marker::square,
+                     2.0,
+                     false};
   std::vector<const ScatterPoint*> on;
   for (const auto& p : pts) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
@@ -135,9 +142,21 @@ cv::Mat pareto_plot(const std::string& board, const std::string& objectives,
   std::sort(on.begin(), on.end(), [](const ScatterPoint* a, const ScatterPoint* b) {
     return a->x < b->x || (a->x == b->x && a->y < b->y);
   });
+  double x0 = 0, x1 = 0, y1 = 0;  // the data's extent: labels closer than a label's size clash
+  for (std::size_t i = 0; i < all.x.size(); ++i) {
+    x0 = i == 0 ? all.x[i] : std::min(x0, all.x[i]);
+    x1 = i == 0 ? all.x[i] : std::max(x1, all.x[i]);
+    y1 = std::max(y1, all.y[i]);
+  }
+  std::vector<const ScatterPoint*> labelled;
   for (const ScatterPoint* p : on) {
     front.x.push_back(p->x);
     front.y.push_back(p->y);
+    const bool room = std::all_of(labelled.begin(), labelled.end(), [&](const ScatterPoint* q) {
+      return std::abs(p->x - q->x) > 0.25 * (x1 - x0) || std::abs(p->y - q->y) > 0.06 * y1;
+    });
+    if (!room) continue;
+    labelled.push_back(p);
     f.notes.push_back({p->x, p->y, p->label, {210, 0, 0}});
   }
   if (all.x.empty()) throw std::invalid_argument("pareto plot: no point has both objectives");
