@@ -478,7 +478,14 @@ int finish(const Plan& pl, const SweepOptions& o, std::vector<json> reports) {
   for (std::size_t i = 0; i < pl.points.size(); ++i) {
     json& r = reports[i];
     r["label"] = pl.points[i].label;
-    sm::board::SweepPoint sp{pl.points[i].label, {}, {}, pl.lowest[i].fps, pl.lowest[i].name};
+    sm::board::SweepPoint sp{pl.points[i].label, {}, {}, pl.lowest[i].fps,
+                             pl.lowest[i].name,  {}, {}};
+    const auto& kv = pl.points[i].kv;
+    if (!kv.empty()) sp.x = kv[0].second;
+    for (std::size_t k = 1; k < kv.size(); ++k) {
+      sp.series +=
+          (k > 1 ? " " : "") + kv[k].first.substr(kv[k].first.rfind('.') + 1) + "=" + kv[k].second;
+    }
     files.add(r, pl.lowest[i], sp);
     plot_all.push_back(sp);
     all.push_back(r);

@@ -17,9 +17,10 @@ SweepAxis sweep_axis(const std::vector<SweepPoint>& pts) {
   a.numeric = !pts.empty();
   a.log2 = !pts.empty();
   for (const auto& p : pts) {
+    const std::string& t = p.x.empty() ? p.label : p.x;
     char* end = nullptr;
-    const double v = std::strtod(p.label.c_str(), &end);
-    if (p.label.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) {
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) {
       a.numeric = a.log2 = false;
       break;
     }
@@ -36,8 +37,69 @@ SweepAxis sweep_axis(const std::vector<SweepPoint>& pts) {
   return a;
 }
 
+namespace {
+
+/// The plot of several series: frame rate per series against the first axis, the bounds after.
+cv::Mat series_plot(const std::string& board, const std::string& xlabel,
+                    const std::vector<SweepPoint>& pts, const std::vector<std::string>& names) {
+  const SweepAxis ax = sweep_axis(pts);
+  plot::Figure f;
+  f.title = "stereomachine sweep of board '" + board + "': frame rate against " + xlabel;
+  f.x.label = xlabel + (ax.log2 ? " (log2 scale)" : "");
+  f.x.log2 = ax.log2;
+  f.y.label = "frame rate (frames/s)";
+  const bool lines = names.size() <= 8;
+  static const plot::Rgb palette[8] = {{20, 70, 200}, {0, 150, 0},   {230, 120, 0}, {150, 0, 150},
+                                       {0, 150, 160}, {120, 80, 20}, {210, 0, 0},   {90, 90, 90}};
+  std::vector<plot::Series> rate, bound;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const plot::Rgb c = lines ? palette[k % 8] : plot::Rgb{20, 70, 200};
+    std::vector<std::pair<double, std::size_t>> at;  // x, point: a line runs in order of x
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (pts[i].series == names[k]) at.push_back({ax.x[i], i});
+    }
+    std::sort(at.begin(), at.end());
+    plot::Series r{{},
+                   {},
+                   lines ? names[k] : (k == 0 ? "frames/s" : ""),
+                   c,
+                   lines ? plot::Line::solid : plot::Line::none,
+                   plot::Marker::circle,
+                   2.5,
+                   false};
+    // the bounds in black over the coloured lines: visible where a line meets its bound
+    plot::Series b{{},
+                   {},
+                   k == 0 ? "bound (lowest limit)" : "",
+                   {0, 0, 0},
+                   lines ? plot::Line::dashed : plot::Line::none,
+                   lines ? plot::Marker::none : plot::Marker::cross,
+                   1.2,
+                   false};
+    for (const auto& [x, i] : at) {
+      r.x.push_back(x);
+      r.y.push_back(pts[i].fps.value_or(std::numeric_limits<double>::quiet_NaN()));
+      b.x.push_back(x);
+      b.y.push_back(pts[i].bound_fps.value_or(std::numeric_limits<double>::quiet_NaN()));
+      if (!pts[i].fps) f.notes.push_back({x, 0.0, "failed", {210, 0, 0}});
+    }
+    rate.push_back(r);
+    bound.push_back(b);
+  }
+  f.series = rate;  // the bounds last: dashed over the measured lines, visible where they meet
+  f.series.insert(f.series.end(), bound.begin(), bound.end());
+  return plot::render(f);
+}
+
+}  // namespace
+
 cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
                    const std::vector<SweepPoint>& pts) {
+  std::vector<std::string> names;
+  for (const auto& p : pts) {
+    if (std::find(names.begin(), names.end(), p.series) == names.end()) names.push_back(p.series);
+  }
+  if (names.size() > 1) return series_plot(board, xlabel, pts, names);
   const SweepAxis ax = sweep_axis(pts);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   plot::Figure f;

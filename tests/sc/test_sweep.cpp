@@ -17,6 +17,7 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "board_text.hpp"
 #include "sm/board/plot.hpp"
@@ -132,6 +133,36 @@ TEST_CASE("pareto: random sets against the staircase method", "[sweep][pareto]")
     const bool max0 = rng() % 2 == 0, max1 = rng() % 2 == 0;
     CHECK(sm::board::pareto_front(v, {max0, max1}) == staircase(v, max0, max1));
   }
+}
+
+TEST_CASE("plot: a grid over two axes draws a line per value of the second axis", "[sweep][plot]") {
+  std::vector<sm::board::SweepPoint> pts;
+  for (int lanes : {2, 4, 8}) {
+    for (int chains : {1, 2, 4, 8}) {
+      const double fps = 10.0 * chains * lanes;
+      pts.push_back({std::to_string(chains) + "/" + std::to_string(lanes), fps, fps, fps * 1.2,
+                     "matching", std::to_string(chains), "lanes=" + std::to_string(lanes)});
+    }
+  }
+  const cv::Mat img = sm::board::sweep_plot("b", "matching.chains", pts);
+  // the series palette's first three colours, each a line (a single line has none in orange)
+  auto count = [&img](int r, int g, int b) {
+    int n = 0;
+    for (int y = 0; y < img.rows; ++y) {
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        n += std::abs(p[2] - r) < 40 && std::abs(p[1] - g) < 40 && std::abs(p[0] - b) < 40;
+      }
+    }
+    return n;
+  };
+  CHECK(count(20, 70, 200) > 300);
+  CHECK(count(0, 150, 0) > 300);
+  CHECK(count(230, 120, 0) > 300);
+  CHECK(sm::board::sweep_axis(pts).log2);  // the chains 1, 2, 4, 8 on a log2 axis
+  for (int k = 0; k < 12; ++k)
+    pts.push_back({"x", 5.0, 5.0, 6.0, "camera", "3", std::to_string(k)});
+  CHECK_NOTHROW(sm::board::sweep_plot("b", "matching.chains", pts));  // > 8 series: markers
 }
 
 TEST_CASE("sweep: --sample draws distinct points from ranges and lists, seeded", "[sweep][cli]") {

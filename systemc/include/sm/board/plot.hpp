@@ -17,6 +17,10 @@ struct SweepPoint {
   std::optional<double> mpds;
   std::optional<double> bound_fps;  ///< the lowest bound (docs/board.md "Bounds")
   std::string limit;                ///< its name
+  /// The value on the plot's x axis (the first --set axis); empty: the label
+  std::string x;
+  /// The other axes' values ("lanes=4 window=7"): one line per distinct text; empty: one line
+  std::string series;
 };
 
 /// How the x axis of a sweep reads its labels: numbers (log2 when all are powers of two) or
@@ -29,7 +33,9 @@ SweepAxis sweep_axis(const std::vector<SweepPoint>& points);
 
 /// The plot (BGR image) titled with the board: measured frame rate (solid), the bound (dashed,
 /// drawn after it, the limit named where it changes), Mpds/s on the right axis, failed points as
-/// crosses on the x axis, a legend.
+/// crosses on the x axis, a legend. Points of several series (a grid over more than one axis):
+/// one line per series against the x axis, each with its bound dashed in black, drawn after all
+/// the lines; more than 8 series (a random sample): markers only.
 cv::Mat sweep_plot(const std::string& board, const std::string& xlabel,
                    const std::vector<SweepPoint>& points);
 
