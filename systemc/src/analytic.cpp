@@ -116,63 +116,25 @@ class LineMerge {
   }
   bool striped() const { return groups_.size() > 1; }
 
-  /// One frame, its chains' first SSAD slots `first`: returns the cycle its last core line
-  /// leaves the merge and adds to held[c] the cycles chain c waits for the merge.
-  u64 frame(const std::vector<u64>& first, std::vector<u64>& held) {
-    const std::size_t n = groups_.size();
-    std::vector<u64> next(n, 0), wait(n, 0);
-    u64 done = 0;
-    for (std::size_t left = 0; left < n;) {
-      std::size_t pick = n;
-      u64 soonest = ~u64(0);
-      for (std::size_t k = 0; k < n && pick == n; ++k) {
-        const std::size_t g = (rr_ + k) % n;
-        if (next[g] >= groups_[g].rows) continue;
-        const u64 t = ready(g, next[g], first) + wait[g];
-        if (t <= free_) pick = g;
-        soonest = std::min(soonest, t);
-      }
-      if (pick == n) {  // nothing ready: the merge idles until the first line is
-        free_ = soonest;
-        continue;
-      }
-      const u64 start = free_;
-      Group& g = groups_[pick];
-      lines_[pick].push_back(
-          {ready(pick, next[pick], first) + wait[pick], frame_, next[pick] == g.last_core});
-      if (next[pick] + 1 < g.rows) {  // the next line fills the buffer's 2 + L spare beats
-        const u64 room = ready(pick, next[pick] + 1, first) + wait[pick] -
-                         (W_ - 1) * group_g(pick) + (2 + L_) * group_g(pick);
-        if (room < start) wait[pick] += start - room;
-      }
-      free_ = start + W_;
-      rr_ = (pick + 1) % n;
-      if (next[pick] == g.last_core) done = std::max(done, free_);
-      if (++next[pick] == g.rows) ++left;
-    }
-    for (std::size_t g = 0; g < n; ++g) {
-      for (std::size_t c : groups_[g].chains) held[c] += wait[g];
-    }
-    ++frame_;
-    return done;
-  }
-
-  /// The frame ends again, with every frame's lines in one arbitration: the next frame's first
-  /// lines compete with the last ones of the frame before (frame() sees one frame at a time).
-  std::vector<u64> ends() const {
-    const std::size_t n = groups_.size();
-    std::vector<u64> done(frame_, 0);
-    std::vector<std::size_t> head(n, 0);
+  /// Every frame's lines in one arbitration, the chains' first SSAD slots first[f][c]: the frame
+  /// ends, and in holds[f][c] the cycles chain c waits for the merge in frame f (its line buffer
+  /// full while the merge serves others: lines of the next frame compete with the last of this).
+  std::vector<u64> arbitrate(const std::vector<std::vector<u64>>& first,
+                             std::vector<std::vector<u64>>& holds) const {
+    const std::size_t n = groups_.size(), F = first.size();
+    std::vector<u64> done(F, 0), wait(n, 0);
+    std::vector<std::size_t> fr(n, 0);
+    std::vector<u64> line(n, 0);
     u64 free = 0;
-    std::size_t rr = 0, left = 0;
-    for (const auto& l : lines_) left += l.size();
+    std::size_t rr = 0, left = n;
+    if (F == 0) return done;
     while (left > 0) {
       std::size_t pick = n;
       u64 soonest = ~u64(0);
       for (std::size_t k = 0; k < n && pick == n; ++k) {
         const std::size_t g = (rr + k) % n;
-        if (head[g] == lines_[g].size()) continue;
-        const u64 t = lines_[g][head[g]].ready;
+        if (fr[g] == F) continue;
+        const u64 t = ready(g, line[g], first[fr[g]]) + wait[g];
         if (t <= free) pick = g;
         soonest = std::min(soonest, t);
       }
@@ -180,11 +142,22 @@ class LineMerge {
         free = soonest;
         continue;
       }
-      const Line& l = lines_[pick][head[pick]++];
+      const Group& g = groups_[pick];
+      const std::vector<u64>& f0 = first[fr[pick]];
+      if (line[pick] + 1 < g.rows) {  // the next line fills the buffer's 2 + L spare beats
+        const u64 room = ready(pick, line[pick] + 1, f0) + wait[pick] - (W_ - 1) * group_g(pick) +
+                         (2 + L_) * group_g(pick);
+        if (room < free) wait[pick] += free - room;
+      }
       free += W_;
-      if (l.last_core) done[l.frame] = std::max(done[l.frame], free);
       rr = (pick + 1) % n;
-      --left;
+      if (line[pick] == g.last_core) done[fr[pick]] = std::max(done[fr[pick]], free);
+      if (++line[pick] == g.rows) {
+        for (std::size_t c : g.chains) holds[fr[pick]][c] = wait[pick];
+        wait[pick] = 0;
+        line[pick] = 0;
+        if (++fr[pick] == F) --left;
+      }
     }
     return done;
   }
@@ -193,11 +166,6 @@ class LineMerge {
   struct Group {
     std::vector<std::size_t> chains;
     u64 rows = 0, last_core = 0;
-  };
-  struct Line {
-    u64 ready = 0;  ///< in its line buffer, the waits for earlier grants included
-    std::size_t frame = 0;
-    bool last_core = false;  ///< its stripe's last output row
   };
   u64 group_g(std::size_t g) const { return ch_[groups_[g].chains.front()].G; }
   /// When line j of group g is in its line buffer: its last pixel's SSAD slot (column W - 1 + r
@@ -215,9 +183,6 @@ class LineMerge {
   const std::vector<ChainModel>& ch_;
   std::vector<Group> groups_;
   u64 W_, L_;
-  u64 free_ = 0;  ///< the first cycle the merge can grant a line
-  std::size_t rr_ = 0, frame_ = 0;
-  std::vector<std::vector<Line>> lines_ = std::vector<std::vector<Line>>(16);
 };
 
 }  // namespace
@@ -234,50 +199,59 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
   const u64 stored = last_pixel + R * W + R + 2 * L + kStoreCycles;
   const std::vector<ChainModel> ch = chain_models(b);
   const std::size_t C = ch.size(), F = std::size_t(std::max(frames, 0));
-  std::vector<u64> done(F, 0);
-  std::vector<u64> last_issue(C, 0), ssad_end(C, 0);
-  std::vector<std::vector<u64>> release(F, std::vector<u64>(C, 0));
   const bool live = b.camera_mode == "live";
   LineMerge merge(b, ch);
-  std::vector<u64> first_slot(C, 0), held(C, 0);
-  u64 start = 0, tick = 0;
-  for (std::size_t f = 0; f < F; ++f) {
-    u64 free_at = 0;  // both frame buffers of every gc: frame f - 2's released
-    if (f >= 2) {
-      for (std::size_t c = 0; c < C; ++c) free_at = std::max(free_at, release[f - 2][c]);
-    }
-    if (live) {  // the next camera frame that finds a free buffer
-      if (f > 0) ++tick;
-      tick = std::max(tick, (free_at + cam - 1) / cam);
-      start = tick * cam;
-    } else {
-      start = f == 0 ? 0 : std::max(start + cam, free_at);
-    }
-    for (std::size_t c = 0; c < C; ++c) {
-      const ChainModel& m = ch[c];
-      const u64 issue0 = f == 0 ? start + stored : std::max(start + stored, last_issue[c] + 1);
-      const u64 arrive = issue0 + kIssueToSsad + 2 * L + m.extra;
-      const u64 first = f == 0 ? arrive : std::max(ssad_end[c] + 1, arrive);
-      first_slot[c] = first;
-      ssad_end[c] = first + m.slots - 1;
-      last_issue[c] = issue0 + m.beats - 1;
-      if (m.beats > m.ahead) {  // the gc waits for the SSAD to take its beats
-        last_issue[c] = std::max(last_issue[c], first + m.slot_of(m.beats - 1 - m.ahead) + 1);
+  std::vector<std::vector<u64>> first(F, std::vector<u64>(C, 0));
+  std::vector<std::vector<u64>> holds(F, std::vector<u64>(C, 0));
+  // the recurrence with the chains held for the merge by `holds`
+  const auto recur = [&]() {
+    std::vector<u64> done(F, 0), last_issue(C, 0), ssad_end(C, 0);
+    std::vector<std::vector<u64>> release(F, std::vector<u64>(C, 0));
+    u64 start = 0, tick = 0;
+    for (std::size_t f = 0; f < F; ++f) {
+      u64 free_at = 0;  // both frame buffers of every gc: frame f - 2's released
+      if (f >= 2) {
+        for (std::size_t c = 0; c < C; ++c) free_at = std::max(free_at, release[f - 2][c]);
       }
-      release[f][c] = last_issue[c] + m.extra;
-      done[f] = std::max(done[f], ssad_end[c]);
-    }
-    if (merge.striped()) {  // the chains wait for the merge's line grants
-      std::fill(held.begin(), held.end(), 0);
-      done[f] = merge.frame(first_slot, held);
+      if (live) {  // the next camera frame that finds a free buffer
+        if (f > 0) ++tick;
+        tick = std::max(tick, (free_at + cam - 1) / cam);
+        start = tick * cam;
+      } else {
+        start = f == 0 ? 0 : std::max(start + cam, free_at);
+      }
       for (std::size_t c = 0; c < C; ++c) {
-        ssad_end[c] += held[c];
-        last_issue[c] += held[c];
-        release[f][c] += held[c];
+        const ChainModel& m = ch[c];
+        const u64 issue0 = f == 0 ? start + stored : std::max(start + stored, last_issue[c] + 1);
+        const u64 arrive = issue0 + kIssueToSsad + 2 * L + m.extra;
+        first[f][c] = f == 0 ? arrive : std::max(ssad_end[c] + 1, arrive);
+        ssad_end[c] = first[f][c] + m.slots - 1;
+        last_issue[c] = issue0 + m.beats - 1;
+        if (m.beats > m.ahead) {  // the gc waits for the SSAD to take its beats
+          last_issue[c] =
+              std::max(last_issue[c], first[f][c] + m.slot_of(m.beats - 1 - m.ahead) + 1);
+        }
+        release[f][c] = last_issue[c] + m.extra;
+        done[f] = std::max(done[f], ssad_end[c]);
+      }
+      for (std::size_t c = 0; c < C; ++c) {  // the chains wait for the merge's line grants
+        ssad_end[c] += holds[f][c];
+        last_issue[c] += holds[f][c];
+        release[f][c] += holds[f][c];
       }
     }
+    return done;
+  };
+  std::vector<u64> done = recur();
+  if (!merge.striped()) return done;
+  // the merge's waits from the chains' timing, the timing again with them, until they settle
+  for (int round = 0; round < 12; ++round) {
+    std::vector<std::vector<u64>> next = holds;
+    done = merge.arbitrate(first, next);
+    if (next == holds) break;
+    holds = next;
+    recur();
   }
-  if (merge.striped()) done = merge.ends();
   return done;
 }
 
