@@ -569,7 +569,8 @@ void add_point_options(CLI::App& sub, SweepOptions& o) {
       ->check(sm::cli::in_range(1, 1000000));
   sub.add_option("--seed", o.seed,
                  "seed of --sample and of the points an analytic sweep also simulates")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(sm::cli::in_range(0, 4294967295.0));
   sub.add_option("--require", o.requires,
                  "keep only points with COLUMN OP VALUE, OP one of >=, <=, >, <, == (e.g. "
                  "'fps>=30', 'lut<=63400', 'limit==camera'); any column of sweep.csv; repeat");
