@@ -63,9 +63,7 @@ sm::board::Board point_board(const Point& p, std::optional<int> frames) {
 json run_point(const Point& p, std::optional<int> frames, const std::string& engine,
                unsigned quantum) {
   const sm::board::Board b = point_board(p, frames);
-  const sm::board::BoardInput in = sm::board::builtin_input(b);
-  const sm::PipelineConfig config = sm::board::make_config(b, in);
-  sm::board::BoardSim sim(b, config, sm::digitize(in.cams));
+  sm::board::BoardSim sim(b, sm::board::builtin_frame_data(b));  // RTL units installed before
   const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
   return r.to_json();
 }

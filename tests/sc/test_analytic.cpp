@@ -56,8 +56,7 @@ bool random_board(std::mt19937& rng, const std::string& split, Board& out) {
 
 /// The run of `b` (plain loop, built-in scene).
 Report run(const Board& b) {
-  const BoardInput in = builtin_input(b);
-  BoardSim sim(b, make_config(b, in), digitize(in.cams));
+  BoardSim sim(b, builtin_frame_data(b));
   const Report r = sim.run_direct();
   REQUIRE(r.bit_exact);
   return r;

@@ -22,6 +22,14 @@ namespace sm::board {
 
 using BeatIn = chan::In<Beat>;
 using BeatOut = chan::Out<Beat>;
+
+/// Beats of a producer that can be in flight at once (an MfRing's length): the largest FIFO its
+/// output feeds, plus its output registers and the beat of this cycle, with room to spare.
+inline std::size_t in_flight(const BeatOut& out) {
+  std::size_t cap = 0;
+  for (const auto* b : out.buffers()) cap = std::max<std::size_t>(cap, b->capacity());
+  return cap + 8;
+}
 using BeatBuffer = chan::Buffer<Beat>;
 
 /// Own cycles per frame of a SAD or a min-finder: one input beat per cycle, W x rows x G beats
@@ -86,6 +94,17 @@ struct Reg2 {
     if (pop) rd ^= 1;
     cnt += int(push) - int(pop);
   }
+  void pop(bool pop) {
+    if (pop) rd ^= 1;
+    cnt -= int(pop);
+  }
+  /// Where a push of this edge goes (before apply(pop, true) commits it): the free slot (a
+  /// popped head is another slot unless the register is empty).
+  Beat& push_slot() { return m[static_cast<std::size_t>((rd + cnt) & 1)]; }
+  void apply(bool pop, bool push) {
+    if (pop) rd ^= 1;
+    cnt += int(push) - int(pop);
+  }
 };
 
 /// \brief Frame-buffer credits between the digitizer and the geometry-compensation units: a
@@ -107,13 +126,19 @@ struct FrameGate : chan::Channel {
   void take() {
     for (int& c : credits) --c;
   }
-  void release(int i) { ++released[static_cast<std::size_t>(i)]; }
-  void commit(std::uint64_t) override {
+  void release(int i) {
+    ++released[static_cast<std::size_t>(i)];
+    any = true;
+  }
+  void commit(std::uint64_t) final {
+    if (!any) return;
     for (std::size_t i = 0; i < credits.size(); ++i) {
       credits[i] += released[i];
       released[i] = 0;
     }
+    any = false;
   }
+  bool any = false;  ///< a release since the last edge
 };
 
 /// \brief Cameras in lock step and the digitizer (sm_digitizer: 1-cycle stream register). Pixel
@@ -214,15 +239,16 @@ class GcModel : public Unit {
   int cnt_ = 0;
   int extra_ = 0;            ///< compact stages K1..K5 between S0 and S1 (0 with full tables)
   int fifo_depth_ = 0;       ///< beats::kGcFifoDepth + extra_
-  std::vector<Stage> pipe_;  ///< S0, the extra_ compact stages, S1, S2, S3
+  std::vector<Stage> pipe_;  ///< a ring: S0, the extra_ compact stages, S1, S2, S3 from head_
+  std::size_t head_ = 0;
   /// Table memory bandwidth (docs/cost.md): a beat issues when credit_ >= cost_ (its table
   /// bytes x clock Hz); every cycle adds rate_ (bytes/s). 0: no limit.
   std::uint64_t rate_ = 0, cost_ = 0, credit_ = 0;
   std::array<Beat, 16> fifo_{};
   int frd_ = 0, fcnt_ = 0;
   std::uint32_t frame_no_ = 0;
-  /// The S0 stage of the slot issued now (pixel ix_, iy_, group g_).
-  Stage issue_stage(std::uint64_t now, bool last, bool eol, bool eop);
+  /// Fills s0, the S0 stage of the slot issued now (pixel ix_, iy_, group g_).
+  void issue_stage(Stage& s0, std::uint64_t now, bool last, bool eol, bool eop);
   /// The issue position after a slot: next group, pixel, row, or the next frame's buffer.
   void advance_issue(bool eop, bool last);
 };
@@ -284,6 +310,7 @@ class MinFindModel : public Unit {
 
  private:
   const FrameData& data_;
+  const Image<MfExt>* sub_ = nullptr;  ///< its sub-range's results, looked up once
   int d0_, d1_;
   std::uint64_t beats_;
   bool v1_ = false, eop1_ = false;
@@ -318,6 +345,8 @@ class MergeModel : public Unit {
   };
   std::vector<Input> inputs_;
   std::vector<Group> groups_;
+  std::vector<const MfExt*> parts_;  ///< scratch of tick(): the heads of a group
+  MfRing ring_;                      ///< the merged values of its beats in flight
   int W_, H_;
   int locked_ = -1;
   std::size_t rr_ = 0;
@@ -355,6 +384,7 @@ class DspLinkModel : public Unit {
     std::uint64_t count = 0;
   };
   std::map<std::uint32_t, Partial> open_;  // frames being received (stripes may interleave them)
+  std::vector<Partial> spare_;             // finished frames' storage, reused
   Image<MinFindOut> last_;
   std::uint64_t beats_ = 0, mismatches_ = 0;
   int first_x_ = -1, first_y_ = -1;
