@@ -7,6 +7,7 @@
 // GNU parallel or Slurm. With the SystemC engines every point runs in a forked child (SystemC
 // elaborates once per process); --engine direct runs them in-process (in threads with -j).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +33,7 @@
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/output.hpp"
 #include "sweep_jobs.hpp"
+#include "sweep_quality.hpp"
 #include "sweep_results.hpp"
 #include "sweep_spec.hpp"
 
@@ -62,10 +64,14 @@ sm::board::Board point_board(const Point& p, std::optional<int> frames) {
 
 json run_point(const Point& p, std::optional<int> frames, const std::string& engine,
                unsigned quantum) {
+  const auto t0 = std::chrono::steady_clock::now();
   const sm::board::Board b = point_board(p, frames);
   sm::board::BoardSim sim(b, sm::board::builtin_frame_data(b));  // RTL units installed before
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
-  return r.to_json();
+  json j = r.to_json();
+  j["setup_s"] = setup;  // the scene, golden data and board (shared data: often none of it)
+  return j;
 }
 
 /// One point in analytic mode: the report's figures from the frame recurrence, no simulation.
@@ -95,14 +101,28 @@ json analytic_point(const Point& p, std::optional<int> frames) {
               {"not_modelled", a.not_modelled}};
 }
 
-/// Runs one point in a child process; returns its report (or {"error": ...}).
+/// Runs one point in a child process; returns its report (or {"error": ...}). The golden data
+/// is computed here first, shared with the other points of the same input and inherited by the
+/// child. Forks happen one at a time, never while another thread computes golden data: the child
+/// inherits no lock held by another thread.
 json run_forked(const Point& p, std::optional<int> frames, const std::string& engine,
                 unsigned quantum) {
+  static std::mutex fork_mutex;
+  std::unique_lock<std::mutex> forking(fork_mutex);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    sm::board::prepared_frame_data(point_board(p, frames));
+  } catch (const std::exception& e) {
+    return json{{"error", e.what()}};
+  }
+  const double shared_setup =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("sweep: pipe() failed");
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("sweep: fork() failed");
+  forking.unlock();  // (the child's copy of the lock is never used again)
   if (pid == 0) {
     close(fd[0]);
     std::string out;
@@ -136,7 +156,9 @@ json run_forked(const Point& p, std::optional<int> frames, const std::string& en
     if (WIFSIGNALED(status)) why += " (signal " + std::to_string(WTERMSIG(status)) + ")";
     return json{{"error", why}};
   }
-  return json::parse(text);
+  json r = json::parse(text);
+  if (r.contains("setup_s")) r["setup_s"] = r["setup_s"].get<double>() + shared_setup;
+  return r;
 }
 
 /// The points: the listed boards, the grid of the --set axes over one base board, or --sample N
@@ -311,6 +333,7 @@ struct Plan {
   std::vector<sm::sweep::Require>
   requires;
   std::vector<std::pair<std::string, bool>> objectives;  ///< --pareto: column, maximise
+  std::shared_ptr<sm::quality::Evaluator> quality;       ///< --quality (null: not given)
 };
 
 /// The --pareto objectives: comma-separated numeric columns, '-' in front to minimise.
@@ -373,6 +396,16 @@ Plan make_plan(const SweepOptions& o) {
   pl.columns = {"label", "status"};
   for (const auto& k : pl.keys) pl.columns.push_back(k);
   for (const auto& c : sm::sweep::figure_columns()) pl.columns.push_back(c);
+  if (!o.quality.empty()) {
+    try {  // read once, before any point runs
+      pl.quality = std::make_shared<sm::quality::Evaluator>(
+          sm::quality::load(o.quality),
+          static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u)));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+    for (const auto& c : sm::sweep::quality_columns()) pl.columns.push_back(c);
+  }
   for (const auto& r : o.requires) pl.requires.push_back(sm::sweep::parse_require(r, pl.columns));
   if (!o.pareto.empty()) {
     pl.objectives = parse_pareto(o.pareto, pl.columns);
@@ -466,6 +499,34 @@ std::vector<std::size_t> kept_points(const Plan& pl, std::vector<json>& rows, js
   return kept;
 }
 
+/// Where the points' time went (wall seconds summed over the points, each in its own thread or
+/// process): set-up (scene, golden data, board; shared between points with the same input),
+/// simulation and quality. Nothing for points without a run (analytic mode, collected jobs).
+void time_line(const json& all, const sm::quality::Evaluator* quality, double quality_s,
+               std::ostringstream& table) {
+  double setup = 0, sim = 0;
+  int n = 0;
+  for (const json& r : all) {
+    if (!r.contains("setup_s") || !r.contains("simulation")) continue;
+    setup += r["setup_s"].get<double>();
+    sim += r["simulation"]["wall_s"].get<double>();
+    ++n;
+  }
+  if (n == 0) return;
+  const double total = setup + sim + quality_s;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "time summed over %d point(s): set-up %.1f s (%.1f %%), simulation %.1f s", n,
+                setup, total > 0 ? 100 * setup / total : 0.0, sim);
+  table << line;
+  if (quality != nullptr) {
+    std::snprintf(line, sizeof line, ", quality %.1f s (%d distinct pipeline(s) scored on %s)",
+                  quality_s, quality->computed(), quality->set().name.c_str());
+    table << line;
+  }
+  table << "\n";
+}
+
 /// The table, rows, constraints, front and every output file of a run (or collected) sweep.
 const std::vector<Point>& plan_points(const Plan& pl) { return pl.points; }
 
@@ -495,9 +556,16 @@ int finish(const Plan& pl, const SweepOptions& o, std::vector<json> reports) {
                 << " point(s) failed: see the status column\n";
   }
   std::vector<json> rows;
+  double quality_s = 0;
   for (std::size_t i = 0; i < pl.points.size(); ++i) {
     rows.push_back(sm::sweep::make_row(all[i], pl.points[i].kv));
+    if (pl.quality) {
+      const auto t0 = std::chrono::steady_clock::now();
+      sm::sweep::add_quality(rows.back(), *pl.quality, point_board(pl.points[i], o.frames));
+      quality_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   }
+  time_line(all, pl.quality.get(), quality_s, files.table);
   const std::vector<std::size_t> kept = kept_points(pl, rows, all, files.table);
   std::vector<json> kept_rows;
   std::vector<sm::board::SweepPoint> plot;
@@ -576,6 +644,11 @@ void add_point_options(CLI::App& sub, SweepOptions& o) {
                  "mark the Pareto front over these numeric columns, '-' to minimise (e.g. "
                  "fps,-lut,-power_w): column pareto in sweep.csv/jsonl and sweep_pareto.png "
                  "(the first two objectives as x and y)");
+  sub.add_option("--quality", o.quality,
+                 "score each point's pipeline (cameras, disparities, window, LoG, compressor) "
+                 "with the golden model on a data set with ground truth: tsukuba=DIR, aloe[=DIR] "
+                 "(opencv-doc) or a data-set file (docs/formats.md); columns bad1, bad2, density, "
+                 "mae_px, quality");
 }
 
 const sm::cli::Registrar kSweep(

@@ -33,6 +33,7 @@ struct Options {
   int jobs = 1;           ///< -j N
   std::string emit_jobs;  ///< --emit-jobs DIR ("" not given)
   std::string collect;    ///< --collect DIR ("" not given)
+  std::string quality;    ///< --quality data set ("" not given; docs/formats.md)
 };
 
 /// One point as a job: its label, its board file and the --set overrides on it.

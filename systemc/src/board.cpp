@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <map>
 #include <mutex>
@@ -85,24 +86,48 @@ std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
   key << b.width << ' ' << b.height << ' ' << b.cameras << ' ' << b.min_disparity << ' '
       << p.disparities << ' ' << p.window << ' ' << p.log_size << ' ' << std::hexfloat
       << p.log_sigma << ' ' << p.compress_scale;
+  // newest first; a point that asks while another computes the same data waits for it
+  using Entry = std::pair<std::string, std::shared_future<std::shared_ptr<FrameData>>>;
   static std::mutex mutex;
-  static std::deque<std::pair<std::string, std::shared_ptr<FrameData>>> cache;  // newest first
+  static std::deque<Entry> cache;
   constexpr std::size_t kKeep = 2;
+  std::promise<std::shared_ptr<FrameData>> mine;
+  std::shared_future<std::shared_ptr<FrameData>> data;
   {
     const std::lock_guard<std::mutex> lock(mutex);
-    for (auto it = cache.begin(); it != cache.end(); ++it) {
-      if (it->first == key.str()) {
-        auto hit = *it;
-        cache.erase(it);
-        cache.push_front(hit);
-        return hit.second;
-      }
+    const auto it = std::find_if(cache.begin(), cache.end(),
+                                 [&](const Entry& e) { return e.first == key.str(); });
+    if (it != cache.end()) {
+      const Entry hit = *it;
+      cache.erase(it);
+      cache.push_front(hit);
+      data = hit.second;
+    } else {
+      cache.push_front({key.str(), mine.get_future().share()});
+      if (cache.size() > kKeep) cache.pop_back();
     }
   }
-  std::shared_ptr<FrameData> data = make_frame_data(b, builtin_input(b));
-  const std::lock_guard<std::mutex> lock(mutex);
-  cache.push_front({key.str(), data});
-  if (cache.size() > kKeep) cache.pop_back();
+  if (data.valid()) return data.get();  // rethrows what the computing point threw
+  try {
+    std::shared_ptr<FrameData> d = make_frame_data(b, builtin_input(b));
+    mine.set_value(d);
+    return d;
+  } catch (...) {
+    mine.set_exception(std::current_exception());
+    const std::lock_guard<std::mutex> lock(mutex);  // not kept: the next point tries again
+    cache.erase(std::remove_if(cache.begin(), cache.end(),
+                               [&](const Entry& e) { return e.first == key.str(); }),
+                cache.end());
+    throw;
+  }
+}
+
+std::shared_ptr<FrameData> prepared_frame_data(const Board& b) {
+  std::shared_ptr<FrameData> data = builtin_frame_data(b);
+  for (const Slot& s : b.slots) {
+    if (s.kind == Kind::MinFind) data->want_subrange(s.d0, s.d1);
+  }
+  data->prepare();
   return data;
 }
 

@@ -19,8 +19,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "../common/quality_set.hpp"
 #include "board_text.hpp"
+#include "sm/board/config.hpp"
 #include "sm/board/plot.hpp"
+#include "sm/sw/quality.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -333,4 +336,45 @@ TEST_CASE("simulate --mode analytic: the simulated cycles per frame, without a r
   CHECK(bad.code == 2);
   CHECK(bad.out.find("error: --trace given with --mode analytic") != std::string::npos);
   CHECK_FALSE(fs::exists(s.dir / "bad"));
+}
+
+TEST_CASE("sweep --quality: each point's scores from the golden model, as columns", "[sc][sweep]") {
+  const Scratch s("quality");
+  const std::string set = sm::test::write_quality_set(s.dir, sm::test::quality_scene());
+  // windows 5 and 13 on the 3-camera board, and a 4-camera point the set cannot score
+  const Run r =
+      s.ok("--engine direct --set pipeline.window=5,13 --set cameras.count=3,4 --quality " + set +
+               " --pareto fps,-bad1",
+           "q");
+  CHECK_THAT(r.out, Catch::Contains("quality") && Catch::Contains("distinct pipeline(s) scored"));
+  const std::vector<json> rows = jsonl(s.dir / "q" / "sweep.jsonl");
+  REQUIRE(rows.size() == 4);
+  sm::quality::Evaluator ev(sm::quality::load(set));
+  const sm::board::Board b = sm::board::parse_board(sm::board::test::chains_board(1, "disparity"));
+  for (const json& row : rows) {
+    INFO(row.dump());
+    sm::quality::Point p;
+    p.params = b.params;
+    p.params.window = row["pipeline.window"].get<int>();
+    p.params.num_cameras = row["cameras.count"].get<int>();
+    const sm::quality::Result q = ev.evaluate(p);
+    if (p.params.num_cameras == 4) {
+      CHECK(row["bad1"].is_null());
+      CHECK(row["quality"] == "scene has 3 cameras, the point 4");
+      continue;
+    }
+    REQUIRE(q.ok);
+    CHECK(row["bad1"].get<double>() == q.scores.bad1);
+    CHECK(row["bad2"].get<double>() == q.scores.bad2);
+    CHECK(row["density"].get<double>() == q.scores.density);
+  }
+  const std::string csv = slurp(s.dir / "q" / "sweep.csv");
+  CHECK_THAT(csv.substr(0, csv.find('\n')), Catch::Contains(",bad1,bad2,density,mae_px,quality"));
+  // a data set that cannot be read: exit 2, nothing written
+  const Run bad = sweep("--board " + s.board.string() + " --quality tsukuba=" + s.out("none") +
+                        " -o " + s.out("bad"));
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.out, Catch::StartsWith("error: quality = 'tsukuba=") &&
+                          Catch::Contains("scene1.row3.col3.ppm not found"));
+  CHECK_FALSE(fs::exists(s.out("bad")));
 }

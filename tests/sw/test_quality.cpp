@@ -11,6 +11,7 @@
 
 #include "cli_run.hpp"
 #include "../common/data.hpp"
+#include "../common/quality_set.hpp"
 #include "sm/golden/table_source.hpp"
 #include "sm/sw/io.hpp"
 #include "sm/sw/post.hpp"
@@ -20,42 +21,13 @@
 namespace fs = std::filesystem;
 using sm::quality::Point;
 
-namespace {
-
-/// The built-in scene at 128 x 96 as a data-set file: 2 frames of 3 cameras, list files, 1/16 px
-/// ground truth (gt_scale 16). Returns the file.
-std::string write_set(const fs::path& dir, const sm::render::Rendered& r) {
-  std::ofstream list(dir / "frames.txt"), gt(dir / "gt.txt");
-  for (int f = 0; f < 2; ++f) {
-    for (std::size_t c = 0; c < r.images.size(); ++c) {
-      const std::string name = "f" + std::to_string(f) + "_c" + std::to_string(c) + ".png";
-      sm::io::write_png((dir / name).string(), sm::io::to_mat(r.images[c]));
-      list << (c ? " " : "") << name;
-    }
-    list << "\n";
-    const std::string g = "gt" + std::to_string(f) + ".png";
-    sm::io::write_png((dir / g).string(), sm::io::to_mat(r.gt16));
-    gt << g << "\n";
-  }
-  std::ofstream(dir / "set.yaml") << "name: scene\nsequence: frames.txt\nground_truth: gt.txt\n"
-                                     "baselines: [[1, 0], [-1, 0]]\ngt_scale: 16\n";
-  return (dir / "set.yaml").string();
-}
-
-sm::render::Rendered small_scene() {
-  sm::render::Rig rig = sm::render::default_rig();
-  rig.width = 128;
-  rig.height = 96;
-  rig.focal_px = rig.focal_px * 128.0 / 384.0;
-  return sm::render::render(sm::render::default_scene(), rig);
-}
-
-}  // namespace
+using sm::test::quality_scene;
+using sm::test::write_quality_set;
 
 TEST_CASE("quality: a point's scores are the golden model's, memoised per point", "[sw][quality]") {
   const fs::path dir = sm::test::fresh_dir("sm_quality");
-  const sm::render::Rendered r = small_scene();
-  sm::quality::Evaluator ev(sm::quality::load(write_set(dir, r)));
+  const sm::render::Rendered r = quality_scene();
+  sm::quality::Evaluator ev(sm::quality::load(write_quality_set(dir, r)));
   REQUIRE(ev.set().frames.size() == 2);
   REQUIRE(ev.set().cameras() == 3);
   Point p;
@@ -110,7 +82,7 @@ TEST_CASE("quality: bad data sets are refused naming what is wrong", "[sw][quali
   refused("tsukuba=" + (dir / "none").string(), "scene1.row3.col3.ppm not found");
   refused("aloe=" + (dir / "none").string(), "aloeL.jpg not found");
   refused((dir / "missing.yaml").string(), "no such data-set file");
-  const std::string set = write_set(dir, small_scene());
+  const std::string set = write_quality_set(dir, quality_scene());
   std::ofstream(dir / "typo.yaml") << "sequence: frames.txt\nground_truth: gt.txt\n"
                                       "baselines: [[1, 0], [-1, 0]]\ngt_scal: 16\n";
   refused((dir / "typo.yaml").string(), "gt_scal is not a known key");
