@@ -194,7 +194,7 @@ std::pair<std::string, std::string> port_ref(const std::string& text, const std:
 
 /// The `matching:` shorthand: generates the whole topology.
 void expand_matching(const YAML::Node& m, Board& b) {
-  allow_keys(m, "matching", {"chains", "split", "lanes", "table_ports", "fifo_depth"});
+  allow_keys(m, "matching", {"chains", "split", "lanes", "table_ports", "fifo_depth", "table"});
   const int chains = opt_int(m, "chains", "matching", kChains).value_or(1);
   const std::string split = opt_text(m, "split", "matching").value_or("disparity");
   if (split != "disparity" && split != "stripe") {
@@ -203,6 +203,10 @@ void expand_matching(const YAML::Node& m, Board& b) {
   const int lanes = opt_int(m, "lanes", "matching", kLanes).value_or(8);
   const int table_ports = opt_int(m, "table_ports", "matching", kTablePorts).value_or(0);
   const std::optional<int> depth = opt_int(m, "fifo_depth", "matching", kDepth);
+  const std::optional<std::string> table = opt_text(m, "table", "matching");
+  if (table && *table != "full" && *table != "compact") {
+    fail("matching.table = '" + *table + "' is not 'full' or 'compact'");
+  }
   const int D = b.params.disparities, H = b.height;
   const int parts = chains;
   if (split == "disparity" && parts > D) {
@@ -230,8 +234,9 @@ void expand_matching(const YAML::Node& m, Board& b) {
       gc.given.disparities = {0, D};
       gc.given.stripe = {H * k / parts, H * (k + 1) / parts};
     }
-    b.slots.push_back(gc);
     Slot sad = gc, ssad = gc, mf = gc;
+    gc.given.table = table;
+    b.slots.push_back(gc);
     sad.table_ports = ssad.table_ports = mf.table_ports = 0;
     sad.name = "sad" + s, sad.kind = Kind::Sad;
     ssad.name = "ssad" + s, ssad.kind = Kind::Ssad;

@@ -168,6 +168,19 @@ TEST_CASE("bad board files give clear errors", "[sc][config]") {
     std::string t = sm::board::test::chains_board(17, "disparity");
     require_error(t, "matching.chains = 17 is out of range");
   }
+  SECTION("the shorthand's table form goes to every gc, and only full or compact") {
+    const std::string t = sm::board::test::chains_board(2, "disparity");
+    const std::string compact = replace(t, "lanes: 4}", "lanes: 4, table: compact}");
+    const sm::board::Board b = sm::board::parse_board(compact);
+    int gcs = 0;
+    for (const sm::board::Slot& s : b.slots) {
+      CHECK(s.compact == (s.kind == sm::board::Kind::Gc));
+      gcs += s.kind == sm::board::Kind::Gc;
+    }
+    CHECK(gcs == 2);
+    require_error(replace(t, "lanes: 4}", "lanes: 4, table: small}"),
+                  "matching.table = 'small' is not 'full' or 'compact'");
+  }
 }
 
 TEST_CASE("a real loop is found", "[sc][config]") {
