@@ -420,10 +420,20 @@ std::vector<json> run_points(const Plan& pl, const SweepOptions& o,
                              const std::vector<std::size_t>& which) {
   sm::board::install_rtl_units();  // once, before any thread
   std::vector<json> out(which.size());
+  // run the points of one input one after the other (each input's golden data is computed once
+  // and kept while they run); the reports keep the order of `which`
+  std::vector<std::string> keys;
+  for (std::size_t i : which)
+    keys.push_back(sm::board::frame_data_key(point_board(pl.points[i], o.frames)));
+  std::vector<std::size_t> order(which.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
   std::atomic<std::size_t> next{0};
   std::mutex log;
   const auto worker = [&] {
-    for (std::size_t k = next++; k < which.size(); k = next++) {
+    for (std::size_t n = next++; n < order.size(); n = next++) {
+      const std::size_t k = order[n];
       {
         std::lock_guard<std::mutex> lock(log);
         std::fprintf(stderr, "  sweep point %s ...\n", pl.points[which[k]].label.c_str());

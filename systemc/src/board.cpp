@@ -79,13 +79,17 @@ std::shared_ptr<FrameData> make_frame_data(const Board& b, const BoardInput& in)
                                      digitize(in.cams));
 }
 
-std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
-  // What the built-in input and its golden data depend on, and nothing else.
+std::string frame_data_key(const Board& b) {
   const PipelineParams& p = b.params;
   std::ostringstream key;
   key << b.width << ' ' << b.height << ' ' << b.cameras << ' ' << b.min_disparity << ' '
       << p.disparities << ' ' << p.window << ' ' << p.log_size << ' ' << std::hexfloat
       << p.log_sigma << ' ' << p.compress_scale;
+  return key.str();
+}
+
+std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
+  const std::string key = frame_data_key(b);
   // newest first; a point that asks while another computes the same data waits for it
   using Entry = std::pair<std::string, std::shared_future<std::shared_ptr<FrameData>>>;
   static std::mutex mutex;
@@ -95,15 +99,15 @@ std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
   std::shared_future<std::shared_ptr<FrameData>> data;
   {
     const std::lock_guard<std::mutex> lock(mutex);
-    const auto it = std::find_if(cache.begin(), cache.end(),
-                                 [&](const Entry& e) { return e.first == key.str(); });
+    const auto it =
+        std::find_if(cache.begin(), cache.end(), [&](const Entry& e) { return e.first == key; });
     if (it != cache.end()) {
       const Entry hit = *it;
       cache.erase(it);
       cache.push_front(hit);
       data = hit.second;
     } else {
-      cache.push_front({key.str(), mine.get_future().share()});
+      cache.push_front({key, mine.get_future().share()});
       if (cache.size() > kKeep) cache.pop_back();
     }
   }
@@ -115,9 +119,9 @@ std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
   } catch (...) {
     mine.set_exception(std::current_exception());
     const std::lock_guard<std::mutex> lock(mutex);  // not kept: the next point tries again
-    cache.erase(std::remove_if(cache.begin(), cache.end(),
-                               [&](const Entry& e) { return e.first == key.str(); }),
-                cache.end());
+    cache.erase(
+        std::remove_if(cache.begin(), cache.end(), [&](const Entry& e) { return e.first == key; }),
+        cache.end());
     throw;
   }
 }

@@ -184,16 +184,10 @@ cv::Mat pareto_plot(const std::string& board, const std::string& objectives,
   f.height = 680;
   f.x.label = xlabel;
   f.y.label = ylabel;
-  plot::Series all{{},  {},   "point", {120, 120, 120}, plot::Line::none, plot::Marker::circle,
+  plot::Series all{{},  {},   "all points", {120, 120, 120}, plot::Line::none, plot::Marker::circle,
                    1.0, false};
-  plot::Series front{{},
-                     {},
-                     "Pareto front (labelled where there is room)",
-                     {210, 0, 0},
-                     plot::Line::none,
-                     plot::Marker::square,
-                     2.0,
-                     false};
+  plot::Series front{{},  {},   "Pareto front", {210, 0, 0}, plot::Line::none, plot::Marker::square,
+                     2.0, false};
   std::vector<const ScatterPoint*> on;
   for (const auto& p : pts) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;

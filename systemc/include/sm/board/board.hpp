@@ -199,6 +199,9 @@ std::shared_ptr<FrameData> make_frame_data(const Board& b, const BoardInput& in)
 /// (size, cameras, first disparity, disparities, window, LoG, compressor) get the same FrameData
 /// (the last 2 kept). Thread-safe.
 std::shared_ptr<FrameData> builtin_frame_data(const Board& b);
+/// What builtin_frame_data() keys its data by: exactly the fields the input and golden data
+/// depend on.
+std::string frame_data_key(const Board& b);
 /// builtin_frame_data() with the sub-ranges of the board's min-finders prepared: what a
 /// BoardSim of `b` needs, computed before a sweep forks the point's process (the child then
 /// finds it all in its copy of the memory).
