@@ -110,41 +110,91 @@ bool ssad_fits_16(int cameras, int window) {
   return (cameras - 1) * 15 * limits::kSubpix * window * window < 0xFFFF;
 }
 
-/// v[x] = cs[x] + ... + cs[x + K - 1], with K a compile-time constant so that the sum stays in
-/// registers (one instantiation per legal window). From K = 5 on, pairs first: pair[x] = cs[x] +
-/// cs[x + 1] (n + K - 2 of them, in `pair`), then v[x] = pair[x] + pair[x + 2] + ... +
-/// pair[x + K - 3] + cs[x + K - 1]: K / 2 + 1 additions instead of K - 1, the same sum.
+/// Bytes of one vector of the fused window-sum and min-finder kernel: 64 with AVX-512, else 32
+/// (GCC vector extensions; where the target has no such vector the compiler splits it).
+#if defined(__AVX512BW__)
+constexpr std::size_t kVecBytes = 64;
+#else
+constexpr std::size_t kVecBytes = 32;
+#endif
+
+/// \brief One vector of lanes of T and its helpers.
+template <typename T>
+struct Lanes {
+  typedef T V __attribute__((vector_size(kVecBytes)));
+  static constexpr std::size_t n = kVecBytes / sizeof(T);
+  static V splat(T s) {
+    V v;
+    for (std::size_t i = 0; i < n; ++i) v[i] = s;
+    return v;
+  }
+  static V load(const T* p) {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  /// c[0] + ... + c[K - 1], lane by lane (modular: the true sum fits T).
+  template <int K>
+  static V box(const T* c) {
+    V s = load(c);
+    for (int k = 1; k < K; ++k) s += load(c + k);
+    return s;
+  }
+};
+
+/// The fused window sum and min-finder over one row: for every group of Lanes<T>::n pixels, the
+/// window sums of plane d = 0..nd-1 (K column sums each, row d of cs at `stride`) enter the
+/// streaming min-finder (MinFindStream, lane by lane) held in registers; out[0..w) gets the result.
+/// cs rows must be readable up to round_up(w, lanes) + K - 1 values (extra lanes are not stored).
 template <int K, typename T>
-__attribute__((noinline)) void box_sum_k(const T* __restrict cs, T* __restrict v,
-                                         T* __restrict pair, std::size_t n) {
-  if constexpr (K < 5) {
-    for (std::size_t x = 0; x < n; ++x) {
-      T s = 0;
-      for (int k = 0; k < K; ++k) s = static_cast<T>(s + cs[x + static_cast<std::size_t>(k)]);
-      v[x] = s;
+__attribute__((noinline)) void box_min_row(const T* __restrict cs, std::size_t stride, int nd,
+                                           std::size_t w, MinFindOut* __restrict out) {
+  using L = Lanes<T>;
+  using V = typename L::V;
+  const V none = L::splat(none_of<T>());
+  for (std::size_t x0 = 0; x0 < w; x0 += L::n) {
+    const T* c = cs + x0;
+    V b = L::template box<K>(c);
+    V pv = b, bd = L::splat(0), l = none, r = none, bf = none, af = none, p2 = none;
+    V dv = bd;
+    for (int d = 1; d < nd; ++d) {
+      const V x = L::template box<K>(c + static_cast<std::size_t>(d) * stride);
+      const auto adj = bd == dv;  // dv is d - 1 here
+      dv += 1;
+      const auto nb = x < b;
+      const V af_min = x < af ? x : af;
+      l = nb ? pv : l;
+      r = nb ? none : (adj ? x : r);
+      bf = nb ? p2 : bf;
+      af = nb ? none : (adj ? af : af_min);
+      bd = nb ? dv : bd;
+      b = nb ? x : b;
+      p2 = pv < p2 ? pv : p2;
+      pv = x;
     }
-  } else {
-    for (std::size_t x = 0; x + 1 < n + K - 1; ++x) pair[x] = static_cast<T>(cs[x] + cs[x + 1]);
-    for (std::size_t x = 0; x < n; ++x) {
-      T s = cs[x + K - 1];
-      for (int k = 0; k + 1 < K; k += 2)
-        s = static_cast<T>(s + pair[x + static_cast<std::size_t>(k)]);
-      v[x] = s;
+    const V second = bf < af ? bf : af;
+    for (std::size_t i = 0; i < L::n && x0 + i < w; ++i) {
+      MinFindOut& o = out[x0 + i];
+      o.disp = static_cast<std::uint16_t>(bd[i]);
+      o.best = widen<T>(b[i]);
+      o.left = widen<T>(l[i]);
+      o.right = widen<T>(r[i]);
+      o.second = widen<T>(second[i]);
     }
   }
 }
 
-/// The window sums of one row of column sums (cs: n + window - 1 values); pair: scratch of as many.
+/// box_min_row with the window as a template argument (one instantiation per legal window).
 template <typename T>
-void box_sum(int window, const T* cs, T* v, T* pair, std::size_t n) {
+void box_min(int window, const T* cs, std::size_t stride, int nd, std::size_t w, MinFindOut* out) {
   switch (window) {
-    case 1: box_sum_k<1>(cs, v, pair, n); break;
-    case 3: box_sum_k<3>(cs, v, pair, n); break;
-    case 5: box_sum_k<5>(cs, v, pair, n); break;
-    case 7: box_sum_k<7>(cs, v, pair, n); break;
-    case 9: box_sum_k<9>(cs, v, pair, n); break;
-    case 11: box_sum_k<11>(cs, v, pair, n); break;
-    case 13: box_sum_k<13>(cs, v, pair, n); break;
+    case 1: box_min_row<1>(cs, stride, nd, w, out); break;
+    case 3: box_min_row<3>(cs, stride, nd, w, out); break;
+    case 5: box_min_row<5>(cs, stride, nd, w, out); break;
+    case 7: box_min_row<7>(cs, stride, nd, w, out); break;
+    case 9: box_min_row<9>(cs, stride, nd, w, out); break;
+    case 11: box_min_row<11>(cs, stride, nd, w, out); break;
+    case 13: box_min_row<13>(cs, stride, nd, w, out); break;
     default:
       throw std::invalid_argument("window = " + std::to_string(window) + " is not odd 1..13");
   }
@@ -165,65 +215,6 @@ __attribute__((noinline)) void add_sad_row(std::size_t n, const std::uint8_t* __
     old[x] = nv;
   }
 }
-
-/// Streaming min-finder state for one row of pixels (structure of arrays, see MinFindStream).
-template <typename T>
-struct MinFindRow {
-  static constexpr T kNoneT = none_of<T>();
-  explicit MinFindRow(std::size_t n)
-      : best(n), disp(n), left(n), right(n), before(n), after(n), pre2(n), prev(n) {}
-  std::vector<T> best, disp, left, right, before, after, pre2, prev;
-
-  void first(const T* __restrict v) {
-    const std::size_t n = best.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      best[i] = v[i];
-      prev[i] = v[i];
-      disp[i] = 0;
-      left[i] = right[i] = before[i] = after[i] = pre2[i] = kNoneT;
-    }
-  }
-
-  void push(T d, const T* __restrict v) {
-    push_all(best.size(), d, v, best.data(), disp.data(), left.data(), right.data(), before.data(),
-             after.data(), pre2.data(), prev.data());
-  }
-
-  /// One disparity into every pixel's state (restrict parameters, kept by not inlining: the loop
-  /// vectorises).
-  __attribute__((noinline)) static void push_all(std::size_t n, T d, const T* __restrict v,
-                                                 T* __restrict b, T* __restrict bd, T* __restrict l,
-                                                 T* __restrict r, T* __restrict bf,
-                                                 T* __restrict af, T* __restrict p2,
-                                                 T* __restrict pv) {
-    const T dm1 = static_cast<T>(d - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      // Every operand as a value (no conditional references): the loop vectorises.
-      const T x = v[i], bi = b[i], bdi = bd[i], pvi = pv[i], p2i = p2[i], afi = af[i];
-      const bool nb = x < bi;
-      const bool adj = bdi == dm1;
-      const T af_min = x < afi ? x : afi;
-      l[i] = nb ? pvi : l[i];
-      r[i] = nb ? kNoneT : (adj ? x : r[i]);
-      bf[i] = nb ? p2i : bf[i];
-      af[i] = nb ? kNoneT : (adj ? afi : af_min);
-      bd[i] = nb ? d : bdi;
-      b[i] = nb ? x : bi;
-      p2[i] = pvi < p2i ? pvi : p2i;
-      pv[i] = x;
-    }
-  }
-
-  void store(MinFindOut* out) const {
-    for (std::size_t i = 0; i < best.size(); ++i) {
-      out[i].disp = static_cast<std::uint16_t>(disp[i]);
-      out[i].best = widen(best[i]);
-      out[i].left = widen(left[i]);
-      out[i].right = widen(right[i]);
-      out[i].second = widen(std::min(before[i], after[i]));
-    }
-  }
-};
 
 /// One code image per configured camera, each of the configured size.
 void check_codes(const PipelineParams& p, const std::vector<GreyImage>& codes) {
@@ -261,18 +252,19 @@ struct MatchShared {
 template <typename T>
 class MatchBand {
  public:
-  MatchBand(const MatchShared& s) : s_(s), state_(static_cast<std::size_t>(s.p.width)) {
+  MatchBand(const MatchShared& s) : s_(s) {
     const PipelineParams& p = s.p;
     wz_ = static_cast<std::size_t>(p.width);
     r_ = p.window / 2;
-    cw_ = wz_ + 2 * static_cast<std::size_t>(r_);
+    // Column sums: r zero columns left, the row, zero columns up to the last whole vector and r
+    // more (box_min_row reads whole vectors).
+    const std::size_t lanes = Lanes<T>::n;
+    cw_ = (wz_ + lanes - 1) / lanes * lanes + 2 * static_cast<std::size_t>(r_);
     plane_ = static_cast<std::size_t>(p.disparities) * wz_;
     ring_.assign(static_cast<std::size_t>(p.window) * plane_, 0);
     colsum_.assign(static_cast<std::size_t>(p.disparities) * cw_, 0);
     sad_.resize(wz_);
     tmp_.resize(wz_);
-    v_.resize(wz_);
-    pair_.resize(cw_);
     scratch_.resize(static_cast<std::size_t>(p.num_cameras));
   }
 
@@ -280,17 +272,7 @@ class MatchBand {
     const int h = s_.p.height;
     for (int y = std::max(0, y0 - r_); y <= std::min(h - 1, y0 + r_); ++y) slide(-1, y);
     for (int y = y0; y < y1; ++y) {
-      const int nd = s_.p.disparities;
-      for (int d = 0; d < nd; ++d) {
-        box_sum(s_.p.window, colsum_.data() + static_cast<std::size_t>(d) * cw_, v_.data(),
-                pair_.data(), wz_);
-        if (d == 0) {
-          state_.first(v_.data());
-        } else {
-          state_.push(static_cast<T>(d), v_.data());
-        }
-      }
-      state_.store(out.row(y));
+      box_min(s_.p.window, colsum_.data(), cw_, s_.p.disparities, wz_, out.row(y));
       if (y + 1 < y1) slide(y - r_ >= 0 ? y - r_ : -1, y + r_ + 1 < h ? y + r_ + 1 : -1);
     }
   }
@@ -348,9 +330,8 @@ class MatchBand {
   int r_ = 0;
   std::vector<std::uint16_t> ring_, sad_;
   std::vector<std::uint8_t> tmp_;
-  std::vector<T> colsum_, v_, pair_;
+  std::vector<T> colsum_;
   std::vector<GcScratch> scratch_;
-  MinFindRow<T> state_;
 };
 
 /// Runs fn(band) for band = 0..n-1, band 0 on this thread; rethrows the first exception.

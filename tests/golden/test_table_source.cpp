@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The fast paths against the unit functions: the row sampler against gc_sample, the bounded match
 // stage (shift and compact sources, 16- and 32-bit sums, 1..7 threads) against the composition of
-// gc_remap, sad, ssad and min_find, on random inputs, sizes, windows 1..13 and 2..6 cameras.
+// gc_remap, sad, ssad and min_find, on random inputs, sizes (every lane boundary of the fused
+// window-sum and min-finder kernel), windows 1..13 and 2..6 cameras.
 #include <catch2/catch.hpp>
 
 #include "../common/random.hpp"
@@ -111,6 +112,25 @@ TEST_CASE("the bounded match stage equals the unit functions: shift source",
   const sm::Image<sm::MinFindOut> expect = sm::test::match_by_units(p, src.materialise(), codes);
   sm::test::require_equal(expect, sm::match(p, src, codes, threads));
   sm::test::require_equal(expect, sm::match(p, sm::FullTableSource(src.materialise()), codes, 1));
+}
+
+TEST_CASE("the fused window sum and min-finder equal the unit functions at every lane boundary",
+          "[table_source][golden]") {
+  // The fused kernel works on whole vectors of 8..32 pixels (16- and 32-bit sums, 32- or 64-byte
+  // vectors): widths just below, at and above 1, 2 and 3 vectors of every size, so the last,
+  // partial vector of a row is hit in every position, with 1..13 windows and 1..12 disparities.
+  const int cameras = GENERATE(2, 3, 6);
+  const int w = GENERATE(7, 8, 9, 15, 16, 17, 31, 32, 33, 47, 63, 64, 65, 95, 97);
+  auto g = sm::test::rng(static_cast<std::uint32_t>(4000 + cameras * 200 + w));
+  std::uniform_int_distribution<int> height(1, 9), disp(1, 12), win(0, 6);
+  const int h = height(g), nd = disp(g), window = 2 * win(g) + 1;
+  const sm::PipelineParams p = sm::test::match_params(w, h, cameras, nd, window);
+  const sm::ShiftSource src = random_shifts(w, h, cameras, nd, g);
+  const std::vector<sm::GreyImage> codes = random_codes(w, h, cameras, g);
+  INFO("cameras " << cameras << " window " << window << " " << w << "x" << h << " disparities "
+                  << nd);
+  sm::test::require_equal(sm::test::match_by_units(p, src.materialise(), codes),
+                          sm::match(p, src, codes, 1));
 }
 
 TEST_CASE("the bounded match stage equals the unit functions: compact source row by row",
