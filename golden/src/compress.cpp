@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Compressor: LoG response to a 4-bit code through 15 programmable ascending thresholds.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "check.hpp"
+#include "rows.hpp"
 #include "sm/golden/pipeline.hpp"
 
 namespace sm {
@@ -43,15 +45,22 @@ std::uint8_t compress_one(std::int32_t response, const CompressTable& table) {
   return code;
 }
 
-GreyImage compress(const Image<std::int32_t>& response, const CompressTable& table) {
-  // compress_one() per pixel, computed threshold by threshold over the whole image (vectorises).
-  GreyImage out(response.width(), response.height());
-  const std::int32_t* __restrict r = response.data();
-  std::uint8_t* __restrict o = out.data();
-  const std::size_t n = response.size();
+void detail::compress_rows(const Image<std::int32_t>& response, const CompressTable& table, int y0,
+                           int y1, GreyImage& out) {
+  // compress_one() per pixel, computed threshold by threshold over the rows (vectorises).
+  const std::int32_t* __restrict r = response.row(y0);
+  std::uint8_t* __restrict o = out.row(y0);
+  const std::size_t n =
+      static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(response.width());
+  std::fill(o, o + n, std::uint8_t{0});
   for (std::int32_t t : table.threshold) {
     for (std::size_t i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(o[i] + (r[i] >= t));
   }
+}
+
+GreyImage compress(const Image<std::int32_t>& response, const CompressTable& table) {
+  GreyImage out(response.width(), response.height());
+  detail::compress_rows(response, table, 0, response.height(), out);
   return out;
 }
 

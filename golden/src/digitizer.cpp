@@ -3,6 +3,7 @@
 #include <string>
 
 #include "check.hpp"
+#include "rows.hpp"
 #include "sm/golden/pipeline.hpp"
 
 namespace sm {
@@ -14,7 +15,7 @@ std::uint8_t rgb_to_grey(Rgb p) {
 namespace {
 
 template <typename T>
-void check_cameras(const std::vector<Image<T>>& cameras) {
+void check_sizes(const std::vector<Image<T>>& cameras) {
   detail::check_range("cameras", static_cast<int>(cameras.size()), limits::kMinCameras,
                       limits::kMaxCameras);
   const int w = cameras[0].width();
@@ -33,20 +34,30 @@ void check_cameras(const std::vector<Image<T>>& cameras) {
 
 }  // namespace
 
+void detail::check_cameras(const std::vector<RgbImage>& cameras) { check_sizes(cameras); }
+void detail::check_cameras(const std::vector<GreyImage>& cameras) { check_sizes(cameras); }
+
+void detail::digitize_rows(const RgbImage& in, GreyImage& out, int y0, int y1) {
+  const Rgb* __restrict src = in.row(y0);
+  std::uint8_t* __restrict dst = out.row(y0);
+  const std::size_t n = static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(in.width());
+  for (std::size_t i = 0; i < n; ++i) dst[i] = rgb_to_grey(src[i]);
+}
+
 std::vector<GreyImage> digitize(const std::vector<RgbImage>& cameras) {
-  check_cameras(cameras);
+  detail::check_cameras(cameras);
   std::vector<GreyImage> out;
   out.reserve(cameras.size());
   for (const RgbImage& cam : cameras) {
     GreyImage g(cam.width(), cam.height());
-    for (std::size_t i = 0; i < cam.size(); ++i) g.data()[i] = rgb_to_grey(cam.data()[i]);
+    detail::digitize_rows(cam, g, 0, cam.height());
     out.push_back(std::move(g));
   }
   return out;
 }
 
 std::vector<GreyImage> digitize(const std::vector<GreyImage>& cameras) {
-  check_cameras(cameras);
+  detail::check_cameras(cameras);
   return cameras;
 }
 

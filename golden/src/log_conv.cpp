@@ -5,6 +5,7 @@
 #include <string>
 
 #include "check.hpp"
+#include "rows.hpp"
 #include "sm/golden/pipeline.hpp"
 
 namespace sm {
@@ -95,50 +96,51 @@ __attribute__((noinline)) void mirrored_row(const S* __restrict s, const std::in
 
 }  // namespace
 
-Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
+void detail::log_convolve_rows(const GreyImage& in, const LogKernel& kernel, int y0, int y1,
+                               Image<std::int32_t>& out) {
   const int w = in.width();
   const int h = in.height();
   const int r = kernel.size / 2;
-  // Replicated border: a padded copy with coordinates clamped into the image.
+  const int n = kernel.size;
+  // Replicated border: a padded copy of rows y0 - r .. y1 + r - 1, coordinates clamped into the
+  // image; padded row k holds image row clamp(y0 - r + k).
   const int pw = w + 2 * r;
-  std::vector<std::uint8_t> padded(static_cast<std::size_t>(pw) *
-                                   static_cast<std::size_t>(h + 2 * r));
-  for (int py = 0; py < h + 2 * r; ++py) {
-    const std::uint8_t* src = in.row(std::clamp(py - r, 0, h - 1));
+  const int ph = y1 - y0 + 2 * r;
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph));
+  for (int py = 0; py < ph; ++py) {
+    const std::uint8_t* src = in.row(std::clamp(y0 - r + py, 0, h - 1));
     std::uint8_t* dst = padded.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(pw);
     for (int px = 0; px < pw; ++px) dst[px] = src[std::clamp(px - r, 0, w - 1)];
   }
-  Image<std::int32_t> out(w, h);
-  if (mirror_symmetric(kernel)) {
-    // Rows ky and n - 1 - ky share their coefficients: add the two padded rows first (<= 510),
-    // then each mirrored row once.
-    const int n = kernel.size;
-    std::vector<std::uint16_t> pair(static_cast<std::size_t>(pw));
-    for (int y = 0; y < h; ++y) {
-      std::int32_t* acc = out.row(y);
+  auto prow = [&](int k) {
+    return padded.data() + static_cast<std::size_t>(k) * static_cast<std::size_t>(pw);
+  };
+  const bool mirrored = mirror_symmetric(kernel);
+  std::vector<std::uint16_t> pair(static_cast<std::size_t>(pw));
+  for (int y = y0; y < y1; ++y) {
+    std::int32_t* acc = out.row(y);
+    std::fill(acc, acc + w, 0);
+    const int k0 = y - y0;  // padded row of kernel row 0
+    if (mirrored) {
+      // Rows ky and n - 1 - ky share their coefficients: add the two padded rows first (<= 510),
+      // then each mirrored row once.
       for (int ky = 0; ky <= r; ++ky) {
-        const std::uint8_t* top =
-            padded.data() + static_cast<std::size_t>(y + ky) * static_cast<std::size_t>(pw);
+        const std::uint8_t* top = prow(k0 + ky);
         const std::int16_t* row = kernel.coef.data() + static_cast<std::size_t>(ky * n);
         if (ky == r) {
           mirrored_row(top, row, n, acc, w);
           continue;
         }
-        const std::uint8_t* bot =
-            padded.data() + static_cast<std::size_t>(y + n - 1 - ky) * static_cast<std::size_t>(pw);
+        const std::uint8_t* bot = prow(k0 + n - 1 - ky);
         for (int x = 0; x < pw; ++x)
           pair[static_cast<std::size_t>(x)] = std::uint16_t(top[x] + bot[x]);
         mirrored_row(pair.data(), row, n, acc, w);
       }
+      continue;
     }
-    return out;
-  }
-  for (int y = 0; y < h; ++y) {
-    std::int32_t* acc = out.row(y);
-    for (int ky = 0; ky < kernel.size; ++ky) {
-      const std::uint8_t* src =
-          padded.data() + static_cast<std::size_t>(y + ky) * static_cast<std::size_t>(pw);
-      for (int kx = 0; kx < kernel.size; ++kx) {
+    for (int ky = 0; ky < n; ++ky) {
+      const std::uint8_t* src = prow(k0 + ky);
+      for (int kx = 0; kx < n; ++kx) {
         const std::int32_t c = kernel.at(kx, ky);
         if (c == 0) continue;
         const std::uint8_t* s = src + kx;
@@ -146,6 +148,11 @@ Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
       }
     }
   }
+}
+
+Image<std::int32_t> log_convolve(const GreyImage& in, const LogKernel& kernel) {
+  Image<std::int32_t> out(in.width(), in.height());
+  detail::log_convolve_rows(in, kernel, 0, in.height(), out);
   return out;
 }
 

@@ -4,11 +4,10 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
-#include <exception>
 #include <string>
-#include <thread>
 
 #include "check.hpp"
+#include "rows.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/golden/table_source.hpp"
 
@@ -110,12 +109,14 @@ bool ssad_fits_16(int cameras, int window) {
   return (cameras - 1) * 15 * limits::kSubpix * window * window < 0xFFFF;
 }
 
-/// Bytes of one vector of the fused window-sum and min-finder kernel: 64 with AVX-512, else 32
-/// (GCC vector extensions; where the target has no such vector the compiler splits it).
+/// Bytes of one vector of the fused window-sum and min-finder kernel (GCC vector extensions): the
+/// widest integer vector of the target, 64 with AVX-512, 32 with AVX2, else 16.
 #if defined(__AVX512BW__)
 constexpr std::size_t kVecBytes = 64;
-#else
+#elif defined(__AVX2__)
 constexpr std::size_t kVecBytes = 32;
+#else
+constexpr std::size_t kVecBytes = 16;
 #endif
 
 /// \brief One vector of lanes of T and its helpers.
@@ -334,34 +335,13 @@ class MatchBand {
   std::vector<GcScratch> scratch_;
 };
 
-/// Runs fn(band) for band = 0..n-1, band 0 on this thread; rethrows the first exception.
-template <typename Fn>
-void parallel_bands(int n, const Fn& fn) {
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  auto guarded = [&](int i) {
-    try {
-      fn(i);
-    } catch (...) {
-      errors[static_cast<std::size_t>(i)] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < n; ++i) pool.emplace_back(guarded, i);
-  guarded(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-}
-
 template <typename T>
 void match_bands(const MatchShared& s, int threads, Image<MinFindOut>& out) {
   const int h = s.p.height;
   const int n = std::min(threads, h);
-  parallel_bands(n, [&](int i) {
+  detail::parallel_bands(n, [&](int i) {
     MatchBand<T> band(s);
-    band.run(static_cast<int>(std::int64_t{h} * i / n),
-             static_cast<int>(std::int64_t{h} * (i + 1) / n), out);
+    band.run(detail::band_start(h, i, n), detail::band_start(h, i + 1, n), out);
   });
 }
 

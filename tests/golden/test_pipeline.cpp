@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The fused match stage equals the composition of the unit functions on random inputs and tables;
-// a scene with one known disparity is found; parameters are validated when built.
+// a scene with one known disparity is found; parameters are validated when built; the front end
+// split between threads equals its unit functions.
 #include <catch2/catch.hpp>
 
 #include "../common/random.hpp"
 #include "../common/units.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/table_source.hpp"
 
 using sm::test::match_by_units;
 using sm::test::require_equal;
@@ -135,4 +137,49 @@ TEST_CASE("pipeline parameters are validated when built, naming the field", "[pi
     REQUIRE_THROWS_WITH(sm::run_pipeline(cfg, std::vector<sm::GreyImage>(2, sm::GreyImage(30, 16))),
                         Catch::Contains("30x16"));
   }
+}
+
+TEST_CASE("the front end split into row bands per thread equals the unit functions",
+          "[pipeline][golden]") {
+  // Each thread takes one row band of every camera (digitizer, then LoG and compressor, whose
+  // bands read the rows around them): every band boundary, heights below the thread count, LoG
+  // sizes 3..15, colour and grey inputs.
+  const int cameras = GENERATE(2, 5);
+  const int threads = GENERATE(1, 2, 3, 7);
+  const bool colour = GENERATE(true, false);
+  auto g = sm::test::rng(static_cast<std::uint32_t>(5000 + cameras * 100 + threads * 2 + colour));
+  std::uniform_int_distribution<int> width(1, 40), height(1, 20), half(1, 7);
+  const int w = width(g), h = height(g);
+  sm::PipelineParams p = sm::test::match_params(w, h, cameras, 3, 3);
+  p.log_size = 2 * half(g) + 1;
+  const sm::PipelineConfig cfg = sm::PipelineConfig::make_front(p);
+  const sm::ShiftSource src(w, h, cameras, 3, std::vector<std::int32_t>((cameras - 1) * 3, 16),
+                            std::vector<std::int32_t>((cameras - 1) * 3, -16));
+  std::vector<sm::RgbImage> rgb;
+  std::vector<sm::GreyImage> grey;
+  for (int c = 0; c < cameras; ++c) {
+    const auto ch = [&] { return sm::test::random_image<std::uint8_t>(w, h, 0, 255, g); };
+    const sm::GreyImage r = ch(), gr = ch(), b = ch();
+    sm::RgbImage img(w, h);
+    for (std::size_t i = 0; i < img.size(); ++i)
+      img.data()[i] = sm::Rgb{r.data()[i], gr.data()[i], b.data()[i]};
+    rgb.push_back(img);
+    grey.push_back(r);
+  }
+  INFO("cameras " << cameras << " threads " << threads << " " << w << "x" << h << " LoG "
+                  << p.log_size << (colour ? " colour" : " grey"));
+  sm::PipelineTrace trace;
+  const sm::Image<sm::MinFindOut> got = colour ? sm::run_pipeline(cfg, src, rgb, threads, &trace)
+                                               : sm::run_pipeline(cfg, src, grey, threads, &trace);
+  const std::vector<sm::GreyImage> expect_grey = colour ? sm::digitize(rgb) : grey;
+  REQUIRE(trace.grey.size() == static_cast<std::size_t>(cameras));
+  std::vector<sm::GreyImage> codes;
+  for (std::size_t c = 0; c < expect_grey.size(); ++c) {
+    const sm::Image<std::int32_t> response = sm::log_convolve(expect_grey[c], cfg.kernel);
+    codes.push_back(sm::compress(response, cfg.compress));
+    REQUIRE(trace.grey[c].pixels() == expect_grey[c].pixels());
+    REQUIRE(trace.response[c].pixels() == response.pixels());
+    REQUIRE(trace.codes[c].pixels() == codes.back().pixels());
+  }
+  require_equal(sm::match(p, src, codes, 1), got);
 }
