@@ -26,9 +26,7 @@ void compress_rows(const Image<std::int32_t>& response, const CompressTable& tab
                    GreyImage& out);
 
 /// First row of band i of n over h rows (bands of nearly equal height; band n starts at h).
-inline int band_start(int h, int i, int n) {
-  return static_cast<int>(std::int64_t{h} * i / n);
-}
+inline int band_start(int h, int i, int n) { return static_cast<int>(std::int64_t{h} * i / n); }
 
 /// Runs fn(i) for i = 0..n-1, i = 0 on this thread and each other i on a thread of its own;
 /// rethrows the first exception once every call has returned.

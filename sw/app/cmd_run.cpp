@@ -3,14 +3,16 @@
 // built-in synthetic scene; writes the disparity PNGs and a JSON report (docs/formats.md).
 #include <malloc.h>
 
+#include <atomic>
 #include <chrono>
-#include <future>
-#include <memory>
-#include <optional>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -290,14 +292,14 @@ SequenceSetup setup_sequence(const RunOptions& o, sm::seq::Sequence& seq,
   return s;
 }
 
-/// The camera images of one frame as the pipeline takes them (downscaled).
-std::vector<sm::RgbImage> frame_images(const sm::seq::Frame& f, int downscale) {
-  std::vector<sm::RgbImage> cams;
-  for (const cv::Mat& m : f.images) {
-    cams.push_back(sm::io::downscale(sm::io::rgb_from_mat(m), downscale));
-  }
-  return cams;
-}
+/// \brief One frame as the reader hands it over: its images, its ground truth (empty: none) and
+/// the time it took to read them.
+struct FrameInput {
+  sm::seq::Frame frame;
+  cv::Mat truth;
+  std::string truth_name;
+  double read_ms = 0.0;
+};
 
 /// \brief One computed frame: its figures and its disparity, not yet written.
 struct FrameResult {
@@ -305,35 +307,41 @@ struct FrameResult {
   sm::Image<std::uint16_t> disp;
 };
 
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 /// Computes one frame (and scores it against its ground truth).
-FrameResult compute_frame(const RunOptions& o, const SequenceSetup& s, const sm::seq::Frame& f,
-                          sm::seq::GroundTruth* gt) {
+FrameResult compute_frame(const RunOptions& o, const SequenceSetup& s, const FrameInput& in) {
   using Clock = std::chrono::steady_clock;
-  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   const auto t0 = Clock::now();
-  const std::vector<sm::RgbImage> cams = frame_images(f, o.downscale);
+  const sm::seq::Frame& f = in.frame;
   sm::Image<std::uint16_t> truth;
-  if (gt != nullptr) {
-    truth = downscale_gt(to_gt(gt->frame(f.index)), o.downscale);
-    if (!truth.same_size(cams[0])) {
-      throw InputError("ground truth frame " + std::to_string(f.index) + " = '" + gt->name() +
+  if (!in.truth.empty()) {
+    truth = downscale_gt(to_gt(in.truth), o.downscale);
+    const int w = s.params.width, h = s.params.height;
+    if (!truth.same_size(w, h)) {
+      throw InputError("ground truth frame " + std::to_string(f.index) + " = '" + in.truth_name +
                        "' is " + std::to_string(truth.width()) + "x" +
                        std::to_string(truth.height()) + " but the base camera is " +
-                       std::to_string(cams[0].width()) + "x" + std::to_string(cams[0].height()));
+                       std::to_string(w) + "x" + std::to_string(h));
     }
   }
+  const double prepare_ms = ms_since(t0);
   const auto t1 = Clock::now();
   FrameResult r;
-  r.disp = sm::post::to_disparity16(sm::run_pipeline(s.config, *s.source, cams, o.threads),
+  r.disp = sm::seq::frame_disparity(s.config, *s.source, f.images, o.downscale, o.threads,
                                     disparity_options(o));
-  const auto t2 = Clock::now();
+  const double compute_ms = ms_since(t1);
   const double pds = double(s.params.width) * s.params.height * s.params.disparities;
-  r.record = json{{"frame", f.index},
-                  {"inputs", f.names},
-                  {"timings_ms", {{"prepare", ms(t0, t1)}, {"pipeline_and_post", ms(t1, t2)}}},
-                  {"golden_mpds_per_s", pds / (ms(t1, t2) * 1e3)}};
-  if (gt != nullptr) {
-    r.record["ground_truth"] = gt->name();
+  r.record =
+      json{{"frame", f.index},
+           {"inputs", f.names},
+           {"timings_ms",
+            {{"read", in.read_ms}, {"prepare", prepare_ms}, {"pipeline_and_post", compute_ms}}},
+           {"golden_mpds_per_s", pds / (compute_ms * 1e3)}};
+  if (!in.truth.empty()) {
+    r.record["ground_truth"] = in.truth_name;
     r.record["scores"] = scores_json(sm::eval::score(r.disp, truth, o.gt_scale * o.downscale));
   }
   return r;
@@ -354,47 +362,76 @@ void write_frame(const RunOptions& o, const SequenceSetup& s, FrameResult& r) {
   r.record["outputs"] = {{"disparity16", disp.string()}, {"color", col.string()}};
 }
 
-/// Waits for a pending task (if any) and returns its value; a failure rethrows.
-template <typename T>
-T settle(std::future<T>& f) {
-  return f.valid() ? f.get() : T{};
-}
+/// \brief The progress bar of a sequence run, shared by its threads. The image decoders capture
+/// stderr while they read (sm::io), so the bar is printed only while no image is read: the reader
+/// holds `reading` during each read and prints after it, the writer prints if `reading` is free.
+class SequenceProgress {
+ public:
+  SequenceProgress(bool on, std::optional<int> total) : on_(on), total_(total) {}
+  std::mutex reading;
+  void after_read() {
+    std::lock_guard<std::mutex> lock(reading);
+    print();
+  }
+  void frame_written() {
+    ++written_;
+    std::unique_lock<std::mutex> lock(reading, std::try_to_lock);
+    if (lock) print();
+  }
+  /// The last state and the end of the line (the reader has finished).
+  void finish(bool ok) {
+    if (ok) print();
+    if (on_) std::fprintf(stderr, "\n");
+  }
 
-/// The frames one after the other: frame i + 1 is read and frame i - 1 written while frame i is
-/// computed (2 helper threads besides --threads); returns the records of the frames written.
+ private:
+  void print() const {
+    if (on_) sm::seq::progress(written_.load(), total_);
+  }
+  bool on_;
+  std::optional<int> total_;
+  std::atomic<int> written_{0};
+};
+
+/// The frames, overlapped (sm::seq::run_overlapped): the next frames are read (and their ground
+/// truth) on a reader thread and the previous ones written on a writer thread while a frame is
+/// computed on this one (--threads); returns the records of the frames written.
 json run_frames(const RunOptions& o, const SequenceSetup& s, sm::seq::Sequence& seq,
-                std::optional<sm::seq::Frame> frame, sm::seq::GroundTruth* gt) {
+                std::optional<sm::seq::Frame> first, sm::seq::GroundTruth* gt) {
   json frames = json::array();
-  const std::optional<int> total = seq.size();
-  std::future<json> writing;
-  std::future<std::optional<sm::seq::Frame>> reading;
+  SequenceProgress progress(o.progress, seq.size());
+  auto read = [&]() -> std::optional<FrameInput> {
+    std::optional<FrameInput> in;
+    {
+      std::lock_guard<std::mutex> lock(progress.reading);
+      const auto t0 = std::chrono::steady_clock::now();
+      std::optional<sm::seq::Frame> f = first ? std::exchange(first, std::nullopt) : seq.next();
+      if (!f) return in;
+      in = FrameInput{std::move(*f), cv::Mat(), std::string(), 0.0};
+      if (gt != nullptr) {
+        in->truth = gt->frame(in->frame.index);
+        in->truth_name = gt->name();
+      }
+      in->read_ms = ms_since(t0);
+    }
+    progress.after_read();
+    return in;
+  };
+  auto compute = [&](FrameInput& in) { return compute_frame(o, s, in); };
+  auto write = [&](FrameResult& r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    write_frame(o, s, r);
+    r.record["timings_ms"]["write"] = ms_since(t0);
+    frames.push_back(std::move(r.record));
+    progress.frame_written();
+  };
   try {
-    while (frame) {
-      reading = std::async(std::launch::async, [&seq] { return seq.next(); });
-      auto r = std::make_shared<FrameResult>(compute_frame(o, s, *frame, gt));
-      if (writing.valid()) frames.push_back(writing.get());
-      writing = std::async(std::launch::async, [&o, &s, r] {
-        write_frame(o, s, *r);
-        return r->record;
-      });
-      frame = reading.get();
-      // After the reader has finished: the image decoder watches stderr while it reads.
-      if (o.progress) sm::seq::progress(static_cast<int>(frames.size()) + 1, total);
-    }
-    if (writing.valid()) frames.push_back(writing.get());
+    sm::seq::run_overlapped(read, compute, write, 2);
   } catch (...) {
-    try {  // the helpers finish (a frame being written is completed) before the error goes up
-      settle(reading);
-    } catch (...) {
-    }
-    try {
-      settle(writing);
-    } catch (...) {
-    }
-    if (o.progress) std::fprintf(stderr, "\n");
+    progress.finish(false);
     throw;
   }
-  if (o.progress) std::fprintf(stderr, "\n");
+  progress.finish(true);
   return frames;
 }
 

@@ -3,8 +3,9 @@
 // StereoBM and StereoSGBM on the same images and disparities, single thread:
 //   1. 2 cameras 640x480, 64 disparities, window 13: golden (bounded and full table) / BM, / SGBM
 //   2. 5 cameras 640x480, 64 disparities: Mpds/s on 1 and 2 threads (threads 2 / 1)
-//   3. `stereomachine run --sequence` of 30 frames (3 cameras, 640x480, 64 disparities), set-up
-//      and files included, against the warm per-frame pipeline (sequence / warm)
+//   3. `stereomachine run --sequence` of 30 frames (3 cameras, 640x480, 64 disparities), start,
+//      set-up and files included, against the warm per-frame computation (sequence / warm): the
+//      same call the command makes per frame (sm::seq::frame_disparity), with its parts
 //   4. peak memory (ru_maxrss of a child process) of 1280x960, 128 disparities, 5 cameras.
 // Usage: bench_golden [repeats]   (default 5; the CLI is looked up beside this executable)
 //        bench_golden --peak      (the large case alone: the child of step 4)
@@ -32,6 +33,7 @@
 #include "sm/sw/io.hpp"
 #include "sm/sw/lut.hpp"
 #include "sm/sw/render.hpp"
+#include "sm/sw/sequence.hpp"
 
 namespace {
 
@@ -135,49 +137,75 @@ double timed_system(const std::string& cmd) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Step 3: a 30-frame sequence through the CLI against the warm in-process pipeline.
+/// Mean of timings_ms[key] over the frames of a `run --sequence` report, ms.
+double mean_frame_ms(const nlohmann::json& rep, const char* key) {
+  double sum = 0.0;
+  for (const auto& f : rep["frames"]) sum += f["timings_ms"][key].get<double>();
+  return sum / static_cast<double>(rep["frames"].size());
+}
+
+/// Step 3: a 30-frame sequence through the CLI against the warm in-process frame computation.
 void sequence(const fs::path& cli, int reps) {
   const int w = 640, h = 480, nd = 64, frames = 30;
   const std::vector<sm::lut::Baseline> three = {{1, 0}, {-1, 0}};
   const sm::render::Rendered s = scene(w, h, three);
   const fs::path dir = fs::temp_directory_path() / ("bench_golden_" + std::to_string(getpid()));
   fs::create_directories(dir);
+  std::vector<cv::Mat> images;
   for (int c = 0; c < 3; ++c) {
-    cv::imwrite((dir / ("cam" + std::to_string(c) + ".png")).string(),
-                sm::io::to_mat(s.images[static_cast<std::size_t>(c)]));
+    const std::string f = (dir / ("cam" + std::to_string(c) + ".png")).string();
+    cv::imwrite(f, sm::io::to_mat(s.images[static_cast<std::size_t>(c)]));
+    images.push_back(sm::io::read_image8(f, "camera " + std::to_string(c)));
   }
   {
     std::ofstream list(dir / "frames.txt");
     for (int f = 0; f < frames; ++f) list << "cam0.png cam1.png cam2.png\n";
   }
+  // The warm frame: what `run --sequence` computes per frame, the same call, in process.
   const sm::PipelineConfig front = sm::PipelineConfig::make_front(params(w, h, 3, nd));
   const sm::ShiftSource src = sm::lut::rectified_source(w, h, three, nd);
-  const double warm = best_of(reps, [&] { (void)sm::run_pipeline(front, src, s.images, 1); });
+  const double warm = best_of(reps, [&] {
+    (void)sm::seq::frame_disparity(front, src, images, 1, 1, sm::post::DisparityOptions{});
+  });
+  const double start =
+      best_of(3, [&] { timed_system("'" + cli.string() + "' --help > /dev/null"); });
   const std::string cmd = "'" + cli.string() + "' run --sequence '" +
                           (dir / "frames.txt").string() +
                           "' -b 1,0 -b -1,0 -d 64 -w 13 --threads 1 -o '" + (dir / "out").string() +
                           "' > /dev/null 2>&1";
   const double seq = timed_system(cmd) / frames;
-  // The compute share from the run's report: set-up plus every frame's pipeline and post.
   std::ifstream is(dir / "out" / "run_report.json");
   const nlohmann::json rep = nlohmann::json::parse(is);
-  double compute_ms = rep["total"]["setup_ms"].get<double>();
-  for (const auto& f : rep["frames"]) {
-    compute_ms += f["timings_ms"]["pipeline_and_post"].get<double>();
-  }
-  const double compute = compute_ms / 1e3 / frames;
-  std::printf("3. sequence of %d frames, 3 cameras %dx%d, %d disparities, 1 thread\n", frames, w, h,
-              nd);
-  std::printf("   warm pipeline       %8.2f ms/frame (in process, best of %d)\n", warm * 1e3, reps);
+  const double setup = rep["total"]["setup_ms"].get<double>() / 1e3;
+  const double inside = rep["total"]["total_ms"].get<double>() / 1e3 / frames;
+  const double compute = mean_frame_ms(rep, "pipeline_and_post") / 1e3;
+  std::printf("3. sequence of %d frames, 3 cameras %dx%d, %d disparities, 1 computing thread\n",
+              frames, w, h, nd);
   std::printf(
-      "   run --sequence      %8.2f ms/frame (the whole command: start, set-up, reading,\n"
-      "                                        PNG writing, report)\n",
-      seq * 1e3);
+      "   warm frame          %8.2f ms (in process, best of %d: images to pipeline input,\n"
+      "                                    pipeline, post -- run --sequence's per-frame call)\n",
+      warm * 1e3, reps);
   std::printf(
-      "   of which computing  %8.2f ms/frame (set-up + pipeline and post, from its report)\n",
-      compute * 1e3);
-  std::printf("   sequence / warm     %.2f whole command, %.2f computing (target >= 0.9: %s)\n",
-              warm / seq, warm / compute, warm / seq >= 0.9 ? "met" : "NOT met");
+      "   run --sequence      %8.2f ms/frame (the whole command / %d: start, set-up, reading,\n"
+      "                                    computing, PNG writing, report)\n",
+      seq * 1e3, frames);
+  std::printf(
+      "     start and exit    %8.2f ms once (`stereomachine --help`: loading the libraries)\n",
+      start * 1e3);
+  std::printf("     set-up            %8.2f ms once (report: opening, reading frame 0, tables)\n",
+              setup * 1e3);
+  std::printf("     inside, per frame %8.2f ms (report: total_ms / %d)\n", inside * 1e3, frames);
+  std::printf("     computing         %8.2f ms/frame (report: pipeline_and_post)\n", compute * 1e3);
+  std::printf(
+      "     reading           %8.2f ms/frame (report: read, 3 PNGs, on the reader thread)\n",
+      mean_frame_ms(rep, "read"));
+  std::printf(
+      "     writing           %8.2f ms/frame (report: write, 2 PNGs, on the writer thread)\n",
+      mean_frame_ms(rep, "write"));
+  std::printf(
+      "   sequence / warm     %.2f whole command (target >= 0.9: %s), %.2f inside the command,\n"
+      "                       %.2f computing only\n",
+      warm / seq, warm / seq >= 0.9 ? "met" : "NOT met", warm / inside, warm / compute);
   fs::remove_all(dir);
 }
 

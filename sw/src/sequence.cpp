@@ -165,7 +165,7 @@ class PerCamera : public Sequence {
 class ListSequence : public Sequence {
  public:
   ListSequence(const std::string& path, Reader reader, const std::string& field)
-      : reader_(std::move(reader)) {
+      : reader_(std::move(reader)), truth_(field == "--ground-truth") {
     std::ifstream in(path);
     if (!fs::is_regular_file(path) || !in) {
       throw std::runtime_error(field + " = '" + path + "' is not a readable list file");
@@ -197,7 +197,8 @@ class ListSequence : public Sequence {
     f.index = static_cast<int>(next_);
     const std::vector<std::string>& files = lines_[next_];
     for (std::size_t c = 0; c < files.size(); ++c) {
-      const std::string role = frame_role(static_cast<int>(c), f.index);
+      const std::string role = truth_ ? "ground truth frame " + std::to_string(f.index)
+                                      : frame_role(static_cast<int>(c), f.index);
       if (!fs::exists(files[c]))
         throw std::runtime_error(role + " = '" + files[c] + "' is missing");
       f.images.push_back(reader_(files[c], role));
@@ -209,6 +210,7 @@ class ListSequence : public Sequence {
 
  private:
   Reader reader_;
+  bool truth_;  ///< ground-truth frames: errors name the ground truth, not a camera
   std::vector<std::vector<std::string>> lines_;
   std::size_t next_ = 0;
 };
@@ -311,6 +313,15 @@ void progress(int done, std::optional<int> total) {
     std::fprintf(stderr, "\r  frame %d", done);
   }
   std::fflush(stderr);
+}
+
+Image<std::uint16_t> frame_disparity(const PipelineConfig& config, const GcSource& source,
+                                     const std::vector<cv::Mat>& images, int downscale, int threads,
+                                     const post::DisparityOptions& options) {
+  std::vector<RgbImage> cams;
+  cams.reserve(images.size());
+  for (const cv::Mat& m : images) cams.push_back(io::downscale(io::rgb_from_mat(m), downscale));
+  return post::to_disparity16(run_pipeline(config, source, cams, threads), options);
 }
 
 }  // namespace sm::seq

@@ -2,11 +2,14 @@
 // Bounded tables and sequences: the rectified rig's shift source gives the full table's outputs
 // byte for byte (saturated entries included); `run --sequence` in its three forms writes the same
 // disparities as single runs, and bad input in a sequence stops with an error naming the frame,
-// exit 2, the frames before it complete and nothing of the bad frame.
+// exit 2, the frames before it complete and nothing of the bad frame; the overlapped reader,
+// computer and writer keep the order, stay bounded and stop at the first failure of any stage.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +21,7 @@
 #include "sm/sw/io.hpp"
 #include "sm/sw/lut.hpp"
 #include "sm/sw/render.hpp"
+#include "sm/sw/sequence.hpp"
 
 namespace {
 
@@ -231,5 +235,122 @@ TEST_CASE("run --sequence reads videos, one per camera", "[sequence][cli]") {
   INFO(r.output);
   REQUIRE(r.code == 0);
   CHECK(pngs_in(dir / "o").size() == 5);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+/// \brief A run of run_overlapped over items 0..n-1: read k fails when k == bad_read, compute
+/// when k == bad_compute, write when k == bad_write; records what each stage saw.
+struct Overlapped {
+  int n = 40, bad_read = -1, bad_compute = -1, bad_write = -1;
+  std::size_t ahead = 2;
+  std::atomic<int> reads{0}, computed{0};
+  std::vector<int> written;
+  int most_ahead = 0;  ///< the largest reads - written seen by the reader
+
+  std::string run() {
+    try {
+      sm::seq::run_overlapped(
+          [&]() -> std::optional<int> {
+            const int k = reads.load();
+            most_ahead = std::max(most_ahead, k - static_cast<int>(written_count.load()));
+            if (k == n) return std::nullopt;
+            if (k == bad_read) throw std::runtime_error("read " + std::to_string(k));
+            ++reads;
+            return k;
+          },
+          [&](int& k) {
+            if (k == bad_compute) throw std::runtime_error("compute " + std::to_string(k));
+            ++computed;
+            return 10 * k;
+          },
+          [&](int& v) {
+            if (v == 10 * bad_write) throw std::runtime_error("write " + std::to_string(v / 10));
+            written.push_back(v / 10);
+            ++written_count;
+          },
+          ahead);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  }
+  std::vector<int> first(int k) const {
+    std::vector<int> v(static_cast<std::size_t>(k));
+    for (int i = 0; i < k; ++i) v[static_cast<std::size_t>(i)] = i;
+    return v;
+  }
+
+ private:
+  std::atomic<int> written_count{0};
+};
+
+}  // namespace
+
+TEST_CASE("overlapped reading, computing and writing keep the order and stop at a failure",
+          "[sequence]") {
+  Overlapped o;
+  SECTION("every item, in order, the reader at most a few items ahead") {
+    o.ahead = GENERATE(1, 2, 5);
+    CHECK(o.run().empty());
+    CHECK(o.written == o.first(40));
+    // One item in each queue place, one being computed, one being written, one being read.
+    CHECK(o.most_ahead <= 2 * static_cast<int>(o.ahead) + 3);
+  }
+  SECTION("a failure to read item k: items before it written, nothing after") {
+    o.bad_read = GENERATE(0, 1, 7, 39);
+    CHECK(o.run() == "read " + std::to_string(o.bad_read));
+    CHECK(o.written == o.first(o.bad_read));
+  }
+  SECTION("a failure to compute item k: items before it written, the reader stopped") {
+    o.bad_compute = GENERATE(0, 5, 39);
+    CHECK(o.run() == "compute " + std::to_string(o.bad_compute));
+    CHECK(o.written == o.first(o.bad_compute));
+    CHECK(o.reads.load() <= o.bad_compute + 2 * static_cast<int>(o.ahead) + 3);
+  }
+  SECTION("a failure to write item k: the writing stops there") {
+    o.bad_write = GENERATE(0, 3, 39);
+    CHECK(o.run() == "write " + std::to_string(o.bad_write));
+    CHECK(o.written == o.first(o.bad_write));
+    CHECK(o.computed.load() <= o.bad_write + 2 * static_cast<int>(o.ahead) + 3);
+  }
+}
+
+TEST_CASE("a long sequence with a bad frame late keeps every frame before it complete",
+          "[sequence][cli]") {
+  // The reader runs ahead of the computing: the bad frame is read while earlier frames are still
+  // computed and written; they are all written, complete, and nothing of the bad frame or after.
+  const fs::path dir = sm::test::fresh_dir("sm_seq_late_");
+  write_scene(dir, 40, 30, 0);
+  const std::string d = dir.string() + "/";
+  const bool truth = GENERATE(false, true);
+  {
+    std::ofstream list(dir / "frames.txt");
+    for (int f = 0; f < 9; ++f) list << "cam0.png cam1.png cam2.png\n";
+    list << (truth ? "cam0.png cam1.png cam2.png\n" : "cam0.png cam1.png nothing.png\n");
+    list << "cam0.png cam1.png cam2.png\n";
+    std::ofstream gt(dir / "gt.txt");
+    for (int f = 0; f < 9; ++f) gt << "gt.png\n";
+    gt << "gone_gt.png\n";
+  }
+  const auto r = sm::test::run_cli("run --sequence " + d + "frames.txt" + kRig +
+                                   (truth ? " --ground-truth " + d + "gt.txt --gt-scale 16" : "") +
+                                   " -o " + d + "o");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Catch::Contains(truth ? "error: ground truth frame 9"
+                                             : "error: camera 2 frame 9 = '" + d +
+                                                   "nothing.png' is missing"));
+  std::vector<std::string> expect;
+  for (int f = 0; f < 9; ++f) {
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "run_%06d", f);
+    expect.push_back(std::string(stem) + "_disparity16.png");
+    expect.push_back(std::string(stem) + "_disparity_color.png");
+  }
+  CHECK(pngs_in(dir / "o") == expect);
+  const std::string first = bytes_of(dir / "o" / "run_000000_disparity16.png");
+  CHECK_FALSE(first.empty());
+  CHECK(bytes_of(dir / "o" / "run_000008_disparity16.png") == first);
   fs::remove_all(dir);
 }
