@@ -378,9 +378,10 @@ class SequenceProgress {
     std::unique_lock<std::mutex> lock(reading, std::try_to_lock);
     if (lock) print();
   }
-  /// The last state and the end of the line (the reader has finished).
-  void finish(bool ok) {
-    if (ok) print();
+  /// The last state (the frames written, also when the run stops at a bad frame) and the end of
+  /// the line; the reader has finished.
+  void finish() {
+    print();
     if (on_) std::fprintf(stderr, "\n");
   }
 
@@ -428,10 +429,10 @@ json run_frames(const RunOptions& o, const SequenceSetup& s, sm::seq::Sequence& 
   try {
     sm::seq::run_overlapped(read, compute, write, 2);
   } catch (...) {
-    progress.finish(false);
+    progress.finish();
     throw;
   }
-  progress.finish(true);
+  progress.finish();
   return frames;
 }
 

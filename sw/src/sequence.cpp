@@ -320,7 +320,10 @@ Image<std::uint16_t> frame_disparity(const PipelineConfig& config, const GcSourc
                                      const post::DisparityOptions& options) {
   std::vector<RgbImage> cams;
   cams.reserve(images.size());
-  for (const cv::Mat& m : images) cams.push_back(io::downscale(io::rgb_from_mat(m), downscale));
+  for (const cv::Mat& m : images) {
+    RgbImage rgb = io::rgb_from_mat(m);
+    cams.push_back(downscale == 1 ? std::move(rgb) : io::downscale(rgb, downscale));
+  }
   return post::to_disparity16(run_pipeline(config, source, cams, threads), options);
 }
 
