@@ -47,14 +47,17 @@ std::uint8_t compress_one(std::int32_t response, const CompressTable& table) {
 
 void detail::compress_rows(const Image<std::int32_t>& response, const CompressTable& table, int y0,
                            int y1, GreyImage& out) {
-  // compress_one() per pixel, computed threshold by threshold over the rows (vectorises).
+  // compress_one() per pixel: the count of thresholds <= the response, the 15 thresholds held in
+  // registers (a constant trip count: the inner loop unrolls, the pixel loop vectorises).
   const std::int32_t* __restrict r = response.row(y0);
   std::uint8_t* __restrict o = out.row(y0);
   const std::size_t n =
       static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(response.width());
-  std::fill(o, o + n, std::uint8_t{0});
-  for (std::int32_t t : table.threshold) {
-    for (std::size_t i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(o[i] + (r[i] >= t));
+  const auto t = table.threshold;
+  for (std::size_t i = 0; i < n; ++i) {
+    int code = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) code += r[i] >= t[k];
+    o[i] = static_cast<std::uint8_t>(code);
   }
 }
 
