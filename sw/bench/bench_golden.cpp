@@ -7,7 +7,7 @@
 //      set-up and files included, against the warm per-frame computation (sequence / warm): the
 //      same call the command makes per frame (sm::seq::frame_disparity), with its parts
 //   4. peak memory (ru_maxrss of a child process) of 1280x960, 128 disparities, 5 cameras.
-// Usage: bench_golden [repeats]   (default 5; the CLI is looked up beside this executable)
+// Usage: bench_golden [repeats]   (default 10; the CLI is looked up beside this executable)
 //        bench_golden --peak      (the large case alone: the child of step 4)
 #include <malloc.h>
 #include <sys/resource.h>
@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
@@ -75,6 +76,18 @@ double best_of(int reps, Fn&& fn) {
   return best;
 }
 
+/// Best wall times of `reps` rounds of fa() then fb(), s: the two take turns, so that a neighbour's
+/// load on the shared machine weighs on both figures of a ratio alike.
+template <typename Fa, typename Fb>
+std::pair<double, double> best_of_turns(int reps, Fa&& fa, Fb&& fb) {
+  double a = 1e30, b = 1e30;
+  for (int i = 0; i < reps; ++i) {
+    a = std::min(a, best_of(1, fa));
+    b = std::min(b, best_of(1, fb));
+  }
+  return {a, b};
+}
+
 /// Step 1: golden against BM and SGBM, 2 cameras.
 void versus_opencv(int reps) {
   const int w = 640, h = 480, nd = 64;
@@ -83,22 +96,24 @@ void versus_opencv(int reps) {
   const sm::PipelineConfig front = sm::PipelineConfig::make_front(p);
   const sm::ShiftSource bounded = sm::lut::rectified_source(w, h, {{1, 0}}, nd);
   const sm::FullTableSource full(sm::lut::rectified_table(w, h, {{1, 0}}, nd));
-  const double t_bounded =
-      best_of(reps, [&] { (void)sm::run_pipeline(front, bounded, s.images, 1); });
   const double t_full = best_of(reps, [&] { (void)sm::run_pipeline(front, full, s.images, 1); });
 
   cv::Mat left, right, disp;
   cv::cvtColor(sm::io::to_mat(s.images[0]), left, cv::COLOR_BGR2GRAY);
   cv::cvtColor(sm::io::to_mat(s.images[1]), right, cv::COLOR_BGR2GRAY);
   cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(nd, 13);
-  const double t_bm = best_of(reps, [&] { bm->compute(left, right, disp); });
+  const auto [t_bounded, t_bm] = best_of_turns(
+      reps, [&] { (void)sm::run_pipeline(front, bounded, s.images, 1); },
+      [&] { bm->compute(left, right, disp); });
   // SGBM in its default (5-direction, single pass) mode, block 13 as ours, same disparities.
   cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(0, nd, 13);
   const double t_sgbm = best_of(std::min(reps, 3), [&] { sgbm->compute(left, right, disp); });
 
   const double pd = double(w) * h * nd / 1e6;
-  std::printf("1. 2 cameras %dx%d, %d disparities, window 13, single thread, best of %d\n", w, h,
-              nd, reps);
+  std::printf(
+      "1. 2 cameras %dx%d, %d disparities, window 13, single thread, best of %d (golden\n"
+      "   and StereoBM in turns)\n",
+      w, h, nd, reps);
   std::printf("   %-30s %10s %10s\n", "", "ms/frame", "Mpds/s");
   std::printf("   %-30s %10.2f %10.1f\n", "golden, bounded table", t_bounded * 1e3, pd / t_bounded);
   std::printf("   %-30s %10.2f %10.1f\n", "golden, full table", t_full * 1e3, pd / t_full);
@@ -115,11 +130,14 @@ void five_cameras(int reps) {
   const sm::render::Rendered s = scene(w, h, kFive);
   const sm::PipelineConfig front = sm::PipelineConfig::make_front(params(w, h, 5, nd));
   const sm::ShiftSource src = sm::lut::rectified_source(w, h, kFive, nd);
-  const double t1 = best_of(reps, [&] { (void)sm::run_pipeline(front, src, s.images, 1); });
-  const double t2 = best_of(reps, [&] { (void)sm::run_pipeline(front, src, s.images, 2); });
+  const auto [t1, t2] = best_of_turns(
+      reps, [&] { (void)sm::run_pipeline(front, src, s.images, 1); },
+      [&] { (void)sm::run_pipeline(front, src, s.images, 2); });
   const double pd = double(w) * h * nd / 1e6;
-  std::printf("2. 5 cameras %dx%d, %d disparities, window 13, bounded table, best of %d\n", w, h,
-              nd, reps);
+  std::printf(
+      "2. 5 cameras %dx%d, %d disparities, window 13, bounded table, best of %d (1 and 2\n"
+      "   threads in turns)\n",
+      w, h, nd, reps);
   std::printf("   1 thread  %8.2f ms  %8.1f Mpds/s  (target >= 400: %s)\n", t1 * 1e3, pd / t1,
               pd / t1 >= 400 ? "met" : "NOT met");
   std::printf("   2 threads %8.2f ms  %8.1f Mpds/s\n", t2 * 1e3, pd / t2);
@@ -252,7 +270,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   if (argc > 1 && std::string(argv[1]) == "--peak") return peak_child();
-  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10;
   const fs::path self = fs::canonical("/proc/self/exe");
   versus_opencv(reps);
   five_cameras(reps);
