@@ -155,6 +155,14 @@ cv::Mat decode(const std::string& path, const std::string& what, int flags) {
   return m;
 }
 
+/// True for a PNG file with no eXIf chunk (a chance "eXIf" in the compressed data only costs a
+/// second decode).
+bool png_without_exif(const std::string& path) {
+  const std::string bytes = read_bytes(path);
+  return bytes.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) == 0 &&
+         bytes.find("eXIf") == std::string::npos;
+}
+
 }  // namespace
 
 cv::Mat read_image8(const std::string& path, const std::string& role) {
@@ -180,7 +188,15 @@ cv::Mat read_image8(const std::string& path, const std::string& role) {
     }
     std::fprintf(stderr, "note: %s has an opaque alpha channel: ignored\n", what.c_str());
   }
-  // Decoded again as OpenCV's IMREAD_COLOR does (EXIF orientation applied, grey -> BGR).
+  // A grey or colour PNG without EXIF data: OpenCV's IMREAD_COLOR gives the image decoded above,
+  // grey replicated into B, G, R (no orientation to apply); anything else is decoded again as
+  // IMREAD_COLOR does (EXIF orientation applied, grey -> BGR).
+  if ((raw.channels() == 1 || raw.channels() == 3) && png_without_exif(path)) {
+    if (raw.channels() == 3) return raw;
+    cv::Mat bgr;
+    cv::cvtColor(raw, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  }
   return decode(path, what, cv::IMREAD_COLOR);
 }
 

@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "../common/random.hpp"
 #include "../common/units.hpp"
 #include "cli_run.hpp"
 #include "sm/golden/table_source.hpp"
@@ -352,5 +353,31 @@ TEST_CASE("a long sequence with a bad frame late keeps every frame before it com
   const std::string first = bytes_of(dir / "o" / "run_000000_disparity16.png");
   CHECK_FALSE(first.empty());
   CHECK(bytes_of(dir / "o" / "run_000008_disparity16.png") == first);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("camera PNGs decoded once read as OpenCV's IMREAD_COLOR reads them", "[sequence][io]") {
+  // A grey or colour PNG without EXIF data is decoded once (no orientation to apply, grey
+  // replicated into B, G, R): the same pixels as IMREAD_COLOR's second decode.
+  const fs::path dir = sm::test::fresh_dir("sm_seq_png_");
+  auto g = sm::test::rng(61);
+  const sm::GreyImage r = sm::test::random_image<std::uint8_t>(37, 23, 0, 255, g);
+  const sm::GreyImage gr = sm::test::random_image<std::uint8_t>(37, 23, 0, 255, g);
+  const sm::GreyImage b = sm::test::random_image<std::uint8_t>(37, 23, 0, 255, g);
+  cv::Mat colour(23, 37, CV_8UC3);
+  for (int y = 0; y < 23; ++y) {
+    for (int x = 0; x < 37; ++x) colour.at<cv::Vec3b>(y, x) = {b.at(x, y), gr.at(x, y), r.at(x, y)};
+  }
+  cv::imwrite((dir / "colour.png").string(), colour);
+  cv::imwrite((dir / "grey.png").string(), sm::io::to_mat(r));
+  for (const char* f : {"colour.png", "grey.png"}) {
+    INFO(f);
+    const std::string path = (dir / f).string();
+    const cv::Mat got = sm::io::read_image8(path, "camera 0");
+    const cv::Mat expect = cv::imread(path, cv::IMREAD_COLOR);
+    REQUIRE(got.type() == CV_8UC3);
+    REQUIRE(got.size() == expect.size());
+    CHECK(cv::norm(got, expect, cv::NORM_INF) == 0);
+  }
   fs::remove_all(dir);
 }
