@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // PipelineParams::validate and PipelineConfig: every parameter checked once, when built.
+#include <sstream>
 #include <utility>
 
 #include "check.hpp"
@@ -21,6 +22,14 @@ void PipelineParams::validate() const {
   check_range("disparities", disparities, limits::kMinDisparities, limits::kMaxDisparities);
   check_range("window", window, limits::kMinWindow, limits::kMaxWindow);
   check_odd("window", window);
+}
+
+std::string PipelineParams::key() const {
+  std::ostringstream k;
+  k << num_cameras << ' ' << width << 'x' << height << ' ' << log_size << ' ' << std::hexfloat
+    << log_sigma << std::defaultfloat << ' ' << compress_scale << ' ' << disparities << ' '
+    << window;
+  return k.str();
 }
 
 PipelineConfig PipelineConfig::make(const PipelineParams& params, GcTable table) {

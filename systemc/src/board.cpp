@@ -9,7 +9,6 @@
 #include <deque>
 #include <fstream>
 #include <future>
-#include <iomanip>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -80,12 +79,8 @@ std::shared_ptr<FrameData> make_frame_data(const Board& b, const BoardInput& in)
 }
 
 std::string frame_data_key(const Board& b) {
-  const PipelineParams& p = b.params;
-  std::ostringstream key;
-  key << b.width << ' ' << b.height << ' ' << b.cameras << ' ' << b.min_disparity << ' '
-      << p.disparities << ' ' << p.window << ' ' << p.log_size << ' ' << std::hexfloat
-      << p.log_sigma << ' ' << p.compress_scale;
-  return key.str();
+  // the built-in scene depends on the size and cameras, which params hold too
+  return b.params.key() + " from " + std::to_string(b.min_disparity);
 }
 
 std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
@@ -126,12 +121,21 @@ std::shared_ptr<FrameData> builtin_frame_data(const Board& b) {
   }
 }
 
+namespace {
+
+/// The sub-ranges of the board's min-finders, prepared in `data`.
+void prepare_subranges(const Board& b, FrameData& data) {
+  for (const Slot& s : b.slots) {
+    if (s.kind == Kind::MinFind) data.want_subrange(s.d0, s.d1);
+  }
+  data.prepare();
+}
+
+}  // namespace
+
 std::shared_ptr<FrameData> prepared_frame_data(const Board& b) {
   std::shared_ptr<FrameData> data = builtin_frame_data(b);
-  for (const Slot& s : b.slots) {
-    if (s.kind == Kind::MinFind) data->want_subrange(s.d0, s.d1);
-  }
-  data->prepare();
+  prepare_subranges(b, *data);
   return data;
 }
 
@@ -197,7 +201,6 @@ BeatBuffer* BoardSim::make_buffer(const std::string& name, unsigned depth, std::
 Unit* BoardSim::build_unit(const Slot& s) {
   const Board& b = board_;
   std::unique_ptr<Unit> u;
-  if (s.kind == Kind::MinFind) data_->want_subrange(s.d0, s.d1);
   if (s.impl == "rtl") {
     if (!rtl_factory()) {
       throw std::invalid_argument("slots." + s.name +
@@ -258,7 +261,7 @@ BoardSim::BoardSim(const Board& board, std::shared_ptr<FrameData> data)
       if (!bound) throw std::logic_error("board: port " + ts + "." + tp + " not found");
     }
   }
-  data_->prepare();
+  prepare_subranges(b, *data_);
   for (auto& u : units_) kernel_.add(u.get());
   for (auto& c : buffers_) kernel_.add(c.get());
   kernel_.add(&gate_);

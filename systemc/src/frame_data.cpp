@@ -110,7 +110,9 @@ Image<MfExt> FrameData::subrange(int d0, int d1) const {
     p.disparities = count;
     return match(p, SubrangeSource(*table_, first, count), codes_, threads_);
   };
-  const Image<MinFindOut> all = run(d0, n);
+  // the whole range is the golden frame itself
+  const Image<MinFindOut> ranged = d0 == 0 && n == disparities() ? Image<MinFindOut>() : run(d0, n);
+  const Image<MinFindOut>& all = ranged.empty() ? golden_ : ranged;
   Image<MinFindOut> at_first, at_last;  // SSAD(d0), SSAD(d1 - 1) where the min-finder lacks them
   Image<MfExt> out(width(), height());
   for (std::size_t i = 0; i < out.pixels().size(); ++i) {
@@ -118,7 +120,8 @@ Image<MfExt> FrameData::subrange(int d0, int d1) const {
     MfExt& e = out.data()[i];
     e.mf = m;
     const int b = m.disp;
-    // min over local 1..n-1 and over 0..n-2 (docs/board.md "Merge"); none when n == 1
+    // min over local 1..n-1 and over 0..n-2 (docs/board.md "Scaling: disparity sub-ranges,
+    // stripes, the merge"); none when n == 1
     if (n > 1) e.excl_first = b != 0 ? m.best : std::min(m.right, m.second);
     if (n > 1) e.excl_last = b != n - 1 ? m.best : std::min(m.left, m.second);
     e.first = b == 0 ? m.best : b == 1 ? m.left : limits::kSsadNone;

@@ -294,10 +294,10 @@ void GcModel::tick(std::uint64_t now) {
   const bool wr_done = in_pop && wx_ == W_ - 1 && wy_ == H_ - 1;
   const bool go = active_ || st_[static_cast<std::size_t>(rsel_)] == Buf::Stored;
   const bool port_ok = ii_ == 1 || !issued_once_ || now - last_issue_ >= ii_;
-  const bool mem_ok = credit_ >= cost_;
-  const bool issue = go && cnt_ != depth && port_ok && mem_ok;
+  const bool ready = go && cnt_ != depth && port_ok;
+  const bool issue = ready && credit_ >= cost_;
   // waiting for the table memory's bandwidth: the gc is busy reading its table
-  const bool mem_wait = go && cnt_ != depth && port_ok && !mem_ok;
+  const bool mem_wait = ready && !issue;
   if (cost_ > 0) credit_ = std::min(credit_ - (issue ? cost_ : 0) + rate_, cost_ + rate_);
   const bool out_pop = fcnt_ > 0 && out.Ready();
   const bool eop = g_ == G_ - 1;

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sm/golden/image.hpp"
@@ -34,6 +35,8 @@ struct PipelineParams {
 
   /// Throws std::invalid_argument naming the first bad field, its value and the legal range.
   void validate() const;
+  /// Every field as text (sigma exactly, in hex), for caches keyed by a parameter set.
+  std::string key() const;
 };
 
 // ---------------------------------------------------------------- digitizer

@@ -76,8 +76,7 @@ class Evaluator {
   DataSet set_;
   int threads_;
   mutable std::mutex mutex_;
-  std::map<std::string, Result> memo_;
-  int computed_ = 0;
+  std::map<std::string, Result> memo_;  ///< by key of the point
 };
 
 }  // namespace sm::quality
