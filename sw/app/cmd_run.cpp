@@ -35,26 +35,6 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 using sm::cli::InputError;
 
-/// Ground truth downscaled by an integer factor: the sample nearest the block centre, value / f.
-sm::Image<std::uint16_t> downscale_gt(const sm::Image<std::uint16_t>& gt, int f) {
-  if (f == 1) return gt;
-  sm::Image<std::uint16_t> out(gt.width() / f, gt.height() / f);
-  for (int y = 0; y < out.height(); ++y) {
-    for (int x = 0; x < out.width(); ++x) out.at(x, y) = gt.at(x * f + f / 2, y * f + f / 2);
-  }
-  return out;
-}
-
-/// A CV_16UC1 ground-truth frame as an image.
-sm::Image<std::uint16_t> to_gt(const cv::Mat& m) {
-  sm::Image<std::uint16_t> out(m.cols, m.rows);
-  for (int y = 0; y < m.rows; ++y) {
-    const std::uint16_t* src = m.ptr<std::uint16_t>(y);
-    std::copy(src, src + m.cols, out.row(y));
-  }
-  return out;
-}
-
 json params_json(const sm::PipelineParams& p) {
   return json{{"num_cameras", p.num_cameras}, {"width", p.width},
               {"height", p.height},           {"log_size", p.log_size},
@@ -137,7 +117,7 @@ RunInputs gather_inputs(const RunOptions& o) {
       in.inputs.push_back(f);
     }
     if (!o.ground_truth.empty()) {
-      in.gt = downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
+      in.gt = sm::io::downscale_gt(sm::io::read_gt(o.ground_truth), o.downscale);
       in.gt_scale = o.gt_scale * o.downscale;
     }
   }
@@ -318,7 +298,7 @@ FrameResult compute_frame(const RunOptions& o, const SequenceSetup& s, const Fra
   const sm::seq::Frame& f = in.frame;
   sm::Image<std::uint16_t> truth;
   if (!in.truth.empty()) {
-    truth = downscale_gt(to_gt(in.truth), o.downscale);
+    truth = sm::io::downscale_gt(sm::io::gt_from_mat(in.truth), o.downscale);
     const int w = s.params.width, h = s.params.height;
     if (!truth.same_size(w, h)) {
       throw InputError("ground truth frame " + std::to_string(f.index) + " = '" + in.truth_name +

@@ -214,6 +214,11 @@ Image<std::uint16_t> read_gt(const std::string& path) {
   }
   cv::Mat m16;
   m.convertTo(m16, CV_16U);
+  return gt_from_mat(m16);
+}
+
+Image<std::uint16_t> gt_from_mat(const cv::Mat& m16) {
+  if (m16.type() != CV_16UC1) throw std::invalid_argument("gt_from_mat: not CV_16UC1");
   Image<std::uint16_t> out(m16.cols, m16.rows);
   for (int y = 0; y < m16.rows; ++y) {
     const std::uint16_t* src = m16.ptr<std::uint16_t>(y);

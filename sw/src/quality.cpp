@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -133,12 +132,7 @@ DataSet from_file(const std::string& spec) {
       DataSet::Frame q;
       for (const cv::Mat& m : f->images)
         q.cams.push_back(io::downscale(io::rgb_from_mat(m), s.downscale));
-      cv::Mat g = gt.frame(f->index);
-      Image<std::uint16_t> full(g.cols, g.rows);
-      for (int y = 0; y < g.rows; ++y) {
-        for (int x = 0; x < g.cols; ++x) full.at(x, y) = g.at<std::uint16_t>(y, x);
-      }
-      q.gt = io::downscale_gt(full, s.downscale);
+      q.gt = io::downscale_gt(io::gt_from_mat(gt.frame(f->index)), s.downscale);
       if (!q.gt.same_size(q.cams[0].width(), q.cams[0].height())) {
         fail(spec, "ground truth " + gt.name() + " is not the size of its frame");
       }
@@ -151,12 +145,11 @@ DataSet from_file(const std::string& spec) {
   return s;
 }
 
+/// The point's fields the scores depend on: not its width and height (the set's are used).
 std::string key(const Point& p) {
-  std::ostringstream k;
-  const PipelineParams& q = p.params;
-  k << q.num_cameras << ' ' << q.disparities << ' ' << p.min_disparity << ' ' << q.window << ' '
-    << q.log_size << ' ' << std::hexfloat << q.log_sigma << ' ' << q.compress_scale;
-  return k.str();
+  PipelineParams q = p.params;
+  q.width = q.height = 0;
+  return q.key() + " from " + std::to_string(p.min_disparity);
 }
 
 }  // namespace
@@ -182,7 +175,7 @@ Evaluator::Evaluator(DataSet set, int threads) : set_(std::move(set)), threads_(
 
 int Evaluator::computed() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return computed_;
+  return static_cast<int>(memo_.size());
 }
 
 Result Evaluator::evaluate(const Point& p) {
@@ -190,10 +183,7 @@ Result Evaluator::evaluate(const Point& p) {
   const std::string k = key(p);
   const auto it = memo_.find(k);
   if (it != memo_.end()) return it->second;
-  Result r = compute(p);
-  ++computed_;
-  memo_[k] = r;
-  return r;
+  return memo_[k] = compute(p);
 }
 
 Result Evaluator::compute(const Point& pt) const {

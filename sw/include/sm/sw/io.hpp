@@ -20,6 +20,8 @@ RgbImage read_rgb(const std::string& path, const std::string& role);
 /// Reads a ground-truth disparity image (8 or 16 bit, single channel) unchanged; other depths or
 /// channel counts throw std::runtime_error.
 Image<std::uint16_t> read_gt(const std::string& path);
+/// A CV_16UC1 ground-truth frame (seq::GroundTruth::frame) as an image.
+Image<std::uint16_t> gt_from_mat(const cv::Mat& m16);
 
 cv::Mat to_mat(const RgbImage& img);              ///< CV_8UC3, BGR
 cv::Mat to_mat(const GreyImage& img);             ///< CV_8UC1
