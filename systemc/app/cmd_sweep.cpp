@@ -49,6 +49,7 @@ struct Point {
   std::string label;
   std::string board;
   std::vector<std::pair<std::string, std::string>> kv;
+  sm::board::Board loaded;  ///< the board with kv applied, checked once (make_plan)
 };
 
 /// The board of a point, checked (fields, frames, memory).
@@ -62,10 +63,9 @@ sm::board::Board point_board(const Point& p, std::optional<int> frames) {
   return b;
 }
 
-json run_point(const Point& p, std::optional<int> frames, const std::string& engine,
-               unsigned quantum) {
+json run_point(const Point& p, const std::string& engine, unsigned quantum) {
   const auto t0 = std::chrono::steady_clock::now();
-  const sm::board::Board b = point_board(p, frames);
+  const sm::board::Board& b = p.loaded;
   sm::board::BoardSim sim(b, sm::board::builtin_frame_data(b));  // RTL units installed before
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const sm::board::Report r = sm::board::app::run_engine(sim, engine, quantum);
@@ -75,8 +75,8 @@ json run_point(const Point& p, std::optional<int> frames, const std::string& eng
 }
 
 /// One point in analytic mode: the report's figures from the frame recurrence, no simulation.
-json analytic_point(const Point& p, std::optional<int> frames) {
-  const sm::board::Board b = point_board(p, frames);
+json analytic_point(const Point& p) {
+  const sm::board::Board& b = p.loaded;
   const sm::board::Analytic a = sm::board::analytic_frame(b);
   const sm::board::Bound& lowest = sm::board::board_bounds(b).lowest();
   json terms = json::array();
@@ -105,13 +105,12 @@ json analytic_point(const Point& p, std::optional<int> frames) {
 /// is computed here first, shared with the other points of the same input and inherited by the
 /// child. Forks happen one at a time, never while another thread computes golden data: the child
 /// inherits no lock held by another thread.
-json run_forked(const Point& p, std::optional<int> frames, const std::string& engine,
-                unsigned quantum) {
+json run_forked(const Point& p, const std::string& engine, unsigned quantum) {
   static std::mutex fork_mutex;
   std::unique_lock<std::mutex> forking(fork_mutex);
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    sm::board::prepared_frame_data(point_board(p, frames));
+    sm::board::prepared_frame_data(p.loaded);
   } catch (const std::exception& e) {
     return json{{"error", e.what()}};
   }
@@ -127,9 +126,9 @@ json run_forked(const Point& p, std::optional<int> frames, const std::string& en
     close(fd[0]);
     std::string out;
     try {
-      out = run_point(p, frames, engine, quantum).dump();
+      out = run_point(p, engine, quantum).dump();
     } catch (const std::bad_alloc&) {
-      const std::uint64_t need = sm::board::memory_estimate(point_board(p, frames));
+      const std::uint64_t need = sm::board::memory_estimate(p.loaded);
       out = json{{"error", "out of memory (estimated " + sm::board::app::gib(need) + ")"}}.dump();
     } catch (const std::exception& e) {
       out = json{{"error", e.what()}}.dump();
@@ -169,7 +168,7 @@ std::vector<Point> sweep_points(const SweepOptions& o, std::vector<std::string>&
   xlabel = "board";
   if (o.sets.empty()) {
     if (o.sample) throw InputError("--sample = " + std::to_string(*o.sample) + " needs --set axes");
-    for (const auto& f : o.boards) points.push_back(Point{fs::path(f).stem().string(), f, {}});
+    for (const auto& f : o.boards) points.push_back(Point{fs::path(f).stem().string(), f, {}, {}});
     return points;
   }
   if (o.boards.size() != 1) throw InputError("--set (a grid) takes exactly one --board (the base)");
@@ -181,16 +180,16 @@ std::vector<Point> sweep_points(const SweepOptions& o, std::vector<std::string>&
   xlabel = axes[0].key;
   const std::vector<sm::sweep::Draw> draws =
       o.sample ? sm::sweep::sample(axes, *o.sample, o.seed) : sm::sweep::grid(axes);
-  for (const auto& d : draws) points.push_back(Point{d.label, o.boards[0], d.kv});
+  for (const auto& d : draws) points.push_back(Point{d.label, o.boards[0], d.kv, {}});
   return points;
 }
 
 /// Runs one point: forked for the SystemC engines, in-process for direct; errors become
 /// {"error": ...}.
 json run_any(const Point& p, const SweepOptions& o) {
-  if (o.engine != "direct") return run_forked(p, o.frames, o.engine, o.quantum);
+  if (o.engine != "direct") return run_forked(p, o.engine, o.quantum);
   try {
-    return run_point(p, o.frames, o.engine, o.quantum);
+    return run_point(p, o.engine, o.quantum);
   } catch (const std::exception& e) {
     return json{{"error", e.what()}};
   }
@@ -286,9 +285,7 @@ json check_analytic(const Plan& pl, const SweepOptions& o, json& all, std::ostri
   double worst = 0;
   std::string worst_label;
   json checked = json::array();
-  SweepOptions simulate = o;
-  simulate.mode = "simulate";
-  const std::vector<json> reports = run_points(pl, simulate, idx);
+  const std::vector<json> reports = run_points(pl, o, idx);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const std::size_t i = idx[k];
     const json& r = reports[k];
@@ -342,8 +339,8 @@ std::vector<std::pair<std::string, bool>> parse_pareto(const std::string& spec,
   std::vector<std::pair<std::string, bool>> out;
   std::stringstream ss(spec);
   std::string item;
-  const std::vector<std::string> text{"label",     "status",     "mode",  "limit",
-                                      "bit_exact", "bottleneck", "error", "device"};
+  const std::vector<std::string> text{"label",      "status", "mode",   "limit",  "bit_exact",
+                                      "bottleneck", "error",  "device", "quality"};
   while (std::getline(ss, item, ',')) {
     const bool minimise = !item.empty() && item[0] == '-';
     const std::string c = minimise || (!item.empty() && item[0] == '+') ? item.substr(1) : item;
@@ -369,9 +366,10 @@ Plan make_plan(const SweepOptions& o) {
   Plan pl;
   pl.points = sweep_points(o, pl.keys, pl.xlabel);
   if (pl.points.empty()) throw InputError("sweep: no points");
-  std::uint64_t largest = 0;          // the memory of the largest point
-  for (const Point& p : pl.points) {  // bad input: exit 2 before any point runs
-    const sm::board::Board b = point_board(p, o.frames);
+  std::uint64_t largest = 0;    // the memory of the largest point
+  for (Point& p : pl.points) {  // bad input: exit 2 before any point runs
+    p.loaded = point_board(p, o.frames);
+    const sm::board::Board& b = p.loaded;
     largest = std::max(largest, sm::board::memory_estimate(b));
     pl.board_name = b.name;
     pl.lowest.push_back(sm::board::board_bounds(b).lowest());
@@ -423,8 +421,7 @@ std::vector<json> run_points(const Plan& pl, const SweepOptions& o,
   // run the points of one input one after the other (each input's golden data is computed once
   // and kept while they run); the reports keep the order of `which`
   std::vector<std::string> keys;
-  for (std::size_t i : which)
-    keys.push_back(sm::board::frame_data_key(point_board(pl.points[i], o.frames)));
+  for (std::size_t i : which) keys.push_back(sm::board::frame_data_key(pl.points[i].loaded));
   std::vector<std::size_t> order(which.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(),
@@ -571,7 +568,7 @@ int finish(const Plan& pl, const SweepOptions& o, std::vector<json> reports) {
     rows.push_back(sm::sweep::make_row(all[i], pl.points[i].kv));
     if (pl.quality) {
       const auto t0 = std::chrono::steady_clock::now();
-      sm::sweep::add_quality(rows.back(), *pl.quality, point_board(pl.points[i], o.frames));
+      sm::sweep::add_quality(rows.back(), *pl.quality, pl.points[i].loaded);
       quality_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   }
@@ -626,7 +623,7 @@ int cmd_sweep(const SweepOptions& o) {
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   std::vector<json> reports;
   if (o.mode == "analytic") {
-    for (const Point& p : pl.points) reports.push_back(analytic_point(p, o.frames));
+    for (const Point& p : pl.points) reports.push_back(analytic_point(p));
   } else {
     reports = run_points(pl, o, all);
   }

@@ -133,22 +133,4 @@ std::string to_jsonl(const std::vector<std::string>& columns, const std::vector<
   return out;
 }
 
-std::vector<json> from_jsonl(const std::string& text, const std::string& where) {
-  std::vector<json> rows;
-  std::istringstream is(text);
-  std::string line;
-  int n = 0;
-  while (std::getline(is, line)) {
-    ++n;
-    if (line.empty()) continue;
-    try {
-      rows.push_back(json::parse(line));
-    } catch (const json::parse_error& e) {
-      throw cli::InputError(where + " line " + std::to_string(n) + " = '" + line.substr(0, 60) +
-                            "' is not JSON: " + e.what());
-    }
-  }
-  return rows;
-}
-
 }  // namespace sm::sweep

@@ -31,7 +31,5 @@ std::string to_csv(const std::vector<std::string>& columns,
 /// sweep.jsonl: one JSON object per row, its keys in column order.
 std::string to_jsonl(const std::vector<std::string>& columns,
                      const std::vector<nlohmann::json>& rows);
-/// Reads sweep.jsonl back (for --collect): the rows in file order.
-std::vector<nlohmann::json> from_jsonl(const std::string& text, const std::string& where);
 
 }  // namespace sm::sweep

@@ -59,7 +59,6 @@ Axis parse_axis(const std::string& set) {
     if (*hi - *lo > 1e6) {
       throw InputError("--set " + a.key + " = '" + spec + "' has more than 10^6 values");
     }
-    a.integer_range = true;
     for (long v = long(*lo); v <= long(*hi); ++v) a.values.push_back(std::to_string(v));
     return a;
   }

@@ -20,7 +20,6 @@ struct Axis {
   std::vector<std::string> values;  ///< a list (or the integers of an integer range)
   bool real_range = false;          ///< x..y of reals: drawn uniformly, never gridded
   double lo = 0, hi = 0;            ///< the range's ends (real or integer)
-  bool integer_range = false;
 };
 /// Parses one --set; InputError naming the option and value when it is not one of the forms.
 Axis parse_axis(const std::string& set);
