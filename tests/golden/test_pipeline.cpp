@@ -181,5 +181,7 @@ TEST_CASE("the front end split into row bands per thread equals the unit functio
     REQUIRE(trace.response[c].pixels() == response.pixels());
     REQUIRE(trace.codes[c].pixels() == codes.back().pixels());
   }
-  require_equal(sm::match(p, src, codes, 1), got);
+  // the match stage by the composition of its unit functions (the specification), not the
+  // streaming matcher the pipeline itself runs
+  require_equal(sm::test::match_by_units(p, src.materialise(), codes), got);
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -275,6 +276,19 @@ TEST_CASE(
   CHECK(rows_with_sim == 2);
   CHECK(std::abs(check["largest_difference"].get<double>()) == Approx(worst));
   CHECK(r.out.find("analytic check: 2 of 16 point(s) simulated") != std::string::npos);
+  // the checked points' simulated figures are a simulation's: the same sweep simulated, and on
+  // this board without stripes the recurrence is exact (docs/board.md "Analytic mode")
+  s.ok("--set matching.lanes=1..8 --set matching.chains=1,2 --engine direct", "sim");
+  std::map<std::string, double> simulated;
+  for (const json& row : jsonl(s.dir / "sim/sweep.jsonl")) {
+    simulated[row["label"].get<std::string>()] = row["cycles_per_frame"].get<double>();
+  }
+  for (const json& row : jsonl(s.dir / "o/sweep.jsonl")) {
+    if (row["simulated_cycles_per_frame"].is_null()) continue;
+    INFO(row["label"]);
+    CHECK(row["simulated_cycles_per_frame"].get<double>() == simulated.at(row["label"]));
+    CHECK(row["analytic_minus_simulated"].get<double>() == 0);
+  }
 }
 
 TEST_CASE("sweep -j 2 writes what -j 1 writes", "[sweep][cli]") {
