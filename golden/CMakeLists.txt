@@ -9,7 +9,8 @@ add_library(sm_golden
   src/match.cpp
   src/pipeline.cpp
   src/compact.cpp
-  src/table_source.cpp)
+  src/table_source.cpp
+  src/frame_config.cpp)
 target_include_directories(sm_golden PUBLIC include)
 target_link_libraries(sm_golden PRIVATE sm_warnings)
 find_package(Threads REQUIRED)

@@ -288,7 +288,8 @@ class MatchBand {
     std::uint8_t* t = tmp_.data();
     for (int c = 1; c < nc; ++c) {
       GcScratch& sc = scratch_[static_cast<std::size_t>(c)];
-      s_.samplers[static_cast<std::size_t>(c)].sample(s_.source.row(c, d, y, sc), t);
+      s_.samplers[static_cast<std::size_t>(c)].sample(s_.source.row(c, d, y, sc), t,
+                                                      static_cast<int>(wz_));
       if (c + 1 < nc) {
         std::uint16_t* __restrict s = sad_.data();
         for (std::size_t x = 0; x < wz_; ++x) {
@@ -347,17 +348,14 @@ void match_bands(const MatchShared& s, int threads, Image<MinFindOut>& out) {
 
 }  // namespace
 
-Image<MinFindOut> match(const PipelineParams& p, const GcSource& source,
-                        const std::vector<GreyImage>& codes, int threads) {
-  p.validate();
-  check_threads(threads);
-  check_codes(p, codes);
-  check_source(p, source);
-  const std::vector<RowSampler> samplers(codes.begin(), codes.end());
+Image<MinFindOut> match_sampled(const PipelineParams& p, const GcSource& source,
+                                const std::vector<RowSampler>& samplers, int threads) {
   // Base samples (camera 0, one plane for every disparity).
   GreyImage base(p.width, p.height);
   GcScratch scratch;
-  for (int y = 0; y < p.height; ++y) samplers[0].sample(source.row(0, 0, y, scratch), base.row(y));
+  for (int y = 0; y < p.height; ++y) {
+    samplers[0].sample(source.row(0, 0, y, scratch), base.row(y), p.width);
+  }
   const MatchShared shared{p, source, samplers, base};
   Image<MinFindOut> out(p.width, p.height);
   if (ssad_fits_16(p.num_cameras, p.window)) {
@@ -366,6 +364,16 @@ Image<MinFindOut> match(const PipelineParams& p, const GcSource& source,
     match_bands<std::uint32_t>(shared, threads, out);
   }
   return out;
+}
+
+Image<MinFindOut> match(const PipelineParams& p, const GcSource& source,
+                        const std::vector<GreyImage>& codes, int threads) {
+  p.validate();
+  check_threads(threads);
+  check_codes(p, codes);
+  check_source(p, source);
+  const std::vector<RowSampler> samplers(codes.begin(), codes.end());
+  return match_sampled(p, source, samplers, threads);
 }
 
 Image<MinFindOut> match(const PipelineConfig& config, const std::vector<GreyImage>& codes) {

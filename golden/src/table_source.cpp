@@ -124,8 +124,12 @@ RowSampler::RowSampler(const GreyImage& codes)
 }
 
 void RowSampler::sample(const GcRow& row, std::uint8_t* __restrict out) const {
+  sample(row, out, w_);
+}
+
+void RowSampler::sample(const GcRow& row, std::uint8_t* __restrict out, int n) const {
   if (row.shift) {
-    sample_shift(row.x16, row.y16, out);
+    sample_shift(row.x16, row.y16, out, n);
     return;
   }
   const GcEntry* __restrict e = row.entries;
@@ -136,26 +140,26 @@ void RowSampler::sample(const GcRow& row, std::uint8_t* __restrict out) const {
   static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "x16 must be the low half-word");
   const std::uint32_t yword = static_cast<std::uint32_t>(y0 & 0xFFFF) << 16;
   std::uint32_t diff = 0;
-  for (int x = 0; x < w_; ++x) {
+  for (int x = 0; x < n; ++x) {
     std::uint32_t word;
     std::memcpy(&word, &e[x], sizeof word);
     diff |= word ^ (static_cast<std::uint32_t>((x0 + 16 * x) & 0xFFFF) | yword);
   }
   if (diff == 0) {
-    sample_shift(x0, y0, out);
+    sample_shift(x0, y0, out, n);
   } else {
-    for (int x = 0; x < w_; ++x) out[x] = one(e[x].x16, e[x].y16);
+    for (int x = 0; x < n; ++x) out[x] = one(e[x].x16, e[x].y16);
   }
 }
 
-void RowSampler::sample_shift(int x0, int y0, std::uint8_t* __restrict out) const {
-  // In-image span: 0 <= x0 + 16 x <= xmax, i.e. x in [lo, hi).
+void RowSampler::sample_shift(int x0, int y0, std::uint8_t* __restrict out, int n_out) const {
+  // In-image span: 0 <= x0 + 16 x <= xmax, i.e. x in [lo, hi), x < n_out.
   const int xmax = (w_ - 1) * limits::kSubpix;
-  const int lo = std::clamp(x0 >= 0 ? 0 : (-x0 + 15) / 16, 0, w_);
-  const int hi = std::clamp(x0 > xmax ? 0 : (xmax - x0) / 16 + 1, lo, w_);
+  const int lo = std::clamp(x0 >= 0 ? 0 : (-x0 + 15) / 16, 0, n_out);
+  const int hi = std::clamp(x0 > xmax ? 0 : (xmax - x0) / 16 + 1, lo, n_out);
   // Left of the span every coordinate clamps to column 0, right of it to column w - 1: one sample.
   if (lo > 0) std::fill(out, out + lo, one(x0, y0));
-  if (hi < w_) std::fill(out + hi, out + w_, one(x0 + 16 * (w_ - 1), y0));
+  if (hi < n_out) std::fill(out + hi, out + n_out, one(x0 + 16 * (n_out - 1), y0));
   if (hi <= lo) return;
   const int ys = std::clamp(y0, 0, (h_ - 1) * limits::kSubpix);
   const int fx = x0 & (limits::kSubpix - 1);

@@ -30,6 +30,7 @@ struct GcRow {
 struct GcScratch {
   std::vector<GcEntry> entries;
   std::vector<compact::Sample> samples;
+  std::vector<GcEntry> moved;  ///< FrameSource: a region's entries moved by the row offset
   int segment = -1;  ///< key of the cached samples: segment and base row
   int y = -1;
 };
@@ -118,9 +119,11 @@ class RowSampler {
   explicit RowSampler(const GreyImage& codes);
   /// out[x] = gc_sample(codes, entry x of the row), x = 0..width-1.
   void sample(const GcRow& row, std::uint8_t* out) const;
+  /// The same for n entries (a row of a region narrower than the image, FrameSource), n >= 1.
+  void sample(const GcRow& row, std::uint8_t* out, int n) const;
 
  private:
-  void sample_shift(int x16, int y16, std::uint8_t* out) const;
+  void sample_shift(int x16, int y16, std::uint8_t* out, int n) const;
   std::uint8_t one(int x16, int y16) const;
 
   int w_, h_, pw_;
@@ -131,6 +134,11 @@ class RowSampler {
 /// (1..256) run in parallel; the result does not depend on the thread count.
 Image<MinFindOut> match(const PipelineParams& params, const GcSource& source,
                         const std::vector<GreyImage>& codes, int threads = 1);
+
+/// The match stage of `p` (its size and disparities those of `source`) with samplers of code images
+/// at least as large (a region of them, FrameSource); the caller validates. threads 1..256.
+Image<MinFindOut> match_sampled(const PipelineParams& p, const GcSource& source,
+                                const std::vector<RowSampler>& samplers, int threads);
 
 /// The whole pipeline (as run_pipeline()) with the table from `source` and `threads` threads for
 /// the match stage (the front end runs its cameras in parallel too).
