@@ -103,7 +103,8 @@ if(TARGET sm_test_main)
                  ${SM_SC_TESTS}/test_board.cpp ${SM_SC_TESTS}/test_rtl_agree.cpp
                  ${SM_SC_TESTS}/test_report.cpp ${SM_SC_TESTS}/test_report_plot.cpp
                  ${SM_SC_TESTS}/test_kinds.cpp ${SM_SC_TESTS}/test_cost.cpp
-                 ${SM_SC_TESTS}/test_frame_data.cpp ${SM_SC_TESTS}/test_analytic.cpp)
+                 ${SM_SC_TESTS}/test_frame_data.cpp ${SM_SC_TESTS}/test_analytic.cpp
+                 ${SM_SC_TESTS}/test_schedule.cpp)
   target_link_libraries(test_sc PRIVATE sm_test_main sm_board_rtl sm_warnings)
   target_compile_definitions(test_sc PRIVATE SM_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
                              SM_TEST_TMP="${PROJECT_BINARY_DIR}/sc_tmp")

@@ -65,7 +65,8 @@ const Slot* next_slot(const Board& b, const Slot& from) {
   return nullptr;
 }
 
-std::vector<ChainModel> chain_models(const Board& b) {
+/// The chains of the board; with `fc` (a schedule's entry, one chain) its region and planes.
+std::vector<ChainModel> chain_models(const Board& b, const FrameConfig* fc = nullptr) {
   std::vector<ChainModel> out;
   const u64 L = u64(b.link_latency);
   for (const Slot& s : b.slots) {
@@ -73,9 +74,9 @@ std::vector<ChainModel> chain_models(const Board& b) {
     const Slot* sad = next_slot(b, s);
     const Slot* ssad = sad != nullptr ? next_slot(b, *sad) : nullptr;
     ChainModel c;
-    c.W = u64(b.width);
-    c.rows = u64(matching_rows(b, s));
-    c.G = u64(lane_groups(s));
+    c.W = u64(fc != nullptr ? fc->width : b.width);
+    c.rows = u64(fc != nullptr ? fc->height : matching_rows(b, s));
+    c.G = u64(fc != nullptr ? (fc->planes + s.lanes - 1) / s.lanes : lane_groups(s));
     c.r = u64(window_radius(b));
     c.beats = c.W * c.rows * c.G;
     c.slots = c.G * (c.W * c.rows + c.r * (c.W + c.rows));
@@ -198,6 +199,11 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
   // the gc can issue once the front's last code is stored: R W + R codes follow the last pixel
   const u64 stored = last_pixel + R * W + R + 2 * L + kStoreCycles;
   const std::vector<ChainModel> ch = chain_models(b);
+  std::vector<std::vector<ChainModel>> sched;  // per schedule entry (one chain, no merge)
+  for (const FrameConfig& fc : b.schedule) sched.push_back(chain_models(b, &fc));
+  const auto chains_of = [&](std::size_t f) -> const std::vector<ChainModel>& {
+    return sched.empty() ? ch : sched[f % sched.size()];
+  };
   const std::size_t C = ch.size(), F = std::size_t(std::max(frames, 0));
   const bool live = b.camera_mode == "live";
   LineMerge merge(b, ch);
@@ -221,7 +227,7 @@ std::vector<std::uint64_t> analytic_frame_ends(const Board& b, int frames) {
         start = f == 0 ? 0 : std::max(start + cam, free_at);
       }
       for (std::size_t c = 0; c < C; ++c) {
-        const ChainModel& m = ch[c];
+        const ChainModel& m = chains_of(f)[c];
         const u64 issue0 = f == 0 ? start + stored : std::max(start + stored, last_issue[c] + 1);
         const u64 arrive = issue0 + kIssueToSsad + 2 * L + m.extra;
         first[f][c] = f == 0 ? arrive : std::max(ssad_end[c] + 1, arrive);
@@ -276,7 +282,19 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
     const bool matching = s.kind == Kind::Gc || s.kind == Kind::Ssad;
     const u64 rows = matching ? u64(matching_rows(b, s)) : 0;
     const u64 G = matching ? u64(lane_groups(s)) : 0;
-    if (s.kind == Kind::Ssad) {
+    if (s.kind == Kind::Ssad && !b.schedule.empty()) {  // one chain: the schedule's mean
+      u64 sum = 0;
+      for (const FrameConfig& fc : b.schedule) {
+        const u64 g = u64((fc.planes + s.lanes - 1) / s.lanes), w = u64(fc.width);
+        const u64 h = u64(fc.height);
+        sum += g * (w * h + r * (w + h));
+      }
+      const u64 n = u64(b.schedule.size());
+      t.push_back({s.name, (sum + n - 1) / n,
+                   fmt("mean over the schedule's %g frames of ceil(planes / %g) x (w h + %g (w + "
+                       "h)) slots",
+                       double(n), s.lanes, double(r))});
+    } else if (s.kind == Kind::Ssad) {
       t.push_back({s.name, G * (W * rows + r * (W + rows)),
                    fmt("ceil(%g / %g) = %g groups x (%g x %g", s.d1 - s.d0, s.lanes, double(G),
                        double(W), double(rows)) +
@@ -345,7 +363,13 @@ Analytic analytic_frame(const Board& b) {
     a.limit = "frame buffers";
   }
   a.fps = b.clock_mhz * 1e6 / a.cycles_per_frame;
-  a.mpds = double(b.width) * b.height * b.params.disparities * a.fps / 1e6;
+  double pd = double(b.width) * b.height * b.params.disparities;
+  if (!b.schedule.empty()) {  // the schedule's mean point-disparities per frame
+    pd = 0;
+    for (const FrameConfig& fc : b.schedule) pd += double(fc.width) * fc.height * fc.planes;
+    pd /= double(b.schedule.size());
+  }
+  a.mpds = pd * a.fps / 1e6;
   return a;
 }
 

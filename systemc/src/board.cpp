@@ -74,8 +74,14 @@ std::shared_ptr<const ShiftSource> make_table_source(const Board& b, const Board
 }
 
 std::shared_ptr<FrameData> make_frame_data(const Board& b, const BoardInput& in) {
-  return std::make_shared<FrameData>(make_config(b, in), make_table_source(b, in),
-                                     digitize(in.cams));
+  auto data =
+      std::make_shared<FrameData>(make_config(b, in), make_table_source(b, in), digitize(in.cams));
+  std::vector<EpiStep> steps;
+  for (const lut::Baseline& bl : in.baselines) {
+    steps.push_back({epi_step_of(bl.bx, "baseline bx"), epi_step_of(bl.by, "baseline by")});
+  }
+  data->set_epi_steps(std::move(steps));
+  return data;
 }
 
 std::string frame_data_key(const Board& b) {
@@ -262,12 +268,35 @@ BoardSim::BoardSim(const Board& board, std::shared_ptr<FrameData> data)
     }
   }
   prepare_subranges(b, *data_);
+  build_plan();
   for (auto& u : units_) kernel_.add(u.get());
   for (auto& c : buffers_) kernel_.add(c.get());
   kernel_.add(&gate_);
   const std::uint64_t period = dig_->frame_cycles();
   watchdog_limit_ =
       b.watchdog_cycles > 0 ? b.watchdog_cycles : std::max<std::uint64_t>(1000000, 4 * period);
+}
+
+void BoardSim::build_plan() {
+  const Board& b = board_;
+  if (b.schedule.empty()) return;
+  std::vector<std::pair<const FrameConfig*, const FrameData*>> seen;
+  for (const FrameConfig& fc : b.schedule) {
+    const auto it =
+        std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return *e.first == fc; });
+    const FrameData* fd = nullptr;
+    if (it != seen.end()) {
+      fd = it->second;
+    } else {
+      frame_data_.push_back(std::make_shared<FrameData>(*data_, fc));
+      frame_data_.back()->want_subrange(0, fc.planes);
+      frame_data_.back()->prepare();
+      fd = frame_data_.back().get();
+      seen.push_back({&fc, fd});
+    }
+    plan_.entries.push_back({fc.width, fc.height, fc.planes, fd});
+  }
+  for (auto& u : units_) u->set_plan(&plan_);
 }
 
 BoardSim::~BoardSim() = default;
@@ -337,6 +366,22 @@ const Slot* chain_gc(const Board& b, const Slot& mf) {
   return nullptr;
 }
 
+/// \brief A chain's mean work per frame over the board's schedule.
+struct ChainWork {
+  double beats = 0, slots = 0, point_disparities = 0;
+};
+ChainWork schedule_work(const Board& b, const Slot& s) {
+  ChainWork w;
+  const double r = window_radius(b), n = double(b.schedule.size());
+  for (const FrameConfig& fc : b.schedule) {
+    const double G = (fc.planes + s.lanes - 1) / s.lanes, px = double(fc.width) * fc.height;
+    w.beats += G * px / n;
+    w.slots += G * (px + r * (fc.width + fc.height)) / n;
+    w.point_disparities += px * fc.planes / n;
+  }
+  return w;
+}
+
 }  // namespace
 
 const Bound& Bounds::lowest() const {
@@ -359,16 +404,27 @@ Bounds board_bounds(const Board& b) {
   for (const Slot& s : b.slots) {
     if (s.kind != Kind::MinFind) continue;
     const double rows = matching_rows(b, s), G = lane_groups(s);
-    const double slots = G * (W * rows + r * (W + rows));
-    out.chains.push_back(
-        {s.name, clk / slots,
-         fmt("%g MHz / (ceil(%g / %g) = %g groups", b.clock_mhz, s.d1 - s.d0, s.lanes, G) +
-             fmt(" x (%g x %g + %g x (%g + %g)) SSAD slots)", W, rows, r, W, rows)});
-    out.peak_fps = std::min(out.peak_fps, s.lanes * clk / (W * (s.y1 - s.y0) * (s.d1 - s.d0)));
+    if (!b.schedule.empty()) {  // one chain (validate): the schedule's mean work per frame
+      const ChainWork w = schedule_work(b, s);
+      out.chains.push_back(
+          {s.name, clk / w.slots,
+           fmt("%g MHz / (mean over the schedule's %g frames of ceil(planes / %g) x (w h + %g "
+               "(w + h)) = %g SSAD slots)",
+               b.clock_mhz, double(b.schedule.size()), s.lanes, r, w.slots)});
+      out.peak_fps = s.lanes * clk / w.point_disparities;
+    } else {
+      const double slots = G * (W * rows + r * (W + rows));
+      out.chains.push_back(
+          {s.name, clk / slots,
+           fmt("%g MHz / (ceil(%g / %g) = %g groups", b.clock_mhz, s.d1 - s.d0, s.lanes, G) +
+               fmt(" x (%g x %g + %g x (%g + %g)) SSAD slots)", W, rows, r, W, rows)});
+      out.peak_fps = std::min(out.peak_fps, s.lanes * clk / (W * (s.y1 - s.y0) * (s.d1 - s.d0)));
+    }
     if (const Slot* gc = chain_gc(b, s); gc != nullptr && gc->table_ports > 0) {
       const int reads = 1 + s.lanes * (b.cameras - 1);
       const int ii = (reads + gc->table_ports - 1) / gc->table_ports;
-      const double fps = clk / (W * rows * G * ii);
+      const double beats = b.schedule.empty() ? W * rows * G : schedule_work(b, s).beats;
+      const double fps = clk / (beats * ii);
       if (ii > 1 && fps < table.fps) {
         table = {"table", fps,
                  fmt("%g MHz / (%g x %g rows x %g groups", b.clock_mhz, W, rows, G) +
@@ -389,7 +445,9 @@ Bounds board_bounds(const Board& b) {
   Bound memory{"memory", 1e300, ""};
   for (const Slot& s : b.slots) {  // a gc's table memory bandwidth (docs/cost.md)
     if (s.kind != Kind::Gc || !s.memory) continue;
-    const double beat = gc_beat_table_bytes(b, s), beats = lane_groups(s) * W * matching_rows(b, s);
+    const double beat = gc_beat_table_bytes(b, s);
+    const double beats =
+        b.schedule.empty() ? lane_groups(s) * W * matching_rows(b, s) : schedule_work(b, s).beats;
     const double fps = std::min(s.memory->mbytes_s * 1e6 / beat, clk) / beats;
     if (fps < memory.fps) {
       memory = {"memory", fps,
@@ -440,11 +498,31 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
   r.chains = static_cast<int>(r.bounds.chains.size());
   r.limit = r.bounds.lowest().name;
   r.bound_fps = r.bounds.lowest().fps;
+  r.scheduled = !b.schedule.empty();
+  double pd_after_first = 0;  // point-disparities of frames 1 .. F-1
+  for (int f = 0; f < F; ++f) {
+    FrameTime t;
+    t.frame = f;
+    t.entry = r.scheduled ? f % static_cast<int>(b.schedule.size()) : 0;
+    const FrameConfig whole = FrameConfig::whole(b.width, b.height, b.params.disparities);
+    const FrameConfig& fc = r.scheduled ? b.schedule[static_cast<std::size_t>(t.entry)] : whole;
+    t.width = fc.width;
+    t.height = fc.height;
+    t.planes = fc.planes;
+    t.done_cycle = sink_->frame_done(f);
+    if (f > 0) {
+      t.cycles = double(t.done_cycle - sink_->frame_done(f - 1));
+      t.fps = clk / *t.cycles;
+      pd_after_first += double(fc.width) * fc.height * fc.planes;
+    }
+    r.per_frame.push_back(t);
+  }
   if (F >= 2) {
-    const double cpf = double(sink_->frame_done(F - 1) - sink_->frame_done(0)) / double(F - 1);
+    const double span = double(sink_->frame_done(F - 1) - sink_->frame_done(0));
+    const double cpf = span / double(F - 1);
     r.cycles_per_frame = cpf;
     r.fps = clk / cpf;
-    r.mpds = double(b.width) * b.height * b.params.disparities * *r.fps / 1e6;
+    r.mpds = pd_after_first * clk / span / 1e6;
     r.ratio = *r.fps / r.bound_fps;
   }
   if (F >= 1) {
@@ -561,6 +639,18 @@ nlohmann::json Report::to_json() const {
          {"mismatches", mismatches},
          {"simulation", {{"wall_s", wall_s}, {"cycles_per_s", cycles_per_s}}}};
   if (!fps) j["steady_state"] = "not measured: a frame rate needs at least 2 frames";
+  json pf = json::array();
+  for (const FrameTime& t : per_frame) {
+    pf.push_back({{"frame", t.frame},
+                  {"schedule_entry", scheduled ? json(t.entry) : json(nullptr)},
+                  {"width", t.width},
+                  {"height", t.height},
+                  {"planes", t.planes},
+                  {"done_cycle", t.done_cycle},
+                  {"cycles", opt(t.cycles)},
+                  {"fps", opt(t.fps)}});
+  }
+  j["per_frame"] = pf;
   if (mismatches > 0) j["first_mismatch"] = {first_x, first_y};
   json mods = json::array();
   for (const ModuleReport& m : modules) {
@@ -618,6 +708,21 @@ void summary_lines(const Report& r, std::ostringstream& os) {
                   "frame is its latency, below); run --frames 2 or more\n");
   }
   os << line;
+  if (!r.scheduled) return;
+  os << "  per-frame schedule (each frame's cycles since the previous frame's last result):\n"
+        "    frame  entry  region    planes     cycles  frames/s\n";
+  for (const FrameTime& t : r.per_frame) {
+    std::snprintf(line, sizeof line, "    %5d  %5d  %4dx%-4d  %6d", t.frame, t.entry, t.width,
+                  t.height, t.planes);
+    os << line;
+    if (t.cycles) {
+      std::snprintf(line, sizeof line, "  %9.0f  %8.2f\n", *t.cycles, *t.fps);
+    } else {
+      std::snprintf(line, sizeof line, "  %9s  %8s  (first frame: its time is the latency)\n", "-",
+                    "-");
+    }
+    os << line;
+  }
 }
 
 /// Every bound, the limit and the simulated rate against it.

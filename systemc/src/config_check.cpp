@@ -440,6 +440,30 @@ void check_memories(Board& b) {
   }
 }
 
+/// A schedule needs one matching chain over the whole image and range, every unit a model (the
+/// merge of sub-ranges, stripes and the Verilated wrappers do not take per-frame sizes yet).
+void check_schedule(const Board& b) {
+  if (b.schedule.empty()) return;
+  int gcs = 0;
+  for (const Slot& s : b.slots) {
+    gcs += s.kind == Kind::Gc;
+    if (s.impl != "model") {
+      fail("schedule: slot " + s.name + " has impl = " + s.impl +
+           "; a per-frame schedule runs on the cycle models only");
+    }
+    if (s.kind == Kind::Merge) {
+      fail("schedule: slot " + s.name +
+           " is a merge; a per-frame schedule needs one matching "
+           "chain over the whole range and image (sub-ranges and stripes are not modelled with "
+           "a schedule)");
+    }
+  }
+  if (gcs != 1) {
+    fail("schedule: the board has " + std::to_string(gcs) +
+         " gc slots; a per-frame schedule needs exactly one matching chain");
+  }
+}
+
 const Check kChecks[] = {
     {"scalars: clock, cameras, pipeline, FIFO and crossbar fields",
      [](Board& b, Graph&) { check_scalars(b); }},
@@ -459,6 +483,7 @@ const Check kChecks[] = {
     {"link width: every stream's beats fit a link", [](Board& b, Graph&) { check_link_width(b); }},
     {"memory: each table memory names a gc, once, and holds its table",
      [](Board& b, Graph&) { check_memories(b); }},
+    {"schedule: one chain of cycle models", [](Board& b, Graph&) { check_schedule(b); }},
 };
 
 }  // namespace

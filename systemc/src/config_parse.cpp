@@ -406,6 +406,68 @@ void parse_routes(const YAML::Node& xb, Board& b) {
   }
 }
 
+/// One schedule entry: region [x0, y0, width, height], planes [first, count], row_offset16 (one
+/// number for every row, or a list of one per row); each field not given: the whole frame.
+FrameConfig parse_frame(const YAML::Node& e, const std::string& w, const Board& b) {
+  allow_keys(e, w, {"region", "planes", "row_offset16"});
+  FrameConfig fc = FrameConfig::whole(b.width, b.height, b.params.disparities);
+  const Range any{std::numeric_limits<int>::min(), std::numeric_limits<int>::max()};
+  auto ints = [&](const YAML::Node& n, const std::string& f, std::size_t count) {
+    if (!n.IsSequence() || n.size() != count) {
+      fail(f + " = " + shown(n) + " is not a list of " + std::to_string(count) + " integers");
+    }
+    std::vector<int> v;
+    for (std::size_t i = 0; i < count; ++i) {
+      v.push_back(static_cast<int>(in_range(f, to_integer(n[i], f), any)));
+    }
+    return v;
+  };
+  if (const auto r = given(e, "region", w)) {
+    const auto v = ints(*r, w + ".region", 4);
+    fc.x0 = v[0], fc.y0 = v[1], fc.width = v[2], fc.height = v[3];
+  }
+  if (const auto p = given(e, "planes", w)) {
+    const auto v = ints(*p, w + ".planes", 2);
+    fc.first = v[0], fc.planes = v[1];
+  }
+  if (const auto o = given(e, "row_offset16", w)) {
+    const std::string f = w + ".row_offset16";
+    const Range off{0, kMaxRowOffset16};
+    if (o->IsScalar()) {
+      const int v = static_cast<int>(in_range(f, to_integer(*o, f), off));
+      fc.row_offset16.assign(static_cast<std::size_t>(b.height), v);
+    } else {
+      if (!o->IsSequence() || o->size() != static_cast<std::size_t>(b.height)) {
+        fail(f + " = " + shown(*o) + " is not one number or a list of one per row (" +
+             std::to_string(b.height) + ")");
+      }
+      for (std::size_t y = 0; y < o->size(); ++y) {
+        const std::string fy = f + "[" + std::to_string(y) + "]";
+        fc.row_offset16.push_back(static_cast<int>(in_range(fy, to_integer((*o)[y], fy), off)));
+      }
+    }
+  }
+  return fc;
+}
+
+void parse_schedule(const YAML::Node& root, Board& b) {
+  const YAML::Node s = root["schedule"];
+  if (!s.IsDefined()) return;
+  if (!s.IsSequence() || s.size() == 0) {
+    fail("schedule = " + shown(s) + " is not a non-empty list of frame configurations");
+  }
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const std::string w = "schedule[" + std::to_string(i) + "]";
+    FrameConfig fc = parse_frame(s[i], w, b);
+    try {
+      fc.validate(b.width, b.height, b.params.disparities, b.cameras);
+    } catch (const std::invalid_argument& e) {
+      fail(w + ": " + e.what());
+    }
+    b.schedule.push_back(std::move(fc));
+  }
+}
+
 }  // namespace
 
 Board parse_board(const std::string& text, const std::string& source) {
@@ -419,7 +481,7 @@ Board parse_board(const std::string& text, const std::string& source) {
   refuse_duplicates(root, "");
   allow_keys(root, "board file",
              {"name", "board", "cameras", "pipeline", "fifo_depth", "crossbar", "slots", "matching",
-              "reference", "memory"});
+              "reference", "memory", "schedule"});
   Board b;
   b.source = source;
   b.name = opt_text(root, "name", "").value_or(source);
@@ -448,6 +510,7 @@ Board parse_board(const std::string& text, const std::string& source) {
     parse_slots(root, b);
     parse_routes(xb, b);
   }
+  parse_schedule(root, b);
   validate(b);
   return b;
 }

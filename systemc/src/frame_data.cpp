@@ -96,6 +96,34 @@ void FrameData::init() {
   if (P * static_cast<std::size_t>(disparities()) <= (std::size_t{1} << 22)) keep_volumes();
 }
 
+FrameData::FrameData(const FrameData& full, const FrameConfig& fc)
+    : config_(full.config_),
+      table_(full.table_),
+      frame_(fc),
+      full_params_(full.config_.params),
+      epi_steps_(full.epi_steps_),
+      threads_(full.threads_),
+      grey_(full.grey_),
+      codes_(full.codes_) {
+  config_.params.width = fc.width;
+  config_.params.height = fc.height;
+  config_.params.disparities = fc.planes;
+  if (frame_->steps.empty()) frame_->steps = epi_steps_;
+  golden_ = match_frame(full_params_, *table_, codes_, *frame_, threads_);
+}
+
+Image<MinFindOut> FrameData::run_range(int first, int count) const {
+  if (frame_) {
+    FrameConfig fc = *frame_;
+    fc.first += first;
+    fc.planes = count;
+    return match_frame(full_params_, *table_, codes_, fc, threads_);
+  }
+  PipelineParams p = config_.params;
+  p.disparities = count;
+  return match(p, SubrangeSource(*table_, first, count), codes_, threads_);
+}
+
 void FrameData::want_subrange(int d0, int d1) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (std::find(wanted_.begin(), wanted_.end(), std::make_pair(d0, d1)) == wanted_.end()) {
@@ -105,11 +133,7 @@ void FrameData::want_subrange(int d0, int d1) {
 
 Image<MfExt> FrameData::subrange(int d0, int d1) const {
   const int n = d1 - d0;
-  const auto run = [&](int first, int count) {
-    PipelineParams p = config_.params;
-    p.disparities = count;
-    return match(p, SubrangeSource(*table_, first, count), codes_, threads_);
-  };
+  const auto run = [&](int first, int count) { return run_range(first, count); };
   // the whole range is the golden frame itself
   const Image<MinFindOut> ranged = d0 == 0 && n == disparities() ? Image<MinFindOut>() : run(d0, n);
   const Image<MinFindOut>& all = ranged.empty() ? golden_ : ranged;

@@ -224,7 +224,13 @@ void FrontModel::tick(std::uint64_t) {
 
 // ------------------------------------------------------------------------------------------- gc
 GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGate* gate)
-    : Unit(name, Kind::Gc), gate_(gate), W_(b.width), H_(b.height), G_(lane_groups(s)) {
+    : Unit(name, Kind::Gc),
+      gate_(gate),
+      W_(b.width),
+      H_(b.height),
+      G_(lane_groups(s)),
+      IW_(b.width),
+      lanes_(s.lanes) {
   std::tie(ye0_, ye1_) = matching_span(b, s);
   iy_ = ye0_;
   extra_ = s.compact ? 5 : 0;
@@ -244,10 +250,17 @@ GcModel::GcModel(const std::string& name, const Board& b, const Slot& s, FrameGa
   if (gate_ != nullptr) gate_id_ = gate_->add();
   ins_ = {{"in", &in}};
   out_ = &out;
+  full_cycles_ = std::uint64_t(W_) * std::uint64_t(ye1_ - ye0_) * std::uint64_t(G_) * ii_;
 }
 
-std::uint64_t GcModel::frame_cycles() const {
-  return std::uint64_t(W_) * std::uint64_t(ye1_ - ye0_) * std::uint64_t(G_) * ii_;
+std::uint64_t GcModel::frame_cycles() const { return full_cycles_; }
+
+void GcModel::load_frame() {
+  const FramePlan::Entry& e = plan_->of(frame_no_);  // frame_no_: frames issued so far
+  IW_ = e.width;
+  ye0_ = 0;
+  ye1_ = e.height;
+  G_ = (e.planes + lanes_ - 1) / lanes_;
 }
 
 void GcModel::issue_stage(Stage& s0, std::uint64_t now, bool last, bool eol, bool eop) {
@@ -271,7 +284,7 @@ void GcModel::advance_issue(bool eop, bool last) {
   active_ = true;
   if (eop) {
     g_ = 0;
-    if (ix_ == W_ - 1) {
+    if (ix_ == IW_ - 1) {
       ix_ = 0;
       iy_ = last ? ye0_ : iy_ + 1;
     } else {
@@ -288,6 +301,8 @@ void GcModel::advance_issue(bool eop, bool last) {
 
 void GcModel::tick(std::uint64_t now) {
   const int depth = fifo_depth_;  // sm_gc: GcFifoDepth + Extra
+  // sm_gc samples the frame configuration when it issues a frame's first beat
+  if (plan_ != nullptr && !active_) load_frame();
   // ---- combinational decisions from the registered state
   const bool in_take = in.Valid() && !slice_.full();
   const bool in_pop = slice_.cnt > 0 && st_[static_cast<std::size_t>(wsel_)] == Buf::Free;
@@ -301,7 +316,7 @@ void GcModel::tick(std::uint64_t now) {
   if (cost_ > 0) credit_ = std::min(credit_ - (issue ? cost_ : 0) + rate_, cost_ + rate_);
   const bool out_pop = fcnt_ > 0 && out.Ready();
   const bool eop = g_ == G_ - 1;
-  const bool eol = eop && ix_ == W_ - 1;
+  const bool eol = eop && ix_ == IW_ - 1;
   const bool last = eol && iy_ == ye1_ - 1;
   // ---- outputs
   if (out_pop) out.PushNB(fifo_[static_cast<std::size_t>(frd_)]);
@@ -383,12 +398,14 @@ SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int
       H_(rows),
       G_(lane_groups(s)),
       r_(window_radius(b)),
-      yoff_(y_offset) {
+      yoff_(y_offset),
+      lanes_(s.lanes),
+      full_cycles_(ssad_frame_cycles(W_, H_, G_, r_)) {
   ins_ = {{"in", &in}};
   out_ = &out;
 }
 
-std::uint64_t SsadModel::frame_cycles() const { return ssad_frame_cycles(W_, H_, G_, r_); }
+std::uint64_t SsadModel::frame_cycles() const { return full_cycles_; }
 
 void SsadModel::tick(std::uint64_t) {
   const bool out_fire = reg_.cnt > 0 && out.Ready();
@@ -403,7 +420,15 @@ void SsadModel::tick(std::uint64_t) {
   const Beat* ib = fire && needs_input ? &in.Take() : nullptr;
   if (en) v1_ = fire;
   if (fire) {
-    if (start_ && ib != nullptr) frame_no_ = ib->frame;
+    if (start_ && ib != nullptr) {
+      frame_no_ = ib->frame;
+      if (plan_ != nullptr) {  // sm_ssad samples its cfg_* with a frame's first beat
+        const FramePlan::Entry& e = plan_->of(frame_no_);
+        W_ = e.width;
+        H_ = e.height;
+        G_ = (e.planes + lanes_ - 1) / lanes_;
+      }
+    }
     const bool last_grp = g_ == G_ - 1;
     const int row_end = y_ < r_ ? W_ - 1 : W_ + r_ - 1;
     const bool last_col = x_ == row_end;
@@ -463,6 +488,11 @@ void MinFindModel::tick(std::uint64_t) {
     pb = b1_;
     pb.eop = 0;
     pb.g = 0;
+    if (plan_ != nullptr && (sub_ == nullptr || b1_.frame != sub_frame_)) {
+      const FramePlan::Entry& e = plan_->of(b1_.frame);
+      sub_ = &e.data->sub_image(0, e.planes);
+      sub_frame_ = b1_.frame;
+    }
     if (sub_ == nullptr) sub_ = &data_.sub_image(d0_, d1_);
     pb.mf = &sub_->at(b1_.x, b1_.y);
   }
@@ -623,6 +653,12 @@ void DspLinkModel::tick(std::uint64_t now) {
     ++beats_;
     auto it = open_.find(b.frame);
     if (it == open_.end()) {
+      if (plan_ != nullptr) {  // this frame's region (frames do not interleave with a schedule)
+        const FramePlan::Entry& e = plan_->of(b.frame);
+        if (e.width != W_ || e.height != H_) spare_.clear();
+        W_ = e.width;
+        H_ = e.height;
+      }
       if (spare_.empty()) {  // every pixel is written before a frame is done: no clearing
         spare_.push_back(Partial{Image<MinFindOut>(W_, H_),
                                  std::vector<std::uint8_t>(std::size_t(W_) * std::size_t(H_), 0),
@@ -641,14 +677,15 @@ void DspLinkModel::tick(std::uint64_t now) {
     }
     p.seen[i] = 1;
     p.img.at(b.x, b.y) = b.mf->mf;
-    if (b.mf->mf != data_.golden().at(b.x, b.y)) {
+    const FrameData& gold = plan_ != nullptr ? *plan_->of(b.frame).data : data_;
+    if (b.mf->mf != gold.golden().at(b.x, b.y)) {
       if (mismatches_ == 0) first_x_ = b.x, first_y_ = b.y;
       ++mismatches_;
     }
     if (++p.count == std::uint64_t(W_) * std::uint64_t(H_)) {
       done_.push_back(now);
       std::swap(last_, p.img);  // the previous last frame's storage is reused
-      if (!p.img.empty()) {
+      if (!p.img.empty() && p.img.same_size(last_)) {
         std::fill(p.seen.begin(), p.seen.end(), std::uint8_t{0});
         p.count = 0;
         spare_.push_back(std::move(p));

@@ -17,7 +17,14 @@ namespace {
 /// Runs the same board on the plain loop and on `so` (one SystemC run per process: each
 /// TEST_CASE is its own process under CTest) and checks cycles, activity and high-water marks.
 void check_same_as_direct(const ScOptions& so, const std::string& split) {
-  const std::string text = test::chains_board(2, split, 40, 24, 16, 4);
+  std::string four = test::small_board(40, 24, 16, 4);  // frames: 4, the schedule's 3 and one
+  four.replace(four.find("frames: 2"), 9, "frames: 4");
+  const std::string text =
+      split == "schedule"
+          ? four +
+                "schedule:\n  - {region: [3, 2, 30, 17], planes: [2, 11], row_offset16: 24}\n"
+                "  - {}\n  - {region: [0, 5, 1, 1], planes: [15, 1]}\n"
+          : test::chains_board(2, split, 40, 24, 16, 4);
   auto a = test::make_sim(text);
   auto b = test::make_sim(text);
   const Report ra = a.sim->run_direct();
@@ -58,6 +65,13 @@ TEST_CASE("SystemC fused engine, quantum 97 = plain loop (stops on the exact cyc
   so.fused = true;
   so.quantum = 97;  // no divisor of any frame or run length here
   check_same_as_direct(so, "disparity");
+}
+
+TEST_CASE("SystemC fused engine with a per-frame schedule = plain loop", "[sc][engine]") {
+  ScOptions so;
+  so.fused = true;
+  so.quantum = 97;
+  check_same_as_direct(so, "schedule");
 }
 
 TEST_CASE("SystemC engine: a bad quantum is rejected", "[sc][engine]") {

@@ -57,6 +57,17 @@ struct Bounds {
 };
 Bounds board_bounds(const Board& b);
 
+/// One frame as the host received it (docs/board.md "Per-frame schedule").
+struct FrameTime {
+  int frame = 0;  ///< 0-based, in completion order
+  int entry = 0;  ///< its schedule entry (frame mod schedule length; 0 without a schedule)
+  int width = 0, height = 0, planes = 0;  ///< what the gc matched
+  std::uint64_t done_cycle = 0;           ///< cycle its last result reached the host
+  /// Cycles since the previous frame's last result and the rate they make; none for frame 0
+  /// (its time is the latency).
+  std::optional<double> cycles, fps;
+};
+
 struct Report {
   std::string board, source, engine;
   int frames = 0, frames_dropped = 0;
@@ -65,6 +76,8 @@ struct Report {
   /// (the time of a single frame is its latency, not a rate).
   std::optional<double> cycles_per_frame, fps, mpds, ratio;
   double latency_cycles = 0, latency_first_cycles = 0;
+  std::vector<FrameTime> per_frame;
+  bool scheduled = false;  ///< the board ran a per-frame schedule
   Bounds bounds;
   std::string limit;     ///< name of the lowest bound
   double bound_fps = 0;  ///< the lowest bound; ratio = fps / bound_fps
@@ -110,6 +123,8 @@ class BoardSim {
   const std::vector<std::unique_ptr<BeatBuffer>>& buffers() const { return buffers_; }
   const FrameData& data() const { return *data_; }
   const DspLinkModel& sink() const { return *sink_; }
+  /// The per-frame schedule the units follow (empty without one).
+  const FramePlan& plan() const { return plan_; }
 
   /// All frames received.
   bool finished() const;
@@ -153,8 +168,12 @@ class BoardSim {
   Unit* build_unit(const Slot& s);
   /// The explanation of the bottleneck `top` (busy the most) after `cycles`.
   std::string explain(const Unit& top, std::uint64_t cycles) const;
+  /// The schedule's golden data, one per distinct configuration, and the plan the units read.
+  void build_plan();
   Board board_;
   std::shared_ptr<FrameData> data_;
+  std::vector<std::shared_ptr<FrameData>> frame_data_;
+  FramePlan plan_;
   FrameGate gate_;
   std::vector<std::unique_ptr<Unit>> units_;
   std::vector<std::unique_ptr<BeatBuffer>> buffers_;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sm/golden/frame_config.hpp"
 #include "sm/golden/pipeline.hpp"
 
 namespace sm::board {
@@ -109,6 +110,10 @@ struct Board {
   std::vector<Route> routes;
   /// memory: entries as given (gc slot name, memory); validate() checks them and sets the slots'
   std::vector<std::pair<std::string, TableMemory>> memories;
+  /// schedule: the gc's per-frame configurations (docs/board.md "Per-frame schedule"); frame f
+  /// uses entry f mod size(); empty: every frame whole. Steps are left empty (the board's input
+  /// gives them, from its baselines).
+  std::vector<FrameConfig> schedule;
 
   const Slot& slot(const std::string& name) const;
   int slot_index(const std::string& name) const;  ///< -1 if absent

@@ -9,9 +9,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "sm/golden/frame_config.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/golden/table_source.hpp"
 
@@ -82,6 +84,11 @@ class FrameData {
             const std::vector<GreyImage>& grey);
   /// The reference form: config.table materialised (config().table keeps it).
   FrameData(PipelineConfig config, const std::vector<GreyImage>& grey);
+  /// One frame's configuration on the same input (docs/pipeline.md "Per-frame configuration"):
+  /// the region's golden data (width() x height(), disparities() = fc.planes), matched from the
+  /// full-size codes of `full` through its table; codes() and grey() stay the whole images. No
+  /// volumes (the Verilated wrappers do not run a schedule).
+  FrameData(const FrameData& full, const FrameConfig& fc);
   FrameData(const FrameData&) = delete;
   FrameData& operator=(const FrameData&) = delete;
 
@@ -92,6 +99,10 @@ class FrameData {
   int cameras() const { return config_.params.num_cameras; }
   int disparities() const { return config_.params.disparities; }
   const std::vector<GreyImage>& grey() const { return grey_; }
+  /// The epipolar step of every camera c >= 1 (at c - 1) a frame configuration's row offsets move
+  /// along (make_frame_data: from the rig's baselines); empty: offsets move nothing.
+  const std::vector<EpiStep>& epi_steps() const { return epi_steps_; }
+  void set_epi_steps(std::vector<EpiStep> steps) { epi_steps_ = std::move(steps); }
   const std::vector<GreyImage>& codes() const { return codes_; }
   /// The full-range golden result (run_pipeline on the same input).
   const Image<MinFindOut>& golden() const { return golden_; }
@@ -122,8 +133,15 @@ class FrameData {
   /// The SAD / SSAD volumes and the sample planes by the unit functions (small frames only).
   void keep_volumes();
 
+  /// The match stage of planes [first, first + count) of this data's range (golden, sub-ranges).
+  Image<MinFindOut> run_range(int first, int count) const;
+
   PipelineConfig config_;
   std::shared_ptr<const GcSource> table_;
+  /// A frame configuration's data: the configuration and the whole image's parameters.
+  std::optional<FrameConfig> frame_;
+  PipelineParams full_params_;
+  std::vector<EpiStep> epi_steps_;
   int threads_ = 1;
   mutable std::mutex mutex_;  ///< guards wanted_ and sub_
   std::vector<GreyImage> grey_;

@@ -39,6 +39,17 @@ std::uint64_t match_frame_cycles(int width, int rows, int groups);
 /// rows) flush slots per group consuming no input (sm_ssad's header).
 std::uint64_t ssad_frame_cycles(int width, int rows, int groups, int r);
 
+/// \brief The frames' configurations as the cycle models see them (docs/board.md "Per-frame
+/// schedule"): frame f uses entry f mod size(), with its region size, planes and golden data.
+struct FramePlan {
+  struct Entry {
+    int width = 0, height = 0, planes = 0;
+    const FrameData* data = nullptr;  ///< the configuration's golden data (FrameData region form)
+  };
+  std::vector<Entry> entries;
+  const Entry& of(std::uint32_t frame) const { return entries[frame % entries.size()]; }
+};
+
 /// Cycles a module spent working, stalled by a full output, and waiting for input. What counts
 /// as which, per module, is in docs/board.md ("Cycle models and their RTL"); a unit's RTL wrapper
 /// counts the same from the RTL's handshake and state.
@@ -61,6 +72,9 @@ class Unit : public chan::Clocked {
   virtual std::string waiting_for() const;
   /// This cycle's state, 0 idle, 1 busy, 2 stalled (for waveform tracing).
   const int& state_ref() const { return state_; }
+  /// A per-frame schedule (it outlives the unit); units whose frame size follows the schedule
+  /// (gc, SSAD, min-finder, DSP link) take each frame's from it. Not called: every frame whole.
+  virtual void set_plan(const FramePlan* /*plan*/) {}
 
  protected:
   void mark(bool busy, bool stalled) {
@@ -215,6 +229,7 @@ class GcModel : public Unit {
   std::string waiting_for() const override;
   int ye0() const { return ye0_; }
   int ye1() const { return ye1_; }
+  void set_plan(const FramePlan* plan) override { plan_ = plan; }
   BeatIn in;
   BeatOut out;
 
@@ -228,6 +243,10 @@ class GcModel : public Unit {
   FrameGate* gate_;
   int gate_id_ = -1;
   int W_, H_, G_, ye0_, ye1_;
+  int IW_;  ///< pixels per matched row: W_, or the frame's region width (schedule)
+  int lanes_;
+  std::uint64_t full_cycles_ = 0;    ///< frame_cycles() of the whole frame
+  const FramePlan* plan_ = nullptr;  ///< per-frame schedule, or none
   unsigned ii_ = 1;
   std::uint64_t last_issue_ = 0;
   bool issued_once_ = false;
@@ -247,6 +266,8 @@ class GcModel : public Unit {
   std::array<Beat, 16> fifo_{};
   int frd_ = 0, fcnt_ = 0;
   std::uint32_t frame_no_ = 0;
+  /// Between frames: the next frame's region and groups from the schedule.
+  void load_frame();
   /// Fills s0, the S0 stage of the slot issued now (pixel ix_, iy_, group g_).
   void issue_stage(Stage& s0, std::uint64_t now, bool last, bool eol, bool eop);
   /// The issue position after a slot: next group, pixel, row, or the next frame's buffer.
@@ -284,11 +305,14 @@ class SsadModel : public Unit {
   SsadModel(const std::string& name, const Board& b, const Slot& s, int rows, int y_offset);
   void tick(std::uint64_t now) override;
   std::uint64_t frame_cycles() const override;
+  void set_plan(const FramePlan* plan) override { plan_ = plan; }
   BeatIn in;
   BeatOut out;
 
  private:
-  int W_, H_, G_, r_, yoff_;
+  int W_, H_, G_, r_, yoff_, lanes_;
+  std::uint64_t full_cycles_ = 0;
+  const FramePlan* plan_ = nullptr;
   bool start_ = true;
   int x_ = 0, y_ = 0, g_ = 0;
   bool v1_ = false, out1_ = false;
@@ -305,12 +329,15 @@ class MinFindModel : public Unit {
   MinFindModel(const std::string& name, const Board& b, const Slot& s, const FrameData& data);
   void tick(std::uint64_t now) override;
   std::uint64_t frame_cycles() const override { return beats_; }
+  void set_plan(const FramePlan* plan) override { plan_ = plan; }
   BeatIn in;
   BeatOut out;
 
  private:
   const FrameData& data_;
-  const Image<MfExt>* sub_ = nullptr;  ///< its sub-range's results, looked up once
+  const Image<MfExt>* sub_ = nullptr;  ///< its sub-range's results, looked up once (per frame)
+  const FramePlan* plan_ = nullptr;
+  std::uint32_t sub_frame_ = 0;  ///< with a schedule: the frame sub_ belongs to
   int d0_, d1_;
   std::uint64_t beats_;
   bool v1_ = false, eop1_ = false;
@@ -370,10 +397,12 @@ class DspLinkModel : public Unit {
   int first_x() const { return first_x_; }
   int first_y() const { return first_y_; }
   std::uint64_t beats() const { return beats_; }
+  void set_plan(const FramePlan* plan) override { plan_ = plan; }
   BeatIn in;
 
  private:
   const FrameData& data_;
+  const FramePlan* plan_ = nullptr;
   int W_, H_;
   std::optional<std::int64_t> stall_after_;
   double beats_per_cycle_;  // 0: unlimited
