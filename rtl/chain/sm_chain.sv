@@ -110,7 +110,7 @@ module sm_chain #(
   logic [GcBits-1:0] gc_data;
   logic [SadBits-1:0] sad_data;
   logic [SsadBits-1:0] ssad_data;
-  logic unused_gc_idle;
+  logic unused_gc_idle, unused_gc_take;
 
   sm_gc #(
     .NumCams  (NumCams),
@@ -126,6 +126,17 @@ module sm_chain #(
     .cfg_disp_i,
     .cfg_grid_shift_i(3'd0),  // compact-table configuration: unused with the full table
     .cfg_seg_shift_i (4'd0),
+    .cfg_step_i   ('0),  // per-frame configuration: the whole frame, every plane, no offset
+    .frm_x0_i     ('0),
+    .frm_y0_i     ('0),
+    .frm_width_i  (cfg_width_i),
+    .frm_height_i (cfg_height_i),
+    .frm_first_i  ('0),
+    .frm_planes_i (cfg_disp_i),
+    .frm_take_o   (unused_gc_take),
+    .roff_wr_en_i (1'b0),
+    .roff_wr_row_i('0),
+    .roff_wr_data_i('0),
     .codes_valid_i(codes_valid),
     .codes_ready_o(codes_ready),
     .codes_data_i (codes_data),

@@ -2,10 +2,12 @@
 // Geometry compensation, compact-table address path (sm_gc with Compact = 1; docs/lut.md
 // "Compact form", docs/rtl.md "sm_gc compact mode"): one sm_gc_compact per camera (node memory +
 // 6-stage coordinate generator) replaces the table memories of sm_gc_addr_full. Its S0 holds, per
-// issue slot (pixel x, y, group g), the node index (s Gh + j) Gw + i of the cell
-// (i, j) = (x >> g, y >> g) in segment s = g P >> t (kept as running sums j Gw and s Gw Gh: no
-// multiplier), u = x & (2^g - 1), v = y & (2^g - 1) and jk = g P & (2^t - 1); every generator
-// delivers the entries of all its lanes (planes jk + l of segment s). Node memories: camera 0
+// issue slot (absolute pixel x, y of the frame's region, absolute plane d = first + g P of lane 0),
+// the node index (s Gh + j) Gw + i of the cell (i, j) = (x >> g, y >> g) in segment s = d >> t
+// (kept as running sums j Gw and s Gw Gh, started at the frame's first slot from
+// (y0 >> g) Gw and (first >> t) Gw Gh: two multipliers whose products are used once per frame),
+// u = x & (2^g - 1), v = y & (2^g - 1) and jk = d & (2^t - 1); every generator delivers the
+// entries of all its lanes (planes jk + l of segment s). Node memories: camera 0
 // MaxGw MaxGh nodes of 2 words (x, y), camera c >= 1 MaxSegs MaxGw MaxGh nodes of 4 words
 // (x, y, sx, sy), MaxGw = ((MaxWidth - 1) >> MinGridShift) + 2 and MaxGh likewise; word address
 // ((s Gh + j) Gw + i) words_per_node + word (the layout of sm::lut_io::compact_hex), loaded by
@@ -13,7 +15,8 @@
 // tbl_wr_addr_i = word address, only while idle). Per cycle: 4 node reads per camera.
 // Segment rule: every group of P lanes lies in one segment, i.e. 2^t >= D or P divides 2^t (P a
 // power of two <= 2^t); exactly the condition under which no group straddles a segment boundary,
-// asserted on the configuration.
+// asserted on the configuration. With a frame's plane range, groups start at first + g P: sm_gc
+// asserts at the take that no group straddles (first a multiple of P, or the range in one segment).
 //
 // Same ports as sm_gc_addr_full. Latency: the slot presented with issue_i in cycle n gives ent_o
 // in cycle n + 2 + Extra, Extra = 5 (the generator's K1..K5 beyond the one table read of the full
@@ -46,12 +49,13 @@ module sm_gc_addr_compact #(
   input  logic                        idle_i,            ///< sm_gc idle: cfg_* may change
   // issue slot, cycle n
   input  logic                        issue_i,
+  input  logic                        take_i,            ///< the frame's first slot (issue_i too)
   input  logic                        eop_i,             ///< last group of the pixel
-  input  logic                        eol_i,             ///< ... of the last pixel of a line
+  input  logic                        eol_i,             ///< ... of the last pixel of a row
   input  logic                        last_i,            ///< ... of the last pixel of the frame
-  input  logic [XBits-1:0]            x_i,
-  input  logic [YBits-1:0]            y_i,
-  input  logic [DBits-1:0]            dg_i,              ///< g P, first disparity of the group
+  input  logic [XBits-1:0]            x_i,               ///< x0 + ix
+  input  logic [YBits-1:0]            y_i,               ///< y0 + iy
+  input  logic [DBits-1:0]            d_i,               ///< first + g P, plane of lane 0
   input  logic [Lanes-1:0]            lane_on_i,         ///< unused (lanes d >= D are zeroed later)
   // table loader
   input  logic                        tbl_wr_en_i,
@@ -82,8 +86,9 @@ module sm_gc_addr_compact #(
   logic [16:0] xlim, ylim;
   logic [GsBits-1:0] gmask;
   logic [JkBits-1:0] tmask;
-  logic [NodeBits-1:0] rb_d, rb_q;         // j Gw, the row of cells of pixel row y_i
-  logic [NodeBits-1:0] sb_d, sb_q;         // s Gw Gh, the segment of group dg_i
+  logic [NodeBits-1:0] rb_d, rb_q, rb_cur;  // j Gw, the row of cells of pixel row y_i
+  logic [NodeBits-1:0] sb_d, sb_q, sb_cur;  // s Gw Gh, the segment of plane d_i
+  logic [NodeBits-1:0] sf_q, sf_cur;        // the segment of the frame's first plane
   logic [CiBits-1:0] ci;                   // i = x >> g
   logic [NodeBits-1:0] node0_q;            // S0: (s Gh + j) Gw + i
   logic [NodeBits-1:0] bnode0_q;           // S0: j Gw + i (camera 0)
@@ -91,8 +96,8 @@ module sm_gc_addr_compact #(
   logic [JkBits-1:0] jk0_q;                // S0: g P & (2^t - 1)
   logic unused_slot;
 
-  // Lanes d >= D are zeroed downstream; only the low bits of y and g P matter here.
-  assign unused_slot = ^{lane_on_i, y_i, dg_i};
+  // Lanes k >= planes are zeroed downstream; the sums restart at every take.
+  assign unused_slot = ^{lane_on_i, last_i, rst_ni};
   assign gmask = GsBits'((7'd1 << cfg_grid_shift_i) - 7'd1);
   assign tmask = JkBits'((9'd1 << cfg_seg_shift_i) - 9'd1);
   assign xlim = 17'({cfg_width_i - 1'b1, 4'b0}) + 17'd4096;
@@ -108,43 +113,43 @@ module sm_gc_addr_compact #(
 
   // Running sums instead of j Gw and s Gw Gh products: j grows by 1 when the next row starts a
   // row of cells, s by 1 when the next group starts a segment (the segment rule makes a group
-  // start a segment exactly when its first disparity is a multiple of 2^t).
+  // start a segment exactly when its first plane is a multiple of 2^t); the frame's first slot
+  // starts them from its origin.
+  assign rb_cur = take_i ? (NodeBits'(y_i) >> cfg_grid_shift_i) * NodeBits'(gw_q) : rb_q;
+  assign sf_cur = take_i ? (NodeBits'(d_i) >> cfg_seg_shift_i) * gwgh_q : sf_q;
+  assign sb_cur = take_i ? sf_cur : sb_q;
+
   always_comb begin
     rb_d = rb_q;
     sb_d = sb_q;
     if (issue_i) begin
+      rb_d = rb_cur;
+      sb_d = sb_cur;
       if (eop_i) begin
-        sb_d = '0;
-        if (last_i) begin
-          rb_d = '0;
-        end else if (eol_i && ((GsBits'(y_i) + GsBits'(1)) & gmask) == '0) begin
-          rb_d = rb_q + NodeBits'(gw_q);
-        end
-      end else if (((JkBits'(dg_i) + JkBits'(Lanes)) & tmask) == '0) begin
-        sb_d = sb_q + gwgh_q;
+        sb_d = sf_cur;
+        if (eol_i && ((GsBits'(y_i) + GsBits'(1)) & gmask) == '0) rb_d = rb_cur + NodeBits'(gw_q);
+      end else if (((JkBits'(d_i) + JkBits'(Lanes)) & tmask) == '0) begin
+        sb_d = sb_cur + gwgh_q;
       end
     end
   end
 
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      rb_q <= '0;
-      sb_q <= '0;
-    end else begin
-      rb_q <= rb_d;
-      sb_q <= sb_d;
-    end
+  // Loaded at the take before they are used: no reset needed.
+  always_ff @(posedge clk_i) begin
+    rb_q <= rb_d;
+    sb_q <= sb_d;
+    sf_q <= sf_cur;
   end
 
   // S0: cell addresses, one for all cameras c >= 1 and one for camera 0 (segment 0).
   assign ci = CiBits'(x_i >> cfg_grid_shift_i);
 
   always_ff @(posedge clk_i) begin
-    node0_q <= sb_q + rb_q + NodeBits'(ci);
-    bnode0_q <= rb_q + NodeBits'(ci);
+    node0_q <= sb_cur + rb_cur + NodeBits'(ci);
+    bnode0_q <= rb_cur + NodeBits'(ci);
     u0_q <= GsBits'(x_i) & gmask;
     v0c_q <= GsBits'(y_i) & gmask;
-    jk0_q <= JkBits'(dg_i) & tmask;
+    jk0_q <= JkBits'(d_i) & tmask;
   end
 
   // K1..K5, S1: one coordinate generator per camera.

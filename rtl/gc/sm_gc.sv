@@ -86,7 +86,9 @@ module sm_gc #(
   localparam int unsigned LdAddrBits = Compact != 0 ? $clog2(4 * CamNodes) : TblAddrBits,
   localparam int unsigned InBits = sm_pkg::MarkBits + CodeBits * NumCams,
   localparam int unsigned OutBits =
-      sm_pkg::MatchHdrBits + SampleBits + SampleBits * Lanes * (NumCams - 1)
+      sm_pkg::MatchHdrBits + SampleBits + SampleBits * Lanes * (NumCams - 1),
+  localparam int unsigned YBits = MaxHeight > 1 ? $clog2(MaxHeight) : 1,
+  localparam int unsigned RoffBits = 15
 ) (
   input  logic                   clk_i,
   input  logic                   rst_ni,
@@ -95,6 +97,21 @@ module sm_gc #(
   input  logic [DBits-1:0]       cfg_disp_i,        ///< D, 1..MaxDisp
   input  logic [2:0]             cfg_grid_shift_i,  ///< compact: g, MinGridShift..6 (else unused)
   input  logic [3:0]             cfg_seg_shift_i,   ///< compact: t, 0..8 (else unused)
+  /// Epipolar step of camera c >= 1 at [(c - 1) 32 +: 32] = {ey[15:0], ex[15:0]}, signed Q4.12
+  input  logic [(NumCams-1)*32-1:0] cfg_step_i,
+  // frame configuration: sampled in the cycle frm_take_o is high, held for the frame
+  input  logic [WBits-1:0]       frm_x0_i,          ///< region origin x0
+  input  logic [HBits-1:0]       frm_y0_i,          ///< region origin y0
+  input  logic [WBits-1:0]       frm_width_i,       ///< region width, 1..W - x0
+  input  logic [HBits-1:0]       frm_height_i,      ///< region height, 1..H - y0
+  input  logic [DBits-1:0]       frm_first_i,       ///< first table plane
+  input  logic [DBits-1:0]       frm_planes_i,      ///< planes, 1..D - first
+  output logic                   frm_take_o,        ///< the frame's first beat is issued
+  // row-offset memory write port: offset of base-image row roff_wr_row_i, 1/16 px, to the bank
+  // not in use
+  input  logic                   roff_wr_en_i,
+  input  logic [YBits-1:0]       roff_wr_row_i,
+  input  logic [RoffBits-1:0]    roff_wr_data_i,
   // codes beat {sof, eol, codes[NumCams-1:0][3:0]}
   input  logic                   codes_valid_i,
   output logic                   codes_ready_o,
@@ -126,7 +143,6 @@ module sm_gc #(
   `SM_ASSERT_INIT(max_segs_range, MaxSegs >= 1 && MaxSegs <= MaxDisp, "MaxSegs must be 1..MaxDisp")
 
   localparam int unsigned XBits = MaxWidth > 1 ? $clog2(MaxWidth) : 1;
-  localparam int unsigned YBits = MaxHeight > 1 ? $clog2(MaxHeight) : 1;
   localparam int unsigned FsAddrBits = 1 + YBits + XBits;          // {buffer, y, x}
   localparam int unsigned NumSamp = 1 + Lanes * (NumCams - 1);     // sample 0 = base
   localparam int unsigned NumOther = Lanes * (NumCams - 1);
@@ -134,6 +150,9 @@ module sm_gc #(
   localparam int unsigned FifoDepth = sm_pkg::GcFifoDepth + Extra;  // 4 + Extra stages, FIFO, pop
   localparam int unsigned CntBits = $clog2(FifoDepth + 1);
   localparam int unsigned SumBits = DBits + 1;                     // d + Lanes without overflow
+  localparam int unsigned StepBits = 16;                           // Q4.12 epipolar step
+  localparam int unsigned ShBits = 19;   // |(off e + 2^11) >>> 12| <= 262136
+  localparam int unsigned PtBits = 20;   // a table coordinate minus a shift
   // {hdr, last, buf, lane on}
   localparam int unsigned CtlBits = sm_pkg::MatchHdrBits + 1 + 1 + Lanes;
 
@@ -187,19 +206,27 @@ module sm_gc #(
 
   logic active_d, active_q;          // issuing the frame in buffer rsel_q
   logic rsel_d, rsel_q;
-  logic [XBits-1:0] ix_d, ix_q;
-  logic [YBits-1:0] iy_d, iy_q;
-  logic [DBits-1:0] dg_d, dg_q;      // g P, the first disparity of the group
+  logic [XBits-1:0] ix_d, ix_q;      // x0 + ix of the pixel being issued (after the take)
+  logic [YBits-1:0] iy_d, iy_q;      // y0 + iy
+  logic [DBits-1:0] dg_d, dg_q;      // g P, the first plane index k of the group
   logic [CntBits-1:0] cnt_d, cnt_q;  // beats issued and not yet taken from the FIFO
-  logic go, issue, is_sof, is_eop, is_eol, is_last, out_pop;
+  logic go, issue, take, is_sof, is_eop, is_eol, is_last, out_pop;
   logic [Lanes-1:0] lane_on;
+  // The issue slot: the frame's origin at the take, the counters after it.
+  logic [XBits-1:0] sx_slot;
+  logic [YBits-1:0] sy_slot;
+  logic [DBits-1:0] sk_slot, sd_slot;  // k of lane 0; its table plane first + k
+  // Frame configuration of the frame being issued: the inputs at the take, the latched copy after.
+  logic [XBits-1:0] fx0_q, fxe_q, fx0, fxe;  // x0, x0 + width - 1
+  logic [YBits-1:0] fye_q, fye;              // y0 + height - 1
+  logic [DBits-1:0] ffirst_q, fplanes_q, ffirst, fplanes;
 
   // Pipeline control.
   logic v0_q, v1_q, v2_q, v3_q;
   logic [sm_pkg::MatchHdrBits-1:0] hdr0_q, hdr1_q, hdr2_q, hdr3_q;   // {sof, eol, eop}
   logic last0_q, last1_q, last2_q;
   logic buf0_q, buf1_q, buf2_q;
-  logic [Lanes-1:0] lv0_q, lv1_q, lv2_q, lv3_q;  // lane carries a disparity < D
+  logic [Lanes-1:0] lv0_q, lv1_q, lv2_q, lv3_q;  // lane carries a plane index k < planes
   logic v0x;                                      // v0_q, hdr0_q .. lv0_q after the Extra stages
   logic [CtlBits-1:0] ctl0x;
 
@@ -209,14 +236,38 @@ module sm_gc #(
 
   assign go = active_q || (st_q[rsel_q] == BufStored);
   assign issue = go && (cnt_q != CntBits'(FifoDepth));
-  assign is_sof = (ix_q == '0) && (iy_q == '0) && (dg_q == '0);
-  assign is_eop = (SumBits'(dg_q) + SumBits'(Lanes)) >= SumBits'(cfg_disp_i);
-  assign is_eol = is_eop && (ix_q == wm1);
-  assign is_last = is_eol && (iy_q == hm1);
+  assign take = issue && !active_q;
+  assign frm_take_o = take;
+
+  assign fx0 = active_q ? fx0_q : XBits'(frm_x0_i);
+  assign fxe = active_q ? fxe_q : XBits'(frm_x0_i + frm_width_i - 1'b1);
+  assign fye = active_q ? fye_q : YBits'(frm_y0_i + frm_height_i - 1'b1);
+  assign ffirst = active_q ? ffirst_q : frm_first_i;
+  assign fplanes = active_q ? fplanes_q : frm_planes_i;
+  assign sx_slot = active_q ? ix_q : fx0;
+  assign sy_slot = active_q ? iy_q : YBits'(frm_y0_i);
+  assign sk_slot = active_q ? dg_q : '0;
+  assign sd_slot = ffirst + sk_slot;
+
+  assign is_sof = !active_q;
+  assign is_eop = (SumBits'(sk_slot) + SumBits'(Lanes)) >= SumBits'(fplanes);
+  assign is_eol = is_eop && (sx_slot == fxe);
+  assign is_last = is_eol && (sy_slot == fye);
 
   always_comb begin
     for (int l = 0; l < Lanes; l++) begin
-      lane_on[l] = (SumBits'(dg_q) + SumBits'(l)) < SumBits'(cfg_disp_i);
+      lane_on[l] = (SumBits'(sk_slot) + SumBits'(l)) < SumBits'(fplanes);
+    end
+  end
+
+  // Loaded at every take, read only after it: no reset.
+  always_ff @(posedge clk_i) begin
+    if (take) begin
+      fx0_q <= fx0;
+      fxe_q <= fxe;
+      fye_q <= fye;
+      ffirst_q <= ffirst;
+      fplanes_q <= fplanes;
     end
   end
 
@@ -246,12 +297,14 @@ module sm_gc #(
         st_d[rsel_q] = BufBusy;
         active_d = 1'b1;
       end
+      ix_d = sx_slot;
+      iy_d = sy_slot;
       if (is_eop) begin
         dg_d = '0;
-        ix_d = (ix_q == wm1) ? '0 : ix_q + 1'b1;
-        if (ix_q == wm1) iy_d = is_last ? '0 : iy_q + 1'b1;
+        ix_d = is_eol ? fx0 : sx_slot + 1'b1;
+        if (is_eol) iy_d = sy_slot + 1'b1;
       end else begin
-        dg_d = dg_q + DBits'(Lanes);
+        dg_d = sk_slot + DBits'(Lanes);
       end
       if (is_last) begin
         active_d = 1'b0;
@@ -301,6 +354,38 @@ module sm_gc #(
     end
   end
 
+  // ------------------------------------------------------------ row-offset memory
+  // Two banks of MaxHeight offsets (1/16 px). The bank in use is read by every issue slot (its
+  // row); writes go to the other bank and mark it dirty; at a take the banks swap when the idle
+  // bank is dirty. In the take cycle itself "in use" means after the swap, so a write in that
+  // cycle belongs to the next frame. A valid bit per word (reset) makes both banks read 0 after
+  // reset; the words themselves have no reset.
+  logic bank_q, bank_cur, dirty_q, wbank;
+  logic [MaxHeight-1:0] roff_vld_q [2];
+  logic [RoffBits-1:0] roff_mem [2][MaxHeight];
+  logic [RoffBits-1:0] off0_q;  // S0: the offset of the slot's row
+
+  assign bank_cur = (take && dirty_q) ? !bank_q : bank_q;
+  assign wbank = !bank_cur;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      bank_q <= 1'b0;
+      dirty_q <= 1'b0;
+      roff_vld_q[0] <= '0;
+      roff_vld_q[1] <= '0;
+    end else begin
+      bank_q <= bank_cur;
+      dirty_q <= roff_wr_en_i || (dirty_q && !take);
+      if (roff_wr_en_i) roff_vld_q[wbank][roff_wr_row_i] <= 1'b1;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (roff_wr_en_i) roff_mem[wbank][roff_wr_row_i] <= roff_wr_data_i;
+    off0_q <= roff_vld_q[bank_cur][sy_slot] ? roff_mem[bank_cur][sy_slot] : '0;
+  end
+
   // Datapath registers: no reset, they load every cycle; v*_q qualify them.
   always_ff @(posedge clk_i) begin
     hdr0_q <= {is_sof, is_eol, is_eop};
@@ -317,14 +402,19 @@ module sm_gc #(
   end
 
   // ------------------------------------------------------------ S0 control through K1..K5
-  // The control of stage 0 delayed by the Extra compact stages (a wire in full-table mode).
+  // The control of stage 0 and the row offset delayed by the Extra compact stages (wires in
+  // full-table mode).
+  logic [RoffBits-1:0] offx;  // off0_q after the Extra stages
+
   if (Extra == 0) begin : gen_ctl_direct
     assign v0x = v0_q;
     assign ctl0x = {hdr0_q, last0_q, buf0_q, lv0_q};
+    assign offx = off0_q;
   end else begin : gen_ctl_delay
     localparam int unsigned CtlxBits = Extra * CtlBits;
     logic [Extra-1:0] vx_q;              // stage k at bit k
     logic [CtlxBits-1:0] ctlx_q;         // stage k at [k CtlBits +: CtlBits]
+    logic [Extra*RoffBits-1:0] offx_q;   // stage k at [k RoffBits +: RoffBits]
 
     always_ff @(posedge clk_i or negedge rst_ni) begin
       if (!rst_ni) begin
@@ -336,10 +426,32 @@ module sm_gc #(
 
     always_ff @(posedge clk_i) begin
       ctlx_q <= CtlxBits'({ctlx_q, hdr0_q, last0_q, buf0_q, lv0_q});
+      offx_q <= (Extra * RoffBits)'({offx_q, off0_q});
     end
 
     assign v0x = vx_q[Extra-1];
     assign ctl0x = ctlx_q[(Extra-1)*CtlBits +: CtlBits];
+    assign offx = offx_q[(Extra-1)*RoffBits +: RoffBits];
+  end
+
+  // ------------------------------------------------------------ S1: shifts of the slot's row
+  // Camera c >= 1: sx = (off16 ex + 2^11) >>> 12, sy likewise (round half up), 2 (NumCams - 1)
+  // products of the 15-bit offset by a 16-bit step per cycle; registered beside the table entries
+  // they move (the base camera is never moved).
+  logic [(NumCams-1)*2*ShBits-1:0] sh1;  // camera c: {sy, sx} at [(c - 1) 2 ShBits +: 2 ShBits]
+
+  for (genvar c = 1; c < NumCams; c++) begin : gen_shift
+    for (genvar a = 0; a < 2; a++) begin : gen_axis
+      logic signed [StepBits-1:0] step;
+      logic signed [2*StepBits-1:0] prod;
+      logic [ShBits-1:0] sh_q;
+      assign step = $signed(cfg_step_i[(c-1)*32 + a*StepBits +: StepBits]);
+      assign prod = $signed({1'b0, offx}) * step + (2 * StepBits)'(1 << 11);
+      always_ff @(posedge clk_i) begin
+        sh_q <= ShBits'(prod >>> 12);
+      end
+      assign sh1[((c-1)*2 + a)*ShBits +: ShBits] = sh_q;
+    end
   end
 
   // ------------------------------------------------------------ S0 -> S1: table entries
@@ -365,12 +477,13 @@ module sm_gc #(
       .cfg_seg_shift_i,
       .idle_i(idle_o),
       .issue_i(issue),
+      .take_i(take),
       .eop_i(is_eop),
       .eol_i(is_eol),
       .last_i(is_last),
-      .x_i(ix_q),
-      .y_i(iy_q),
-      .dg_i(dg_q),
+      .x_i(sx_slot),
+      .y_i(sy_slot),
+      .d_i(sd_slot),
       .lane_on_i(lane_on),
       .tbl_wr_en_i,
       .tbl_wr_cam_i,
@@ -398,12 +511,13 @@ module sm_gc #(
       .cfg_seg_shift_i,
       .idle_i(idle_o),
       .issue_i(issue),
+      .take_i(take),
       .eop_i(is_eop),
       .eol_i(is_eol),
       .last_i(is_last),
-      .x_i(ix_q),
-      .y_i(iy_q),
-      .dg_i(dg_q),
+      .x_i(sx_slot),
+      .y_i(sy_slot),
+      .d_i(sd_slot),
       .lane_on_i(lane_on),
       .tbl_wr_en_i,
       .tbl_wr_cam_i,
@@ -441,11 +555,25 @@ module sm_gc #(
   end
 
   for (genvar s = 0; s < NumSamp; s++) begin : gen_samp
+    // S2: the entry {Y, X} moved by its camera's shift, (X - sx, Y - sy) in PtBits signed bits.
+    localparam int unsigned Cam = s == 0 ? 0 : 1 + (s - 1) / Lanes;
+    logic signed [PtBits-1:0] px, py;
+    if (s == 0) begin : gen_base
+      assign px = PtBits'($signed(ent1[s*WordBits +: CoordBits]));
+      assign py = PtBits'($signed(ent1[s*WordBits + CoordBits +: CoordBits]));
+    end else begin : gen_moved
+      assign px = PtBits'($signed(ent1[s*WordBits +: CoordBits])) -
+                  PtBits'($signed(sh1[(Cam-1)*2*ShBits +: ShBits]));
+      assign py = PtBits'($signed(ent1[s*WordBits + CoordBits +: CoordBits])) -
+                  PtBits'($signed(sh1[(Cam-1)*2*ShBits + ShBits +: ShBits]));
+    end
+
     sm_gc_coord #(
       .XBits(XBits),
-      .YBits(YBits)
+      .YBits(YBits),
+      .InBits(PtBits)
     ) u_coord (
-      .entry_i(ent1[s*WordBits +: WordBits]),
+      .entry_i({py, px}),
       .xmax_i(xmax_q),
       .ymax_i(ymax_q),
       .wm1_i(wm1),
@@ -536,8 +664,33 @@ module sm_gc #(
              cfg_height_i >= 1 && cfg_height_i <= HBits'(MaxHeight) &&
              cfg_disp_i >= 1 && cfg_disp_i <= DBits'(MaxDisp),
              "cfg_width/height/disp out of range for MaxWidth/MaxHeight/MaxDisp")
-  `SM_ASSERT(cfg_static, !idle_o |-> $stable({cfg_width_i, cfg_height_i, cfg_disp_i}),
+  `SM_ASSERT(cfg_static, !idle_o |-> $stable({cfg_width_i, cfg_height_i, cfg_disp_i, cfg_step_i}),
              "cfg_* may change only while the unit is idle")
+  // The frame configuration at its take (the ranges of sm::FrameConfig::validate).
+  logic [WBits:0] frm_xend;
+  logic [HBits:0] frm_yend;
+  logic [DBits:0] frm_dend;
+  assign frm_xend = (WBits + 1)'(frm_x0_i) + (WBits + 1)'(frm_width_i);
+  assign frm_yend = (HBits + 1)'(frm_y0_i) + (HBits + 1)'(frm_height_i);
+  assign frm_dend = (DBits + 1)'(frm_first_i) + (DBits + 1)'(frm_planes_i);
+  `SM_ASSERT(frm_region_range, take |-> frm_width_i >= 1 && frm_height_i >= 1 &&
+             frm_xend <= (WBits + 1)'(cfg_width_i) && frm_yend <= (HBits + 1)'(cfg_height_i),
+             "frame region out of range: 1 <= frm_width, frm_x0 + frm_width <= cfg_width (and y)")
+  `SM_ASSERT(frm_planes_range, take |-> frm_planes_i >= 1 &&
+             frm_dend <= (DBits + 1)'(cfg_disp_i),
+             "frame planes out of range: 1 <= frm_planes, frm_first + frm_planes <= cfg_disp")
+  `SM_ASSERT(roff_row_range, roff_wr_en_i |-> (YBits + 1)'(roff_wr_row_i) <
+             (YBits + 1)'(MaxHeight), "roff_wr_row must be < MaxHeight")
+  if (Compact != 0) begin : gen_frm_segments
+    // Groups start at first + g P: none may straddle a segment (first a multiple of P, or the
+    // whole range in one segment).
+    logic [DBits-1:0] seg_first, seg_last;
+    assign seg_first = frm_first_i >> cfg_seg_shift_i;
+    assign seg_last = DBits'(frm_dend - 1'b1) >> cfg_seg_shift_i;
+    `SM_ASSERT(frm_segment_rule, take |-> seg_first == seg_last ||
+               (int'(frm_first_i) % Lanes) == 0,
+               "compact mode: frm_first must be a multiple of Lanes unless the planes lie in one segment")
+  end
   logic free_is_busy;  // (an array select directly inside an assertion crashes Verilator 5.006)
   assign free_is_busy = st_q[buf2_q] == BufBusy;
   `SM_ASSERT(free_only_busy, v2_q && last2_q |-> free_is_busy,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Geometry compensation, coordinate step: one table entry {y16, x16} (signed, 1/16 px) to the four
-// neighbour coordinates and the fractions, with the out-of-image rule of golden sm::gc_sample:
+// Geometry compensation, coordinate step: one point {y, x} (signed, InBits each, 1/16 px: a table
+// entry, or an entry moved by the row offset's shift) to the four neighbour coordinates and the
+// fractions, with the out-of-image rule of golden sm::gc_sample:
 //   Xc = clamp(X, 0, 16 (W - 1)),  x0 = Xc >> 4,  fx = Xc & 15,  x1 = min(x0 + 1, W - 1)
 // and likewise for Y. Purely combinational (latency 0): two comparators and a mux per axis, one
 // incrementer and one comparator for x1 / y1. Limits: W, H <= 2048 (16 (W - 1) fits 15 bits).
@@ -11,10 +12,12 @@ module sm_gc_coord #(
   parameter int unsigned XBits = 5,
   /// Row index width, bits, 1..11 (clog2 of the maximum height).
   parameter int unsigned YBits = 5,
+  /// Bits of each input coordinate, 16..32 (16: a table entry; sm_gc passes 20 for moved points).
+  parameter int unsigned InBits = sm_limits_pkg::GcCoordBits,
   localparam int unsigned CoordBits = sm_limits_pkg::GcCoordBits,
   localparam int unsigned SubpixBits = sm_limits_pkg::SubpixBits
 ) (
-  input  logic [2*CoordBits-1:0] entry_i,  ///< table word {y16, x16}, x16 in the low half
+  input  logic [2*InBits-1:0]    entry_i,  ///< {y, x}, x in the low half, both signed
   input  logic [CoordBits-1:0]   xmax_i,   ///< 16 (W - 1)
   input  logic [CoordBits-1:0]   ymax_i,   ///< 16 (H - 1)
   input  logic [XBits-1:0]       wm1_i,    ///< W - 1
@@ -30,18 +33,19 @@ module sm_gc_coord #(
                   "XBits must be 1..11")
   `SM_ASSERT_INIT(ybits_range, YBits >= 1 && YBits + SubpixBits < CoordBits,
                   "YBits must be 1..11")
+  `SM_ASSERT_INIT(in_bits_range, InBits >= CoordBits && InBits <= 32, "InBits must be 16..32")
 
-  // One bit wider than the entry, so that 0 and the (positive) maxima compare as signed values.
-  localparam int unsigned SBits = CoordBits + 1;
+  // One bit wider than the input, so that 0 and the (positive) maxima compare as signed values.
+  localparam int unsigned SBits = InBits + 1;
 
   logic signed [SBits-1:0] x, y, xmax, ymax, xs, ys;
   logic unused_hi;
 
   always_comb begin
-    x = $signed({entry_i[CoordBits-1], entry_i[CoordBits-1:0]});
-    y = $signed({entry_i[2*CoordBits-1], entry_i[2*CoordBits-1:CoordBits]});
-    xmax = $signed({1'b0, xmax_i});
-    ymax = $signed({1'b0, ymax_i});
+    x = $signed({entry_i[InBits-1], entry_i[InBits-1:0]});
+    y = $signed({entry_i[2*InBits-1], entry_i[2*InBits-1:InBits]});
+    xmax = $signed(SBits'(xmax_i));
+    ymax = $signed(SBits'(ymax_i));
     xs = x;
     if (x < 0) xs = '0;
     else if (x > xmax) xs = xmax;

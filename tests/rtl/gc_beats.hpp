@@ -3,9 +3,11 @@
 // (test_gc_compact.cpp) testbenches: random code images and their codes beats, the expected
 // flattened output of golden sm::gc_remap and a description of any flattened index, model
 // construction and the table write port, a stream driver with random input gaps and output
-// back-pressure that records the cycle of every output transfer, the cycles-per-frame recurrence
-// of docs/rtl.md "sm_gc: cycles per frame" with its checks, and a probe for the run-time
-// assertions.
+// back-pressure that records the cycle of every output transfer, the per-frame configuration
+// (a plan of sm::FrameConfig per frame, driven on the frm_* ports until each take, its row offsets
+// written through the row-offset port while the previous frame runs) with the expected beats of
+// golden sm::frame_samples, the cycles-per-frame recurrence of docs/rtl.md "sm_gc: cycles per
+// frame" with its checks, and a probe for the run-time assertions.
 //
 // Models are described by a traits struct T (GcTraits below): T::Model (the Verilated sm_gc
 // class), T::kCams, T::kLanes and T::kName. Geometries G are any struct with the fields w, h, d (image width,
@@ -26,7 +28,9 @@
 #include <vector>
 
 #include "harness.hpp"
+#include "sm/golden/frame_config.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/table_source.hpp"
 
 namespace sm::rtl::gc {
 
@@ -78,7 +82,33 @@ std::unique_ptr<Model> new_model(const std::vector<std::string>& args) {
   m->tbl_wr_cam_i = 0;
   m->tbl_wr_addr_i = 0;
   m->tbl_wr_data_i = 0;
+  m->roff_wr_en_i = 0;
+  m->roff_wr_row_i = 0;
+  m->roff_wr_data_i = 0;
+  sm::bits::clear(m->cfg_step_i);
   return m;
+}
+
+/// Drives the frm_* ports with fc's region and plane range.
+template <typename Model>
+void put_frame(Model& m, const sm::FrameConfig& fc) {
+  m.frm_x0_i = static_cast<std::uint16_t>(fc.x0);
+  m.frm_y0_i = static_cast<std::uint16_t>(fc.y0);
+  m.frm_width_i = static_cast<std::uint16_t>(fc.width);
+  m.frm_height_i = static_cast<std::uint16_t>(fc.height);
+  m.frm_first_i = static_cast<std::uint16_t>(fc.first);
+  m.frm_planes_i = static_cast<std::uint16_t>(fc.planes);
+}
+
+/// Drives cfg_step_i with the epipolar steps of fc (camera c at [(c - 1) 32 +: 32]).
+template <typename Model>
+void put_steps(Model& m, const sm::FrameConfig& fc, int cams) {
+  sm::bits::clear(m.cfg_step_i);
+  for (int c = 1; c < cams; ++c) {
+    const sm::EpiStep e = fc.step(c);
+    sm::bits::put(m.cfg_step_i, 32 * (c - 1), 16, static_cast<std::uint16_t>(e.ex));
+    sm::bits::put(m.cfg_step_i, 32 * (c - 1) + 16, 16, static_cast<std::uint16_t>(e.ey));
+  }
 }
 
 /// Writes words[c][a] of every camera c at every address a through the tbl_wr_* port (one word a
@@ -136,64 +166,197 @@ inline std::deque<std::uint64_t> input_beats(
 /// in lane-major order.
 inline int fields(int cams, int lanes) { return 2 + lanes * (cams - 1); }
 
-/// Expected flattened output of one frame from golden gc_remap (= gc_sample per pixel).
-inline void expect_frame(const std::vector<sm::GreyImage>& codes, const sm::GcTable& t, int lanes,
-                         std::vector<std::uint32_t>& out) {
-  const int n = t.num_cameras(), w = t.width(), h = t.height(), dn = t.disparities();
-  const sm::GreyImage base = sm::gc_remap(codes[0], t, 0, 0);
-  std::vector<std::vector<sm::GreyImage>> s(sz(n));
-  for (int c = 1; c < n; ++c) {
-    for (int d = 0; d < dn; ++d) s[sz(c)].push_back(sm::gc_remap(codes[sz(c)], t, c, d));
+// ---- per-frame configuration
+/// The frame configurations of a run. Frame f is matched under fc[f] (row_offset16 empty = all 0,
+/// else one per image row). Its offsets reach the row-offset memory through the write port from
+/// frame f - 1's take on (from the start of the run for f = 0): every row in which the idle bank
+/// differs, and random rows rewritten with their value (at least one write). A `keep` frame gets
+/// no writes: the unit must keep frame f - 1's offsets, which fc[f] repeats. cfg_step_i is
+/// quasi-static: every fc[f].steps must be equal.
+struct FramePlan {
+  std::vector<sm::FrameConfig> fc;
+  std::vector<bool> keep;  ///< frame f gets no offset writes; empty = none
+  double p_wr = 1.0;       ///< probability that a pending offset write is driven in a cycle
+  /// Frame f's input is offered only once its offset writes are done; without the gate they must
+  /// be done by its take (checked), which writes without gaps always are.
+  bool gate = true;
+  bool is_keep(std::size_t f) const { return f < keep.size() && keep[f]; }
+};
+
+/// n whole frames of w x h x d without offset writes (the memory reads 0 from reset).
+inline FramePlan whole_plan(int w, int h, int d, std::size_t n) {
+  FramePlan p;
+  p.fc.assign(n, sm::FrameConfig::whole(w, h, d));
+  p.keep.assign(n, true);
+  return p;
+}
+
+/// Output beats of a frame: width height ceil(planes / P).
+inline std::int64_t frame_beats(const sm::FrameConfig& fc, int lanes) {
+  return std::int64_t{fc.width} * fc.height * groups(fc.planes, lanes);
+}
+
+/// The offsets of every image row (h of them) that fc stands for.
+inline std::vector<std::int32_t> offsets_of(const sm::FrameConfig& fc, int h) {
+  return fc.row_offset16.empty() ? std::vector<std::int32_t>(sz(h), 0) : fc.row_offset16;
+}
+
+/// Drives a plan's frame configurations and offset writes cycle by cycle, with a model of the
+/// two banks (both 0 and bank 0 in use after reset, or after runs of whole plans) that decides
+/// which rows to write, and checks at every take that the bank in use holds the plan's offsets.
+class FrameDriver {
+ public:
+  FrameDriver(const FramePlan& plan, int image_h, std::uint32_t salt)
+      : plan_(plan), h_(image_h), pacer_(salt, plan.p_wr), gen_(Catch::rngSeed() + salt) {
+    bank_[0].assign(sz(h_), 0);
+    bank_[1] = bank_[0];
+    queue_writes();
   }
-  const int g_count = groups(dn, lanes);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
+  /// Whether the input of frame f may be offered (a keep frame needs no writes).
+  bool may_offer(std::size_t f) const {
+    return !plan_.gate || plan_.is_keep(f) || static_cast<std::int64_t>(f) <= ready_;
+  }
+  /// One cycle before the edge: the configuration of the next frame to take on frm_*, the take
+  /// (frm_take_o depends on registers only), then a pending offset write. Settles the model.
+  template <typename Model>
+  void drive(Model& m) {
+    put_frame(m, plan_.fc[std::min(taken_, plan_.fc.size() - 1)]);
+    m.roff_wr_en_i = 0;
+    settle(m);
+    if (m.frm_take_o) on_take();
+    if (!pending_.empty() && pacer_.go()) {
+      const auto [row, v] = pending_.front();
+      pending_.pop_front();
+      m.roff_wr_en_i = 1;
+      m.roff_wr_row_i = static_cast<std::uint16_t>(row);
+      m.roff_wr_data_i = static_cast<std::uint16_t>(v);
+      bank_[1 - use_][sz(row)] = v;  // the bank not in use (after this cycle's swap)
+      dirty_ = true;
+      if (pending_.empty()) ready_ = static_cast<std::int64_t>(taken_);
+      settle(m);
+    }
+  }
+  std::size_t taken() const { return taken_; }
+
+ private:
+  void on_take() {
+    REQUIRE(taken_ < plan_.fc.size());  // no frame beyond the plan
+    REQUIRE(pending_.empty());          // its offsets were all written before its take
+    if (dirty_) use_ = 1 - use_;
+    dirty_ = false;
+    INFO("frame " << taken_);
+    REQUIRE(bank_[use_] == offsets_of(plan_.fc[taken_], h_));
+    ++taken_;
+    queue_writes();
+  }
+  /// The writes that make the idle bank hold the offsets of frame taken_.
+  void queue_writes() {
+    const std::size_t f = taken_;
+    if (f >= plan_.fc.size() || plan_.is_keep(f)) {
+      ready_ = static_cast<std::int64_t>(f);
+      return;
+    }
+    const std::vector<std::int32_t> want = offsets_of(plan_.fc[f], h_);
+    const std::vector<std::int32_t>& idle = bank_[1 - use_];
+    std::uniform_int_distribution<int> eighth(0, 7);
+    for (int y = 0; y < h_; ++y) {
+      if (idle[sz(y)] != want[sz(y)] || eighth(gen_) == 0) pending_.emplace_back(y, want[sz(y)]);
+    }
+    if (pending_.empty()) {
+      const int y = std::uniform_int_distribution<int>(0, h_ - 1)(gen_);
+      pending_.emplace_back(y, want[sz(y)]);
+    }
+  }
+
+  const FramePlan& plan_;
+  int h_;
+  Pacer pacer_;
+  std::mt19937 gen_;
+  std::vector<std::int32_t> bank_[2];
+  int use_ = 0;
+  bool dirty_ = false;
+  std::deque<std::pair<int, std::int32_t>> pending_;
+  std::size_t taken_ = 0;
+  std::int64_t ready_ = -1;  ///< the last frame whose offsets are in place
+};
+
+/// Expected flattened output of one frame under fc from golden sm::frame_samples through t (for
+/// a whole frame: gc_remap, gc_sample per pixel).
+inline void expect_frame(const std::vector<sm::GreyImage>& codes, const sm::GcTable& t,
+                         const sm::FrameConfig& fc, int lanes, std::vector<std::uint32_t>& out) {
+  const sm::FullTableSource src(&t);
+  const std::vector<std::vector<sm::GreyImage>> s = sm::frame_samples(src, codes, fc);
+  const int n = t.num_cameras(), g_count = groups(fc.planes, lanes);
+  for (int j = 0; j < fc.height; ++j) {
+    for (int i = 0; i < fc.width; ++i) {
       for (int g = 0; g < g_count; ++g) {
-        const bool sof = x == 0 && y == 0 && g == 0;
+        const bool sof = i == 0 && j == 0 && g == 0;
         const bool eop = g == g_count - 1;
-        const bool eol = eop && x == w - 1;
+        const bool eol = eop && i == fc.width - 1;
         out.push_back((sof ? 4u : 0u) | (eol ? 2u : 0u) | (eop ? 1u : 0u));
-        out.push_back(base.at(x, y));
+        out.push_back(s[0][0].at(i, j));
         for (int l = 0; l < lanes; ++l) {
-          const int d = g * lanes + l;
-          for (int c = 1; c < n; ++c) out.push_back(d < dn ? s[sz(c)][sz(d)].at(x, y) : 0u);
+          const int k = g * lanes + l;
+          for (int c = 1; c < n; ++c) out.push_back(k < fc.planes ? s[sz(c)][sz(k)].at(i, j) : 0u);
         }
       }
     }
   }
 }
 
-/// Golden expectation for frames through table t.
+/// Golden expectation for the frames of a plan through table t.
 inline std::vector<std::uint32_t> expect_all(const std::vector<std::vector<sm::GreyImage>>& frames,
-                                             const sm::GcTable& t, int lanes) {
+                                             const sm::GcTable& t, const FramePlan& plan,
+                                             int lanes) {
   std::vector<std::uint32_t> e;
-  for (const auto& f : frames) expect_frame(f, t, lanes, e);
+  for (std::size_t f = 0; f < frames.size(); ++f) expect_frame(frames[f], t, plan.fc[f], lanes, e);
   return e;
 }
 
-/// Describes flattened index i of a run of equal-geometry frames: frame, pixel, disparity, camera.
-template <typename G>
-std::function<std::string(std::size_t)> describe(G g, int cams, int lanes) {
+/// Golden expectation for whole frames through table t.
+inline std::vector<std::uint32_t> expect_all(const std::vector<std::vector<sm::GreyImage>>& frames,
+                                             const sm::GcTable& t, int lanes) {
+  return expect_all(frames, t, whole_plan(t.width(), t.height(), t.disparities(), frames.size()),
+                    lanes);
+}
+
+/// Describes flattened index i of a plan's output: frame, configuration, pixel, plane, camera
+/// (frames beyond the plan repeat its last configuration).
+inline std::function<std::string(std::size_t)> describe(const FramePlan& plan, int cams,
+                                                        int lanes) {
   return [=](std::size_t i) {
     const std::size_t k = sz(fields(cams, lanes));
-    const std::size_t beat = i / k, f = i % k;
-    const std::size_t per_frame = sz(g.w * g.h * groups(g.d, lanes));
-    const std::size_t frame = beat / per_frame, r = beat % per_frame;
-    const int gsz = groups(g.d, lanes);
-    const int pixel = static_cast<int>(r) / gsz, grp = static_cast<int>(r) % gsz;
+    std::size_t beat = i / k, frame = 0;
+    const std::size_t f = i % k;
+    while (frame + 1 < plan.fc.size() && beat >= sz(frame_beats(plan.fc[frame], lanes))) {
+      beat -= sz(frame_beats(plan.fc[frame], lanes));
+      ++frame;
+    }
+    const sm::FrameConfig& fc = plan.fc[frame];
+    frame += beat / sz(frame_beats(fc, lanes));
+    beat %= sz(frame_beats(fc, lanes));
+    const int gsz = groups(fc.planes, lanes);
+    const int pixel = static_cast<int>(beat) / gsz, grp = static_cast<int>(beat) % gsz;
     std::ostringstream os;
-    os << "frame " << frame << " (x, y) = (" << pixel % g.w << ", " << pixel / g.w << ") group "
-       << grp;
+    os << "frame " << frame << " (region " << fc.x0 << "," << fc.y0 << " " << fc.width << "x"
+       << fc.height << ", planes " << fc.first << "+" << fc.planes << ") region pixel (i, j) = ("
+       << pixel % fc.width << ", " << pixel / fc.width << ") group " << grp;
     if (f == 0) {
       os << " header {sof, eol, eop}";
     } else if (f == 1) {
       os << " base sample";
     } else {
       const int j = static_cast<int>(f) - 2;
-      os << " disparity " << grp * lanes + j / (cams - 1) << " camera " << j % (cams - 1) + 1;
+      os << " plane index k " << grp * lanes + j / (cams - 1) << " camera " << j % (cams - 1) + 1;
     }
     return os.str();
   };
+}
+
+/// Describes flattened index i of a run of equal-geometry whole frames.
+template <typename G>
+std::function<std::string(std::size_t)> describe(G g, int cams, int lanes) {
+  return describe(whole_plan(g.w, g.h, g.d, 1), cams, lanes);
 }
 
 inline std::string show(const std::uint32_t& v) { return std::to_string(v); }
@@ -206,11 +369,11 @@ struct RunResult {
   std::uint64_t cycles = 0;
 };
 
-/// One cycle up to the edge: offers the next beat of src (if its pacer lets it), drives gc_ready_i
-/// and settles; whether the beat is taken at the edge.
+/// One cycle up to the edge: offers the next beat of src (if allowed and its pacer lets it),
+/// drives gc_ready_i and settles; whether the beat is taken at the edge.
 template <typename Model>
-bool offer(Model& m, Source<std::uint64_t>& src, bool gc_ready) {
-  const bool v = src.valid();
+bool offer(Model& m, Source<std::uint64_t>& src, bool gc_ready, bool allow = true) {
+  const bool v = allow && src.valid();
   m.codes_valid_i = v;
   m.codes_data_i =
       static_cast<std::remove_reference_t<decltype(m.codes_data_i)>>(v ? src.data() : 0);
@@ -219,16 +382,22 @@ bool offer(Model& m, Source<std::uint64_t>& src, bool gc_ready) {
   return m.codes_valid_i && m.codes_ready_o;
 }
 
-/// Streams frames of geometry g through a reset (or idle) model configured for g, with input gaps
-/// (p_in) and output back-pressure (p_out), until every output beat arrived (and a few cycles
-/// more, proving nothing else comes out and the unit goes idle). `stalled` names the unit in the
-/// watchdog message.
-template <typename T, typename G>
-RunResult stream(typename T::Model& m, G g, const std::vector<std::vector<sm::GreyImage>>& frames,
-                 double p_in, double p_out, std::uint32_t salt, const char* stalled) {
+/// Streams the full-size code frames through an idle model configured for their size (cfg_*),
+/// frame f under plan.fc[f] (the driver sets cfg_step_i first), with input gaps (p_in) and output
+/// back-pressure (p_out), until every output beat arrived (and a few cycles more, proving nothing
+/// else comes out and the unit goes idle). `stalled` names the unit in the watchdog message.
+template <typename T>
+RunResult stream_plan(typename T::Model& m, const FramePlan& plan,
+                      const std::vector<std::vector<sm::GreyImage>>& frames, double p_in,
+                      double p_out, std::uint32_t salt, const char* stalled) {
   constexpr int kN = T::kCams, kP = T::kLanes;
+  REQUIRE(plan.fc.size() == frames.size());
   const int out_bits = beats::gc_bits(kP, kN);
-  const std::size_t beats = frames.size() * sz(g.w * g.h * groups(g.d, kP));
+  const int img_w = frames[0][0].width(), img_h = frames[0][0].height();
+  std::size_t beats = 0;
+  for (const sm::FrameConfig& fc : plan.fc) beats += sz(frame_beats(fc, kP));
+  put_steps(m, plan.fc[0], kN);
+  FrameDriver drv(plan, img_h, salt + 2);
   Source<std::uint64_t> src(input_beats(frames), Pacer(salt, p_in));
   Sink<int> sink(Pacer(salt + 1, p_out));
   Watchdog dog(2000);
@@ -238,7 +407,9 @@ RunResult stream(typename T::Model& m, G g, const std::vector<std::vector<sm::Gr
   int tail = 0;
   for (std::uint64_t cycle = 0; n_out < beats || tail < 20; ++cycle) {
     if (n_out >= beats) ++tail;
-    const bool in_fire = offer(m, src, sink.ready());
+    drv.drive(m);
+    const bool allow = drv.may_offer(src.sent() / sz(img_w * img_h));
+    const bool in_fire = offer(m, src, sink.ready(), allow);
     const bool out_fire = m.gc_valid_o && m.gc_ready_i;
     if (in_fire && !any_in) {
       any_in = true;
@@ -265,20 +436,40 @@ RunResult stream(typename T::Model& m, G g, const std::vector<std::vector<sm::Gr
     dog.tick(stalled);
   }
   settle(m);
+  CHECK(drv.taken() == frames.size());
   CHECK(m.idle_o == 1);
   return r;
 }
 
-/// n_frames random frames of geometry g through a model configured for g, every output beat
+/// Streams whole frames of geometry g (the model configured for g).
+template <typename T, typename G>
+RunResult stream(typename T::Model& m, G g, const std::vector<std::vector<sm::GreyImage>>& frames,
+                 double p_in, double p_out, std::uint32_t salt, const char* stalled) {
+  return stream_plan<T>(m, whole_plan(g.w, g.h, g.d, frames.size()), frames, p_in, p_out, salt,
+                        stalled);
+}
+
+/// Random full-size frames through a model configured for table t's size, frame f under
+/// plan.fc[f]: every output beat bit-exact against golden sm::frame_samples through t.
+template <typename T>
+RunResult check_plan(typename T::Model& m, const sm::GcTable& t, const FramePlan& plan, double p_in,
+                     double p_out, std::uint32_t salt, std::mt19937& gen, const char* stalled) {
+  std::vector<std::vector<sm::GreyImage>> frames;
+  for (std::size_t f = 0; f < plan.fc.size(); ++f) {
+    frames.push_back(random_codes(t.width(), t.height(), T::kCams, gen));
+  }
+  RunResult r = stream_plan<T>(m, plan, frames, p_in, p_out, salt, stalled);
+  require_same<std::uint32_t>(expect_all(frames, t, plan, T::kLanes), r.got,
+                              describe(plan, T::kCams, T::kLanes), show);
+  return r;
+}
+
+/// n_frames random whole frames of geometry g through a model configured for g, every output beat
 /// bit-exact against golden gc_remap through table t.
 template <typename T, typename G>
 void check_frames(typename T::Model& m, G g, const sm::GcTable& t, int n_frames, double p_in,
                   double p_out, std::uint32_t salt, std::mt19937& gen, const char* stalled) {
-  std::vector<std::vector<sm::GreyImage>> frames;
-  for (int f = 0; f < n_frames; ++f) frames.push_back(random_codes(g.w, g.h, T::kCams, gen));
-  const RunResult r = stream<T>(m, g, frames, p_in, p_out, salt, stalled);
-  require_same<std::uint32_t>(expect_all(frames, t, T::kLanes), r.got,
-                              describe(g, T::kCams, T::kLanes), show);
+  check_plan<T>(m, t, whole_plan(g.w, g.h, g.d, sz(n_frames)), p_in, p_out, salt, gen, stalled);
 }
 
 /// Offers the beats of src (input gaps as its pacer says, output ready from out_pacer) until
@@ -297,50 +488,60 @@ void feed_until(Model& m, Source<std::uint64_t>& src, Pacer& out_pacer, std::siz
 
 // ---- cycles per frame
 /// The cycle of the last output transfer of every frame with no stalls, counted from the first
-/// input transfer (the recurrence stated in sm_gc.sv; extra = Extra).
-template <typename G>
-std::vector<std::int64_t> predicted_last_out(G g, int lanes, int n_frames, int extra) {
-  const std::int64_t wh = g.w * g.h, whg = wh * groups(g.d, lanes);
+/// input transfer (the recurrence stated in sm_gc.sv; wh = W H the input frame, match[k] the
+/// matching beats of frame k, width height G', extra = Extra).
+inline std::vector<std::int64_t> predicted_last_out(std::int64_t wh,
+                                                    const std::vector<std::int64_t>& match,
+                                                    int extra) {
   const std::int64_t none = -(std::int64_t{1} << 40);
-  std::vector<std::int64_t> w(sz(n_frames)), l(sz(n_frames));
-  for (int k = 0; k < n_frames; ++k) {
-    const std::size_t i = sz(k);
-    const std::int64_t w_prev = k >= 1 ? w[i - 1] : 0;
-    const std::int64_t l_prev = k >= 1 ? l[i - 1] : none;
-    const std::int64_t l_prev2 = k >= 2 ? l[i - 2] : none;
+  const std::size_t n = match.size();
+  std::vector<std::int64_t> w(n), l(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t w_prev = i >= 1 ? w[i - 1] : 0;
+    const std::int64_t l_prev = i >= 1 ? l[i - 1] : none;
+    const std::int64_t l_prev2 = i >= 2 ? l[i - 2] : none;
     w[i] = std::max(w_prev + 1, l_prev2 + kFreeDelay + extra + 1) + wh - 1;
-    l[i] = std::max(w[i] + 1, l_prev + 1) + whg - 1;
+    l[i] = std::max(w[i] + 1, l_prev + 1) + match[i] - 1;
   }
   std::vector<std::int64_t> out;
   for (std::int64_t v : l) out.push_back(v + kLatency + extra - 2);
   return out;
 }
 
-/// Checks the output cycles of n_frames back-to-back frames of geometry g streamed without
-/// stalls against docs/rtl.md "sm_gc: cycles per frame" (extra = Extra): the recurrence, its
-/// closed forms, one output beat per cycle within a frame, and the latency of the first beat.
+/// Checks the output cycles of a plan's frames (input frames of wh pixels) streamed without
+/// stalls against docs/rtl.md "sm_gc: cycles per frame": the recurrence with every frame's
+/// matching time, one output beat per cycle within a frame, and the latency of the first beat.
+inline void check_plan_cycles(const RunResult& r, std::int64_t wh, const FramePlan& plan, int lanes,
+                              int extra) {
+  std::vector<std::int64_t> match;
+  for (const sm::FrameConfig& fc : plan.fc) match.push_back(frame_beats(fc, lanes));
+  const std::vector<std::int64_t> last = predicted_last_out(wh, match, extra);
+  std::vector<std::int64_t> measured;
+  std::size_t a = 0;
+  for (std::int64_t beats : match) {
+    const std::size_t e = a + sz(beats) - 1;
+    measured.push_back(static_cast<std::int64_t>(r.out_cycles[e]) -
+                       static_cast<std::int64_t>(r.first_in));
+    // Within a frame the output never pauses (1 beat per cycle).
+    CHECK(r.out_cycles[e] - r.out_cycles[a] == static_cast<std::uint64_t>(beats - 1));
+    a = e + 1;
+  }
+  CHECK(measured == last);
+  // The first beat of the first frame comes Latency + Extra cycles after its last input beat.
+  CHECK(static_cast<std::int64_t>(r.out_cycles[0] - r.first_in) == wh - 1 + kLatency + extra);
+}
+
+/// Checks the output cycles of n_frames back-to-back whole frames of geometry g streamed without
+/// stalls (extra = Extra): check_plan_cycles and the closed forms of the header.
 template <typename G>
 void check_cycles(const RunResult& r, G g, int lanes, int n_frames, int extra) {
   const std::int64_t wh = g.w * g.h, whg = wh * groups(g.d, lanes);
-  const std::vector<std::int64_t> last = predicted_last_out(g, lanes, n_frames, extra);
-  std::vector<std::int64_t> measured;
-  for (int f = 0; f < n_frames; ++f) {
-    measured.push_back(static_cast<std::int64_t>(r.out_cycles[sz((f + 1) * whg - 1)]) -
-                       static_cast<std::int64_t>(r.first_in));
-  }
-  CHECK(measured == last);
+  check_plan_cycles(r, wh, whole_plan(g.w, g.h, g.d, sz(n_frames)), lanes, extra);
   // The closed forms of the header: W H + W H G + 6 + Extra for one frame, and
   // W H + F W H G + 6 + Extra back to back when W H (G - 1) >= 3 + Extra.
-  const std::int64_t cycles = measured.back() + 1;
+  const std::int64_t cycles = static_cast<std::int64_t>(r.out_cycles.back() - r.first_in) + 1;
   if (n_frames == 1) CHECK(cycles == wh + whg + 6 + extra);
   if (whg >= wh + kFreeDelay + extra) CHECK(cycles == wh + n_frames * whg + 6 + extra);
-  // Within a frame the output never pauses (1 beat per cycle).
-  for (int f = 0; f < n_frames; ++f) {
-    const std::size_t a = sz(f * whg);
-    CHECK(r.out_cycles[a + sz(whg) - 1] - r.out_cycles[a] == static_cast<std::uint64_t>(whg - 1));
-  }
-  // The first beat of the first frame comes Latency + Extra cycles after its last input beat.
-  CHECK(static_cast<std::int64_t>(r.out_cycles[0] - r.first_in) == wh - 1 + kLatency + extra);
 }
 
 // ---- assertions

@@ -164,6 +164,7 @@ std::unique_ptr<typename T::Model> make_model(const TableImage& img) {
   m->cfg_width_i = 1;
   m->cfg_height_i = 1;
   m->cfg_disp_i = 1;
+  put_frame(*m, sm::FrameConfig::whole(1, 1, 1));
   m->eval();
   for (const auto& f : files) std::filesystem::remove(f);
   return m;
@@ -179,6 +180,7 @@ void put_cfg(typename T::Model& m, Geometry g) {
   m.cfg_width_i = static_cast<std::uint16_t>(g.w);
   m.cfg_height_i = static_cast<std::uint16_t>(g.h);
   m.cfg_disp_i = static_cast<std::uint16_t>(g.d);
+  put_frame(m, sm::FrameConfig::whole(g.w, g.h, g.d));  // the whole frame, every plane
 }
 
 template <typename T>

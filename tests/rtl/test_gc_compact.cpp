@@ -139,6 +139,7 @@ void put_cfg(typename T::Model& m, Geometry g) {
   m.cfg_disp_i = static_cast<std::uint16_t>(g.d);
   m.cfg_grid_shift_i = static_cast<std::uint8_t>(g.g);
   m.cfg_seg_shift_i = static_cast<std::uint8_t>(g.t);
+  put_frame(m, sm::FrameConfig::whole(g.w, g.h, g.d));  // the whole frame, every plane
 }
 
 Geometry geometry_of(const sm::compact::CompactTable& t) {
