@@ -201,6 +201,84 @@ inline std::vector<std::int32_t> offsets_of(const sm::FrameConfig& fc, int h) {
   return fc.row_offset16.empty() ? std::vector<std::int32_t>(sz(h), 0) : fc.row_offset16;
 }
 
+/// Epipolar steps of cams - 1 cameras: integer baselines (multiples of 4096, every sample moved by
+/// whole 1/16 px multiples of the offset), fractional and any Q4.12 value, mixed.
+inline std::vector<sm::EpiStep> random_steps(int cams, std::mt19937& gen) {
+  std::uniform_int_distribution<int> kind(0, 2), whole(-3, 3), any(-32768, 32767);
+  std::vector<sm::EpiStep> st;
+  for (int c = 1; c < cams; ++c) {
+    const int k = kind(gen);
+    const auto pick = [&] { return k == 0 ? 4096 * whole(gen) : k == 1 ? any(gen) / 8 : any(gen); };
+    st.push_back(sm::EpiStep{static_cast<std::int16_t>(pick()), static_cast<std::int16_t>(pick())});
+  }
+  return st;
+}
+
+/// Row offsets of an h-row image: all 0 (empty), small random (up to 40 px), a ramp (a road
+/// profile) or anywhere in 0..32767.
+inline std::vector<std::int32_t> random_offsets(int h, std::mt19937& gen) {
+  const int kind = std::uniform_int_distribution<int>(0, 3)(gen);
+  if (kind == 0) return {};
+  std::uniform_int_distribution<int> small(0, 16 * 40), any(0, sm::kMaxRowOffset16);
+  const int slope = std::uniform_int_distribution<int>(0, 40)(gen);
+  std::vector<std::int32_t> v(sz(h));
+  for (int y = 0; y < h; ++y) v[sz(y)] = kind == 1 ? small(gen) : kind == 2 ? slope * y : any(gen);
+  return v;
+}
+
+/// A random plan of n frames over a w x h image, a table of d planes and `cams` cameras: regions
+/// of 1 px, one row, one column, the whole image or anything between; plane ranges of 1 plane,
+/// all planes or any (last groups partial or not) for which first_ok(first, planes) holds; new
+/// row offsets for most frames, the previous ones kept for some (none written); one set of
+/// steps.
+inline FramePlan random_plan(int w, int h, int d, int cams, int n, std::mt19937& gen,
+                             const std::function<bool(int, int)>& first_ok) {
+  const auto rnd = [&gen](int lo, int hi) {
+    return std::uniform_int_distribution<int>(lo, hi)(gen);
+  };
+  FramePlan p;
+  const std::vector<sm::EpiStep> steps = random_steps(cams, gen);
+  for (int f = 0; f < n; ++f) {
+    sm::FrameConfig fc;
+    const int kind = rnd(0, 5);
+    fc.width = kind == 0 || kind == 2 ? 1 : kind == 3 ? w : rnd(1, w);
+    fc.height = kind == 0 || kind == 1 ? 1 : kind == 3 ? h : rnd(1, h);
+    fc.x0 = rnd(0, w - fc.width);
+    fc.y0 = rnd(0, h - fc.height);
+    do {
+      const int pk = rnd(0, 3);
+      fc.first = pk == 2 ? 0 : rnd(0, d - 1);
+      fc.planes = pk == 0 ? 1 : pk == 2 ? d : rnd(1, d - fc.first);
+    } while (!first_ok(fc.first, fc.planes));
+    const bool keep = f >= 1 && rnd(0, 3) == 0;
+    fc.row_offset16 = keep ? p.fc.back().row_offset16 : random_offsets(h, gen);
+    fc.steps = steps;
+    fc.validate(w, h, d, cams);
+    p.fc.push_back(std::move(fc));
+    p.keep.push_back(keep);
+  }
+  return p;
+}
+
+/// Six frames of configuration `base` over an h-row image with random offsets (up to 12 px) A,
+/// B, B, B, C, C: B is written while frame 0 runs and C while frame 3 runs; frames 2, 3 and 5 get
+/// no writes (they keep the previous offsets). Offset writes are driven with probability p_wr.
+inline FramePlan switch_plan(const sm::FrameConfig& base, int h, double p_wr, std::mt19937& gen) {
+  std::vector<std::int32_t> offs[3];
+  for (auto& o : offs) {
+    for (int y = 0; y < h; ++y) o.push_back(std::uniform_int_distribution<int>(0, 16 * 12)(gen));
+  }
+  const int which[] = {0, 1, 1, 1, 2, 2};
+  FramePlan plan;
+  for (int f = 0; f < 6; ++f) {
+    plan.fc.push_back(base);
+    plan.fc.back().row_offset16 = offs[which[f]];
+    plan.keep.push_back(f >= 1 && which[f] == which[f - 1]);
+  }
+  plan.p_wr = p_wr;
+  return plan;
+}
+
 /// Drives a plan's frame configurations and offset writes cycle by cycle, with a model of the
 /// two banks (both 0 and bank 0 in use after reset, or after runs of whole plans) that decides
 /// which rows to write, and checks at every take that the bank in use holds the plan's offsets.

@@ -307,6 +307,51 @@ TEMPLATE_TEST_CASE("sm_gc throughput without stalls equals the header's formula"
   check_cycles(r, g, kP, n_frames, 0);  // Extra = 0 with full tables
 }
 
+TEMPLATE_TEST_CASE("sm_gc: a new frame configuration every frame equals frame_samples",
+                   "[rtl][gc][frame]", N2P1, N6P1, N3P3, N6P8) {
+  // 8 frames back to back, each with a new random region, plane range and row offsets (written
+  // through the port while the previous frame runs; some frames keep the previous offsets), one
+  // random table and set of epipolar steps. With stalls: every beat; without: also the cycles of
+  // every frame (the recurrence with the region's matching time width height G').
+  constexpr int kN = TestType::kCams, kP = TestType::kLanes;
+  const bool stalls = GENERATE(true, false);
+  const int seed = GENERATE(range(0, 3));
+  std::mt19937 gen(Catch::rngSeed() + 61u * kN + 7u * kP + 1000u * static_cast<unsigned>(seed));
+  const Geometry g{seed == 2 ? kMaxW : 23, seed == 2 ? kMaxH : 11, kMaxD};
+  const sm::GcTable t = random_table(g.w, g.h, kN, g.d, gen);
+  FramePlan plan = random_plan(g.w, g.h, g.d, kN, 8, gen, [](int, int) { return true; });
+  plan.gate = stalls;
+  plan.p_wr = stalls ? 0.6 : 1.0;
+  INFO("model " << TestType::kName << " " << g.w << "x" << g.h << " D " << g.d << " seed " << seed
+                << (stalls ? " with stalls" : " without stalls"));
+  auto m = make_model<TestType>(image_of(t));
+  reset(*m);
+  put_cfg<TestType>(*m, g);
+  const RunResult r = check_plan<TestType>(*m, t, plan, stalls ? 0.7 : 1.0, stalls ? 0.6 : 1.0,
+                                           71u + seed, gen, "sm_gc output stalled");
+  if (!stalls) check_plan_cycles(r, g.w * g.h, plan, kP, 0);
+}
+
+TEMPLATE_TEST_CASE("sm_gc: offsets written during a frame show at the next, kept without writes",
+                   "[rtl][gc][frame]", N2P1, N3P3) {
+  // One region and plane range, integer and fractional steps; offsets A, then B written while
+  // frame 0 runs (frame 0 must still see A in every row), then two frames without writes (both
+  // keep B), C, and again no writes. A write to the bank in use, a swap without writes or a
+  // missing swap changes some frame's samples.
+  constexpr int kN = TestType::kCams, kP = TestType::kLanes;
+  std::mt19937 gen(Catch::rngSeed() + 81u * kN + kP);
+  const Geometry g{21, 13, kMaxD};
+  const sm::GcTable t = random_table(g.w, g.h, kN, g.d, gen);
+  sm::FrameConfig base{2, 1, 17, 11, 1, kMaxD - 2, {}, {}};
+  base.steps = {sm::EpiStep{-4096, 0}, sm::EpiStep{1536, -700}};
+  base.steps.resize(kN - 1);
+  const FramePlan plan = switch_plan(base, g.h, 0.5, gen);
+  auto m = make_model<TestType>(image_of(t));
+  reset(*m);
+  put_cfg<TestType>(*m, g);
+  check_plan<TestType>(*m, t, plan, 0.8, 0.7, 91, gen, "sm_gc output stalled");
+}
+
 TEST_CASE("sm_gc: tables loaded through the write port", "[rtl][gc]") {
   std::mt19937 gen(Catch::rngSeed() + 51u);
   const Geometry g{11, 5, 6};

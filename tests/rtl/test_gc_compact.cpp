@@ -302,6 +302,69 @@ TEMPLATE_TEST_CASE("sm_gc compact mode: throughput without stalls equals the hea
   check_cycles(r, geo, kP, n_frames, kExtra);
 }
 
+TEMPLATE_TEST_CASE("sm_gc compact mode: a new frame configuration every frame equals frame_samples",
+                   "[rtl][gc][compact][frame]", N3P4, N2P1) {
+  // 8 frames back to back, each with a new random region, plane range (first a multiple of P or
+  // the range in one segment: no group straddles a segment) and row offsets written through the
+  // port while the previous frame runs, a random compact table and steps; with stalls every beat
+  // against sm::frame_samples of compact::expand, without also the cycles of every frame.
+  constexpr int kN = TestType::kCams, kP = TestType::kLanes;
+  const bool stalls = GENERATE(true, false);
+  const Geometry geo = GENERATE_COPY(Geometry{23, 11, 16, 2, kP == 1 ? 0 : 2},
+                                     Geometry{32, 24, 13, 3, 3}, Geometry{17, 9, 9, 4, 8});
+  std::mt19937 gen(Catch::rngSeed() + 67u * kN + kP + 7u * static_cast<unsigned>(geo.w));
+  const sm::compact::CompactTable ct = random_compact(geo, kN, Mode::kNear, gen);
+  const sm::GcTable full = sm::compact::expand(ct);
+  const auto no_straddle = [t = geo.t](int first, int planes) {
+    return (first >> t) == ((first + planes - 1) >> t) || first % kP == 0;
+  };
+  FramePlan plan = random_plan(geo.w, geo.h, geo.d, kN, 8, gen, no_straddle);
+  plan.gate = stalls;
+  plan.p_wr = stalls ? 0.6 : 1.0;
+  INFO("model " << TestType::kName << " " << geo.w << "x" << geo.h << " D " << geo.d << " g "
+                << geo.g << " t " << geo.t << (stalls ? " with stalls" : " without stalls"));
+  auto m = make_model<TestType>(&ct);
+  reset(*m);
+  put_cfg<TestType>(*m, geo);
+  const RunResult r = check_plan<TestType>(*m, full, plan, stalls ? 0.7 : 1.0, stalls ? 0.6 : 1.0,
+                                           73u, gen, "sm_gc (compact) output stalled");
+  if (!stalls) check_plan_cycles(r, geo.w * geo.h, plan, kP, kExtra);
+}
+
+TEST_CASE("sm_gc compact mode: offsets written during a frame show at the next",
+          "[rtl][gc][compact][frame]") {
+  // As the full-table test: A, B written while frame 0 runs, two frames keeping B, C, one
+  // keeping C; planes 4..11 cross segments of 4 (first a multiple of P = 4).
+  std::mt19937 gen(Catch::rngSeed() + 83u);
+  const Geometry geo{19, 13, 12, 2, 2};
+  const sm::compact::CompactTable ct = random_compact(geo, N3P4::kCams, Mode::kNear, gen);
+  const sm::FrameConfig base{1, 2, 17, 10, 4, 8, {}, {{-4096, 0}, {2048, 333}}};
+  const FramePlan plan = switch_plan(base, geo.h, 0.5, gen);
+  auto m = make_model<N3P4>(&ct);
+  reset(*m);
+  put_cfg<N3P4>(*m, geo);
+  check_plan<N3P4>(*m, sm::compact::expand(ct), plan, 0.8, 0.7, 93, gen,
+                   "sm_gc (compact) output stalled");
+}
+
+TEST_CASE("sm_gc compact mode: the frame segment assertion fires", "[rtl][gc][compact]") {
+  // 4 lanes, segments of 4 planes, D = 12: first = 2 with 6 planes straddles (group 0 holds
+  // planes 2..5), first = 4 with 8 planes or first = 5 with 3 planes does not.
+  const auto fires = [](int first, int planes) {
+    auto m = make_model<N3P4>(nullptr);
+    reset(*m);
+    put_cfg<N3P4>(*m, Geometry{4, 2, 12, 2, 2});
+    put_frame(*m, sm::FrameConfig{0, 0, 4, 2, first, planes, {}, {}});
+    std::initializer_list<std::uint32_t> frame{
+        1u << (4 * N3P4::kCams + 1), 0, 0, 1u << (4 * N3P4::kCams), 0, 0, 0,
+        1u << (4 * N3P4::kCams)};
+    return assertion_fires(*m, frame);
+  };
+  CHECK_FALSE(fires(4, 8));
+  CHECK_FALSE(fires(5, 3));
+  CHECK(fires(2, 6));
+}
+
 TEST_CASE("sm_gc compact mode: the segment-rule assertion fires", "[rtl][gc][compact]") {
   // 4 lanes, D = 8: with segments of 2^1 = 2 disparities group 0 (d 0..3) straddles segments 0
   // and 1 (the assertion must fire); with 2^2 = 4 every group lies in one segment (it must not).
