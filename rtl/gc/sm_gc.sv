@@ -2,11 +2,25 @@
 // Geometry compensation (docs/pipeline.md "Geometry compensation", docs/rtl.md): stores the 4-bit
 // code frames of all NumCams cameras, then re-projects every camera through the full
 // (x, y, disparity) -> (X, Y) table with exact 4-neighbour bilinear interpolation, bit for bit as
-// golden sm::gc_remap / sm::gc_sample, and emits the matching stream: for each base pixel in raster
-// order, G = ceil(D / P) beats (P = Lanes), lane l of group g carrying disparity d = g P + l, with
-// the base sample (camera 0 through its single table plane) and one sample per camera c >= 1.
-// Lanes with d >= D carry zeros. The table is either stored whole (Compact = 0) or expanded on the
-// fly from its compact form (Compact = 1, golden sm::compact::expand), bit for bit.
+// golden sm::frame_samples / sm::gc_sample, and emits the matching stream of every frame under its
+// frame configuration (docs/pipeline.md "Per-frame configuration", docs/rtl.md "sm_gc: per-frame
+// configuration"): for each pixel (x0 + ix, y0 + iy), ix < width, iy < height, in raster order,
+// G' = ceil(planes / P) beats (P = Lanes), lane l of group g carrying k = g P + l (table plane
+// first + k), with the base sample (camera 0 through its single table plane) and one sample per
+// camera c >= 1, whose table entry (X, Y) is first moved to (X - sx, Y - sy) by the row offset of
+// its row y: sx = (off16(y) ex_c + 2^11) >>> 12, sy likewise (20 signed bits, then the clamp).
+// Lanes with k >= planes carry zeros. The whole frame (x0 = y0 = 0, width = W, height = H,
+// first = 0, planes = D, offsets 0) is the unit without per-frame configuration. The table is
+// either stored whole (Compact = 0) or expanded on the fly from its compact form (Compact = 1,
+// golden sm::compact::expand), bit for bit.
+//
+// Frame configuration: frm_* are sampled in the cycle the first beat of a frame is issued
+// (frm_take_o high; a function of registers only) and held for the frame; a host presents frame
+// n's configuration until it sees frm_take_o, then frame n + 1's. Row-offset memory: two banks of
+// MaxHeight 15-bit offsets (1/16 px), written through roff_wr_* into the bank not in use (in the
+// take cycle: not in use after its swap); at frm_take_o the banks swap if the idle bank was written
+// since the last swap (dirty bit), so a frame with no writes keeps the previous offsets. A valid bit
+// per word (reset) makes both banks read 0 after reset. cfg_step_i is quasi-static like cfg_*.
 //
 // In:  codes beat  {sof, eol, codes[NumCams-1:0][3:0]}, all cameras in lock step, raster order.
 // Out: GC beat     {sof, eol, eop, base[7:0], samp[P-1:0][NumCams-2:0][7:0]}, samp[l][c-1] at bits
@@ -14,15 +28,17 @@
 //
 // Structure: input register slice -> frame writer -> double-buffered frame store (two frames per
 // camera, so frame n + 1 is written while frame n is matched) -> matcher: a free-running pipeline
-// S0 (table addresses) -> S1 (table entries) -> S2 (clamp and split the coordinates) -> S3 (read
+// S0 (table addresses, the row's offset read) -> S1 (table entries, the row's shifts: 2 (NumCams
+// - 1) products of the offset by a step) -> S2 (move, clamp and split the coordinates) -> S3 (read
 // the 4 neighbours of every sample) -> bilinear interpolation -> output FIFO of FifoDepth beats.
 // The matcher issues a beat only when the FIFO has room for every beat in flight (credit
 // counter), so the pipeline never stalls and back-pressure only pauses the issue.
 //
 // Address paths, chosen by Compact and with the same ports: sm_gc_addr_full (S0 -> S1 is one read
 // of the full (x, y, d) table memories) and sm_gc_addr_compact (node memories and one coordinate
-// generator per camera, Extra = 5 more stages K1 .. K5 at the same throughput). Their headers give
-// the table layouts, loaders and read ports.
+// generator per camera, Extra = 5 more stages K1 .. K5 at the same throughput; the row offset is
+// delayed by the same stages). Both take the absolute x, y and the table plane of lane 0. Their
+// headers give the table layouts, loaders and read ports.
 //
 // Frame store (sm_gc_table_mem, Init = 0): per camera 2 x 2^YBits x 2^XBits codes addressed
 // {buffer, y, x} (no multiplier; MaxWidth / MaxHeight that are powers of two waste nothing);
@@ -33,9 +49,11 @@
 // first output beat of a frame is transferred 7 + Extra cycles after its last input beat (input
 // slice 1, writer 1, S0..S3 4, compact stages Extra, FIFO 1); Extra = 0 (full) or 5 (compact).
 // Throughput: 1 input beat per cycle while a frame buffer is free; 1 output beat per cycle while a
-// stored frame is matched (the matching of one frame takes exactly W H G cycles, in both modes).
-// Cycles per frame: one frame W H + W H G + 6 + Extra; the general recurrence (back-to-back
-// frames, buffer reuse) and its closed forms: docs/rtl.md "sm_gc: cycles per frame".
+// stored frame is matched (the matching of one frame takes exactly width height G' cycles, in both
+// modes; the writer always stores the whole W x H frame). The per-frame configuration changes
+// neither the latency nor the throughput. Cycles per frame: one whole frame W H + W H G + 6 +
+// Extra; the general recurrence (back-to-back frames, buffer reuse, any region) and its closed
+// forms: docs/rtl.md "sm_gc: cycles per frame".
 // The output FIFO holds FifoDepth = sm_pkg::GcFifoDepth (6) + Extra beats: the credits of every
 // beat in flight.
 // Paths cut: codes_ready_o comes from the input slice's registers, gc_valid_o / gc_data_o from the
@@ -47,6 +65,10 @@
 // cfg_width_i 1..MaxWidth, cfg_height_i 1..MaxHeight, cfg_disp_i 1..MaxDisp and, in compact mode,
 // cfg_grid_shift_i MinGridShift..6 and cfg_seg_shift_i 0..8 with ((D - 1) >> t) + 1 <= MaxSegs
 // and the segment rule; all quasi-static (they may change only while idle_o is high; asserted).
+// At every take (asserted, as sm::FrameConfig::validate): 1 <= frm_width, frm_x0 + frm_width <=
+// W, likewise y; 1 <= frm_planes, frm_first + frm_planes <= D; in compact mode no lane group may
+// straddle a segment (frm_first a multiple of P, or planes first .. first + planes - 1 in one
+// segment). roff_wr_row_i < MaxHeight.
 // Full-table entries may hold any value (the clamp handles points outside the image; the 256 px
 // margin is the table builder's rule); compact nodes must lie in the documented node ranges.
 `include "sm_assert.svh"

@@ -387,6 +387,15 @@ class RtlGc : public Unit {
     m_->cfg_disp_i = static_cast<std::uint16_t>(D_);
     m_->cfg_grid_shift_i = static_cast<std::uint8_t>(ct != nullptr ? ct->grid_shift() : 0);
     m_->cfg_seg_shift_i = static_cast<std::uint8_t>(ct != nullptr ? ct->segment_shift() : 0);
+    // every frame whole: the full region, every plane, no row offset
+    sm::bits::clear(m_->cfg_step_i);
+    m_->frm_x0_i = 0;
+    m_->frm_y0_i = 0;
+    m_->frm_width_i = static_cast<std::uint16_t>(W_);
+    m_->frm_height_i = static_cast<std::uint16_t>(H_);
+    m_->frm_first_i = 0;
+    m_->frm_planes_i = static_cast<std::uint16_t>(D_);
+    m_->roff_wr_en_i = 0;
     m_->tbl_wr_en_i = 0;
     m_->codes_valid_i = 0;
     m_->gc_ready_i = 0;

@@ -31,7 +31,7 @@ struct GcScratch {
   std::vector<GcEntry> entries;
   std::vector<compact::Sample> samples;
   std::vector<GcEntry> moved;  ///< FrameSource: a region's entries moved by the row offset
-  int segment = -1;  ///< key of the cached samples: segment and base row
+  int segment = -1;            ///< key of the cached samples: segment and base row
   int y = -1;
 };
 
