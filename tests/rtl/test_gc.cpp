@@ -5,8 +5,11 @@
 // value), 2..6 cameras, 1, 3 and 8 lanes, disparity counts that are and are not multiples of the
 // lane count, odd and degenerate image sizes, random input gaps and output back-pressure,
 // back-to-back frames, run-time size changes on one table memory, the table write port, a reset in
-// mid-frame, the exact cycles-per-frame recurrence of the header without stalls, and a marker
-// assertion.
+// mid-frame, the exact cycles-per-frame recurrence of the header without stalls, a marker
+// assertion, and the per-frame configuration: a new random region, plane range and row offsets
+// every frame (offsets written while the previous frame runs), every beat against golden
+// sm::frame_samples and the cycles against the recurrence with each frame's matching time, and the
+// row-offset banks (a write shows at the next frame, no writes keep the offsets).
 //
 // Tables reach the model as the RTL sees them: one hex file per camera (one 8-digit word
 // {y16, x16} per line, docs/rtl.md address order) under SM_TEST_TMP, named by the plusargs

@@ -6,8 +6,9 @@
 // and one fitted to a real rig (sm::compact_report::fit), grid shifts 2..6, several segment
 // shifts, 3 cameras x 4 lanes and 2 cameras x 1 lane, random input gaps and output back-pressure,
 // back-to-back frames, run-time configuration changes with node memories loaded through the write
-// port, a reset in mid-frame, the exact cycles-per-frame recurrence of sm_gc.sv (Extra = 5), and
-// the segment-rule assertion.
+// port, a reset in mid-frame, the exact cycles-per-frame recurrence of sm_gc.sv (Extra = 5), the
+// segment-rule assertions (table and frame plane range), and the per-frame configuration as in
+// test_gc.cpp (random regions, plane ranges, offsets every frame; the row-offset banks).
 //
 // Node memories reach the model as the RTL sees them: one sm::lut_io::compact_hex file per camera
 // under SM_TEST_TMP, named by the plusargs +gc_compact_cam<c>=<file>.
