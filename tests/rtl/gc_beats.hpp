@@ -228,9 +228,9 @@ inline std::vector<std::int32_t> random_offsets(int h, std::mt19937& gen) {
 
 /// A random plan of n frames over a w x h image, a table of d planes and `cams` cameras: regions
 /// of 1 px, one row, one column, the whole image or anything between; plane ranges of 1 plane,
-/// all planes or any (last groups partial or not) for which first_ok(first, planes) holds; new
-/// row offsets for most frames, the previous ones kept for some (none written); one set of
-/// steps.
+/// all planes or any (last groups partial or not) for which first_ok(first, planes) holds (each
+/// region kind among the first 6 frames, each plane kind among the first 4, in random order); new
+/// row offsets for most frames, the previous ones kept for some (none written); one set of steps.
 inline FramePlan random_plan(int w, int h, int d, int cams, int n, std::mt19937& gen,
                              const std::function<bool(int, int)>& first_ok) {
   const auto rnd = [&gen](int lo, int hi) {
@@ -238,15 +238,18 @@ inline FramePlan random_plan(int w, int h, int d, int cams, int n, std::mt19937&
   };
   FramePlan p;
   const std::vector<sm::EpiStep> steps = random_steps(cams, gen);
+  std::vector<int> kinds{0, 1, 2, 3, 4, 5}, plane_kinds{0, 1, 2, 3};
+  std::shuffle(kinds.begin(), kinds.end(), gen);
+  std::shuffle(plane_kinds.begin(), plane_kinds.end(), gen);
   for (int f = 0; f < n; ++f) {
     sm::FrameConfig fc;
-    const int kind = rnd(0, 5);
+    const int kind = f < 6 ? kinds[sz(f)] : rnd(0, 5);
     fc.width = kind == 0 || kind == 2 ? 1 : kind == 3 ? w : rnd(1, w);
     fc.height = kind == 0 || kind == 1 ? 1 : kind == 3 ? h : rnd(1, h);
     fc.x0 = rnd(0, w - fc.width);
     fc.y0 = rnd(0, h - fc.height);
     do {
-      const int pk = rnd(0, 3);
+      const int pk = f < 4 ? plane_kinds[sz(f)] : rnd(0, 3);
       fc.first = pk == 2 ? 0 : rnd(0, d - 1);
       fc.planes = pk == 0 ? 1 : pk == 2 ? d : rnd(1, d - fc.first);
     } while (!first_ok(fc.first, fc.planes));
