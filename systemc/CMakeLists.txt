@@ -81,7 +81,8 @@ target_link_libraries(sm_board_sc PUBLIC sm_board_rtl PkgConfig::SYSTEMC PRIVATE
 target_sources(stereomachine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_simulate.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_sweep.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_spec.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_results.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_jobs.cpp
-               ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_quality.cpp)
+               ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_quality.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/app/detect_board.cpp)
 target_include_directories(stereomachine PRIVATE ${PROJECT_SOURCE_DIR}/sw/app)
 target_link_libraries(stereomachine PRIVATE sm_board_sc)
 

@@ -7,6 +7,7 @@
 #include "check.hpp"
 #include "rows.hpp"
 #include "sm/golden/pipeline.hpp"
+#include "sm/golden/frame_config.hpp"
 #include "sm/golden/table_source.hpp"
 
 namespace sm {
@@ -94,14 +95,15 @@ void check_inputs(const PipelineParams& p, const std::vector<Image<Px>>& cams) {
 template <typename Px>
 Image<MinFindOut> run_front_match(const PipelineConfig& config, const GcSource& source,
                                   const std::vector<Image<Px>>& cams, int threads,
-                                  PipelineTrace* trace) {
+                                  PipelineTrace* trace, const FrameConfig* fc = nullptr) {
   check_threads(threads);
   check_inputs(config.params, cams);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   std::vector<GreyImage> codes = front(config, cams, threads, trace);
   const auto t1 = Clock::now();
-  Image<MinFindOut> out = match(config.params, source, codes, threads);
+  Image<MinFindOut> out = fc != nullptr ? match_frame(config.params, source, codes, *fc, threads)
+                                        : match(config.params, source, codes, threads);
   const auto t2 = Clock::now();
   if (trace != nullptr) {
     trace->front_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
@@ -133,6 +135,12 @@ Image<MinFindOut> run_pipeline(const PipelineConfig& config, const GcSource& sou
                                const std::vector<GreyImage>& cameras, int threads,
                                PipelineTrace* trace) {
   return run_front_match(config, source, cameras, threads, trace);
+}
+
+Image<MinFindOut> run_pipeline(const PipelineConfig& config, const GcSource& source,
+                               const std::vector<RgbImage>& cameras, const FrameConfig& fc,
+                               int threads, PipelineTrace* trace) {
+  return run_front_match(config, source, cameras, threads, trace, &fc);
 }
 
 }  // namespace sm

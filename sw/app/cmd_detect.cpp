@@ -15,11 +15,13 @@
 #include <vector>
 
 #include "command.hpp"
+#include "frame_rate_hook.hpp"
 #include "sm/sw/highway.hpp"
 #include "sm/sw/io.hpp"
 #include "sm/sw/obstacle.hpp"
 #include "sm/sw/output.hpp"
 #include "sm/sw/road_profile.hpp"
+#include "sm/sw/track.hpp"
 #include "sm/sw/text.hpp"
 
 namespace {
@@ -103,6 +105,14 @@ struct DetectCliOptions {
   int disparities = 48;
   int below_px = 8;  // --adaptive: 16 unless given
   bool adaptive = false;
+  // tracking mode (sm::track) and the board behind the machine
+  bool track = false;
+  int track_margin = 24;
+  double track_grow = 0.5;
+  int track_planes_margin = 2;
+  int track_full_every = 10;
+  double track_lateral_m = 1.8;
+  std::string board;  // used only when given
   int window = 7;
   bool no_subpixel = false;
   // detector
@@ -251,6 +261,11 @@ void check_combinations(const DetectCliOptions& o, const Given& given) {
   } else {
     given.refuse({"--below"}, "needs --table road");
   }
+  if (!o.track) {
+    given.refuse({"--track-margin", "--track-grow", "--track-planes-margin", "--track-full-every",
+                  "--track-lateral"},
+                 "needs --track");
+  }
   if (o.window % 2 == 0) {
     throw InputError("--window = " + std::to_string(o.window) +
                      " is not odd (the SSAD window "
@@ -286,6 +301,7 @@ struct Setup {
   json input;
   int frames = 1;
   bool adaptive = false;
+  sm::track::Options topt;
 };
 
 void detector_options(const DetectCliOptions& o, const Given& given, Setup& s) {
@@ -312,6 +328,12 @@ void detector_options(const DetectCliOptions& o, const Given& given, Setup& s) {
   s.ms.window = o.window;
   s.ms.subpixel = !o.no_subpixel;
   s.ms.validate();
+  s.topt.margin_px = o.track_margin;
+  s.topt.grow = o.track_grow;
+  s.topt.plane_margin = o.track_planes_margin;
+  s.topt.full_every = o.track_full_every;
+  s.topt.max_lateral_m = o.track_lateral_m;
+  s.topt.validate();
 }
 
 json grades_json(const std::vector<sm::highway::GradeChange>& grades) {
@@ -413,6 +435,7 @@ struct Totals {
   int blind = 0, visible = 0, detected = 0, false_obstacles = 0, structure = 0, duplicates = 0;
   int clear = 0;         ///< frames not blind and without a false obstacle
   int profile_lost = 0;  ///< --adaptive: frames whose road profile was not found
+  int tracking = 0;      ///< --track: frames matched in a region around the tracked obstacle
   double abs_range_error = 0.0, max_range_error = 0.0, post_ms = 0.0;
 };
 
@@ -468,21 +491,78 @@ void adaptive_update(sm::road::RoadTracker& tracker, const sm::highway::Processe
 }
 
 /// One frame: process, score (scene), print, stage its pictures; returns its JSON.
+/// \brief The DSP's loops of a run: the road profile (--adaptive), the tracked obstacle
+/// (--track) with the road of the last whole frame, and every frame's configuration.
+struct Loops {
+  sm::road::RoadTracker* road = nullptr;
+  sm::track::Tracker* track = nullptr;
+  std::vector<double> last_road;         ///< road disparity per row of the last whole frame
+  sm::road::Profile last_profile;        ///< its profile
+  std::vector<sm::FrameConfig> configs;  ///< what the gc matched, frame by frame
+};
+
+/// The last whole frame's road profile moved by `shift` px of disparity (a pitch change):
+/// d = s (y - horizon) + residual moves the horizon by -shift / s.
+sm::road::Profile moved_profile(sm::road::Profile p, double shift) {
+  for (double& d : p.disp) {
+    if (std::isfinite(d)) d += shift;
+  }
+  p.horizon_row -= shift / p.slope;
+  return p;
+}
+
+/// --track: the frame's configuration, its JSON, and the next one from its detection.
+void track_update(const sm::highway::Processed& p, const sm::highway::Machine& machine,
+                  const Setup& s, Loops& loops, json& fj) {
+  const sm::FrameConfig& fc = machine.frame();
+  fj["tracking"] = {{"mode", sm::track::to_string(loops.track->mode())},
+                    {"region", {fc.x0, fc.y0, fc.width, fc.height}},
+                    {"planes", {fc.first, fc.planes}}};
+  if (loops.track->mode() == sm::track::Mode::kFull) {  // the road for the tracking frames
+    sm::road::ProfileOptions po;
+    po.min_confidence = s.dopt.min_confidence;
+    loops.last_profile = p.profile ? *p.profile
+                                   : sm::road::estimate(p.disparity, p.confidence.combined,
+                                                        machine.row_base16(), fc.planes, po);
+    loops.last_road = loops.last_profile.road_disparity();
+  }
+  loops.track->update(p.detection, p.disparity, machine.row_base16());
+  fj["tracking"]["next"] = {{"mode", sm::track::to_string(loops.track->mode())},
+                            {"reason", loops.track->reason()}};
+}
+
 json run_frame(const DetectCliOptions& o, const Setup& s, sm::highway::Machine& machine,
-               sm::road::RoadTracker* tracker, int f, sm::io::OutputTransaction& out, Totals& t) {
+               Loops& loops, int f, sm::io::OutputTransaction& out, Totals& t) {
   sm::highway::Frame frame;
   if (s.use_scene) frame = sm::highway::render_frame(s.spec, f);
   json adaptive;
   sm::obstacle::Geometry geo;
+  sm::road::RoadTracker* tracker = loops.road;
+  const bool tracking = loops.track != nullptr && loops.track->mode() == sm::track::Mode::kTracking;
+  if (loops.track != nullptr) machine.program_frame(loops.track->next());
   if (tracker != nullptr) {
     machine.program_rows(tracker->offsets());
     geo = tracker->geometry();
     adaptive = {{"offsets", sm::road::to_string(tracker->state())}};
   }
+  loops.configs.push_back(machine.frame());
   const sm::highway::Processed p =
       machine.process(s.use_scene ? frame.views.images : s.cams, s.dopt, s.ropt, o.method,
-                      tracker != nullptr ? &geo : nullptr);
-  if (tracker != nullptr) adaptive_update(*tracker, p, machine.geometry(), adaptive, t);
+                      tracker != nullptr ? &geo : nullptr, tracking ? &loops.last_road : nullptr);
+  // the road profile is read from whole frames; a tracking frame gives the last one moved by
+  // the pitch change it measured
+  if (tracker != nullptr && !tracking) {
+    adaptive_update(*tracker, p, machine.geometry(), adaptive, t);
+  } else if (tracker != nullptr && p.road_shift_px && loops.last_profile.found) {
+    tracker->update(moved_profile(loops.last_profile, *p.road_shift_px));
+    adaptive["road_moved_px"] = *p.road_shift_px;
+    adaptive["next_offsets"] = sm::road::to_string(tracker->state());
+  } else if (tracker != nullptr) {
+    adaptive["next_offsets"] = "held (tracking frame without a road measure)";
+  }
+  json track_json;
+  if (loops.track != nullptr) track_update(p, machine, s, loops, track_json);
+  t.tracking += tracking;
   const sm::obstacle::Detection& det = p.detection;
   t.post_ms += p.post_ms;
   sm::highway::FrameScore sc;
@@ -500,6 +580,7 @@ json run_frame(const DetectCliOptions& o, const Setup& s, sm::highway::Machine& 
   json fj = sm::obstacle::to_json(det);
   fj["frame"] = f;
   if (tracker != nullptr) fj["adaptive"] = adaptive;
+  if (loops.track != nullptr) fj["tracking"] = track_json["tracking"];
   fj["timings_ms"] = {{"pipeline", p.pipeline_ms}, {"post", p.post_ms}};
   fj["outputs"] = {{"obstacles", stem + "_obstacles.png"},
                    {"confidence", stem + "_confidence.png"},
@@ -534,6 +615,7 @@ json summary(const Setup& s, const Totals& t) {
   const double frames = s.frames;
   json j{{"frames", s.frames}, {"blind_frames", t.blind}, {"mean_post_ms", t.post_ms / frames}};
   if (s.adaptive) j["profile_lost_frames"] = t.profile_lost;
+  j["tracking_frames"] = t.tracking;
   if (!s.use_scene) return j;
   j["visible"] = t.visible;
   j["detected"] = t.detected;
@@ -573,6 +655,12 @@ json summary(const Setup& s, const Totals& t) {
   return j;
 }
 
+/// The machine a --board must match.
+sm::cli::BoardMachine board_machine(const sm::highway::Machine& m) {
+  const sm::PipelineParams& p = m.config().params;
+  return {p.num_cameras, p.width, p.height, p.disparities, p.window};
+}
+
 int cmd_detect(const DetectCliOptions& o, const Given& given) {
   // ---- gather and check every input before anything is written
   check_combinations(o, given);
@@ -591,6 +679,14 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
                                      ? sm::highway::Machine(s.spec.rig, s.ms)
                                      : sm::highway::Machine(s.cams[0].width(), s.cams[0].height(),
                                                             baselines, geo, s.ms, o.min_disparity);
+
+  if (given("--board")) {
+    if (!sm::cli::frame_rate_hook().check) {
+      throw InputError("--board = '" + o.board +
+                       "': this build has no board models (configure with SystemC)");
+    }
+    sm::cli::frame_rate_hook().check(o.board, board_machine(machine));
+  }
 
   // ---- compute every frame, staging each file; all are renamed only when all are written (an
   // error or exception rolls back: the staged files and the directories made are removed)
@@ -612,8 +708,26 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
     tracker = std::make_unique<sm::road::RoadTracker>(machine.geometry(),
                                                       machine.config().params.height, to);
   }
+  const sm::PipelineParams& mp = machine.config().params;
+  std::unique_ptr<sm::track::Tracker> track;
+  if (o.track)
+    track = std::make_unique<sm::track::Tracker>(mp.width, mp.height, mp.disparities, s.topt);
+  Loops loops{tracker.get(), track.get(), {}, {}};
   for (int f = 0; f < s.frames; ++f) {
-    frames_json.push_back(run_frame(o, s, machine, tracker.get(), f, out, t));
+    frames_json.push_back(run_frame(o, s, machine, loops, f, out, t));
+  }
+  json simulated = nullptr;
+  if (given("--board")) {
+    std::printf("  simulating the %d frames' configurations on board %s\n", s.frames,
+                o.board.c_str());
+    simulated = sm::cli::frame_rate_hook().run(o.board, board_machine(machine), loops.configs);
+    const json& per = simulated["fps_per_frame"];
+    for (std::size_t f = 0; f < per.size(); ++f) frames_json[f]["simulated_fps"] = per[f];
+    if (simulated["mean_fps"].is_number()) {
+      std::printf("  simulated frame rate %.1f frames/s (mean over frames 1..%d; limit %s)\n",
+                  simulated["mean_fps"].get<double>(), s.frames - 1,
+                  simulated["limit"].get<std::string>().c_str());
+    }
   }
   json report{
       {"tool", "stereomachine detect"},
@@ -640,6 +754,9 @@ int cmd_detect(const DetectCliOptions& o, const Given& given) {
         {"min_road_seen", o.min_road_seen}}},
       {"frames", frames_json}};
   report["summary"] = summary(s, t);
+  report["summary"]["mean_simulated_fps"] =
+      simulated.is_null() ? json(nullptr) : simulated["mean_fps"];
+  report["simulated"] = simulated.is_null() ? json("not simulated: no --board given") : simulated;
   const std::string f_json = (fs::path(o.out_dir) / (o.prefix + "_obstacles.json")).string();
   out.add(f_json, report.dump(2) + "\n");
   out.commit();
@@ -740,6 +857,29 @@ void add_options(CLI::App& sub, DetectCliOptions& r) {
                "frame's row offsets (plane k at row y searches offset(y) + k) from it, the pitch "
                "predicted one frame ahead; --below planes stay under the predicted road (default "
                "16)");
+  sub.add_flag("--track", r.track,
+               "tracking mode: after a frame with an obstacle the machine matches only a region "
+               "around the nearest one and the planes it spans (docs/postprocessing.md "
+               "\"Tracking\"); the whole frame again when it is lost and every "
+               "--track-full-every frames");
+  number(sub, "--track-margin", r.track_margin,
+         "tracking: px the region extends the obstacle's box", {0, 2048}, "px");
+  number(sub, "--track-grow", r.track_grow,
+         "tracking: and this share of the box's size on every side", {0, 10});
+  number(sub, "--track-planes-margin", r.track_planes_margin,
+         "tracking: disparity searched beyond the obstacle's on both sides, at every row of the "
+         "region",
+         {1, 256}, "px");
+  number(sub, "--track-full-every", r.track_full_every,
+         "tracking: every Nth frame is whole (new obstacles, the road); 0: only after a loss",
+         {0, 100000});
+  number(sub, "--track-lateral", r.track_lateral_m,
+         "tracking: the tracked obstacle is the nearest within this distance of the vehicle's "
+         "axis",
+         {0.01, 100}, "m");
+  word(sub, "--board", r.board,
+       "board file (configs/*.yaml) of the machine: every frame's configuration runs on its "
+       "cycle models and the simulated frame rate per frame and its mean are reported");
   sub.add_flag("--no-subpixel", r.no_subpixel, "integer disparities");
   word(sub, "--method", r.method,
        "detector: 'plane' (Hough ground plane, Williamson (1997)), 'rows' (row accumulation, "

@@ -526,16 +526,41 @@ Machine::Machine(int width, int height, const std::vector<lut::Baseline>& baseli
                              spec_.below_px)
           : rectified_road_table(width, height, baselines_, spec_.disparities, min_disparity);
   config_ = PipelineConfig::make(p, std::move(t.table));
-  row_base16_ = std::move(t.row_base16);
+  table_base16_ = std::move(t.row_base16);
+  row_base16_ = table_base16_;
   width_ = width;
   height_ = height;
+  min_disparity_ = min_disparity;
+  table_kind_ = spec_.table;
+  frame_ = FrameConfig::whole(width, height, spec_.disparities);
 }
 
 void Machine::program_rows(std::vector<std::int32_t> row_base16) {
-  RoadTable t =
-      row_offset_table(width_, height_, baselines_, spec_.disparities, std::move(row_base16));
-  config_ = PipelineConfig::make(config_.params, std::move(t.table));
-  row_base16_ = std::move(t.row_base16);
+  if (table_kind_ != TableKind::kRectified || min_disparity_ != 0) {
+    // the row-offset machine: one rectified table from disparity 0, loaded once
+    RoadTable t = rectified_road_table(width_, height_, baselines_, spec_.disparities, 0);
+    config_ = PipelineConfig::make(config_.params, std::move(t.table));
+    table_base16_ = std::move(t.row_base16);
+    table_kind_ = TableKind::kRectified;
+    min_disparity_ = 0;
+  }
+  FrameConfig fc = frame_;
+  fc.row_offset16 = std::move(row_base16);
+  program_frame(std::move(fc));
+}
+
+void Machine::program_frame(FrameConfig fc) {
+  fc.steps.clear();
+  for (const lut::Baseline& b : baselines_) {
+    fc.steps.push_back({epi_step_of(b.bx, "baseline bx"), epi_step_of(b.by, "baseline by")});
+  }
+  fc.validate(width_, height_, spec_.disparities, static_cast<int>(baselines_.size()) + 1);
+  std::vector<std::int32_t> base(table_base16_);
+  for (std::size_t y = 0; y < base.size(); ++y) {
+    base[y] += fc.offset16(static_cast<int>(y)) + limits::kSubpix * fc.first;
+  }
+  frame_ = std::move(fc);
+  row_base16_ = std::move(base);
 }
 
 confidence::Options Machine::confidence_options() const {
@@ -547,10 +572,62 @@ confidence::Options Machine::confidence_options() const {
   return o;
 }
 
+namespace {
+
+/// The region fc of `img`.
+Image<float> crop(const Image<float>& img, const FrameConfig& fc) {
+  Image<float> out(fc.width, fc.height);
+  for (int j = 0; j < fc.height; ++j) {
+    const float* src = img.row(fc.y0 + j) + fc.x0;
+    std::copy(src, src + fc.width, out.row(j));
+  }
+  return out;
+}
+
+/// `region` (fc.width x fc.height) written into `into` at (fc.x0, fc.y0).
+Image<float> paste(const Image<float>& region, const FrameConfig& fc, Image<float> into) {
+  if (region.same_size(into)) return region;
+  for (int j = 0; j < fc.height; ++j) {
+    std::copy(region.row(j), region.row(j) + fc.width, into.row(fc.y0 + j) + fc.x0);
+  }
+  return into;
+}
+
+/// The road of the last whole frame moved to this frame: a pitch change since moves the road's
+/// disparity by about the same amount at every row (d = s (y - horizon)), so the road is moved by
+/// the median over the region's rows of (the row's median disparity - the road's), rows with at
+/// least 8 disparities where the road is known; unchanged when no row qualifies.
+std::vector<double> road_in_region(const Image<float>& disp, const FrameConfig& fc,
+                                   std::vector<double> road, std::optional<double>& moved) {
+  std::vector<double> shifts;
+  std::vector<float> v;
+  for (int y = fc.y0; y < fc.y0 + fc.height; ++y) {
+    const double r = road[static_cast<std::size_t>(y)];
+    if (!std::isfinite(r)) continue;
+    v.clear();
+    for (int x = fc.x0; x < fc.x0 + fc.width; ++x) {
+      if (disp.at(x, y) != obstacle::kNoDisparity) v.push_back(disp.at(x, y));
+    }
+    if (v.size() < 8) continue;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    shifts.push_back(v[v.size() / 2] - r);
+  }
+  if (shifts.empty()) return road;
+  std::nth_element(shifts.begin(), shifts.begin() + static_cast<long>(shifts.size() / 2),
+                   shifts.end());
+  const double shift = shifts[shifts.size() / 2];
+  for (double& r : road) r += shift;
+  moved = shift;
+  return road;
+}
+
+}  // namespace
+
 Processed Machine::process(const std::vector<RgbImage>& cameras,
                            const obstacle::DetectOptions& plane_opt,
                            const obstacle::RowOptions& row_opt, const std::string& method,
-                           const obstacle::Geometry* geometry) const {
+                           const obstacle::Geometry* geometry,
+                           const std::vector<double>* tracking_road) const {
   if (method != "plane" && method != "rows" && method != "profile") {
     throw std::invalid_argument("method = '" + method + "' is not one of plane, rows, profile");
   }
@@ -561,19 +638,47 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
   Processed out;
   PipelineTrace trace;
   const auto t0 = Clock::now();
-  out.mf = run_pipeline(config_, cameras, &trace);
+  const FrameConfig& fc = frame_;
+  const bool whole = fc.x0 == 0 && fc.y0 == 0 && fc.width == width_ && fc.height == height_;
+  out.mf = run_pipeline(config_, FullTableSource(&config_.table), cameras, fc, 1, &trace);
   const auto t1 = Clock::now();
   out.base = std::move(trace.grey[0]);
-  out.disparity = obstacle::disparity_px(out.mf, row_base16_, spec_.subpixel);
   const confidence::Options co = confidence_options();
   out.confidence.texture = confidence::texture(out.base, co);
-  out.confidence.combined = confidence::combined(out.mf, out.confidence.texture, co);
+  if (whole) {
+    out.disparity = obstacle::disparity_px(out.mf, row_base16_, spec_.subpixel);
+    out.confidence.combined = confidence::combined(out.mf, out.confidence.texture, co);
+  } else {  // the region's results in the whole image; outside it nothing is matched
+    const std::vector<std::int32_t> rows(row_base16_.begin() + fc.y0,
+                                         row_base16_.begin() + fc.y0 + fc.height);
+    Image<float> d = obstacle::disparity_px(out.mf, rows, spec_.subpixel);
+    if (fc.planes < spec_.disparities) {  // a narrowed range: a minimum on its first or last
+      for (std::size_t i = 0; i < d.pixels().size(); ++i) {  // plane may lie beyond the range
+        const int k = out.mf.data()[i].disp;
+        if (k == 0 || k == fc.planes - 1) d.data()[i] = obstacle::kNoDisparity;
+      }
+    }
+    out.disparity = paste(d, fc, Image<float>(width_, height_, obstacle::kNoDisparity));
+    out.confidence.combined =
+        paste(confidence::combined(out.mf, crop(out.confidence.texture, fc), co), fc,
+              Image<float>(width_, height_, 0.0f));
+  }
   const obstacle::Geometry& geo = geometry != nullptr ? *geometry : geometry_;
-  if (method == "profile") {
+  if (tracking_road != nullptr) {
+    obstacle::DetectOptions o = plane_opt;
+    o.min_road_seen = 0.0;  // the region holds little road by design
+    out.detection = obstacle::detect_profile(
+        out.disparity, out.confidence.combined, geo,
+        road_in_region(out.disparity, fc, *tracking_road, out.road_shift_px), o);
+    out.detection.tracking = true;
+    out.detection.free_range_m.assign(out.detection.free_range_m.size(), std::nullopt);
+    std::fill(out.detection.free_space.data(),
+              out.detection.free_space.data() + out.detection.free_space.size(), 0);
+  } else if (method == "profile") {
     road::ProfileOptions po;
     po.min_confidence = plane_opt.min_confidence;
     out.profile =
-        road::estimate(out.disparity, out.confidence.combined, row_base16_, spec_.disparities, po);
+        road::estimate(out.disparity, out.confidence.combined, row_base16_, frame_.planes, po);
     out.detection = obstacle::detect_profile(out.disparity, out.confidence.combined, geo,
                                              out.profile->road_disparity(), plane_opt);
     if (!out.profile->found) out.detection.blind_reason = out.profile->reason;
@@ -584,8 +689,10 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
             : obstacle::detect_rows(out.disparity, out.confidence.combined, geo, row_opt);
   }
   const auto t2 = Clock::now();
-  out.confidence.sharpness = confidence::sharpness(out.mf);
-  out.confidence.peak_ratio = confidence::peak_ratio(out.mf);
+  out.confidence.sharpness =
+      paste(confidence::sharpness(out.mf), fc, Image<float>(width_, height_, 0.0f));
+  out.confidence.peak_ratio =
+      paste(confidence::peak_ratio(out.mf), fc, Image<float>(width_, height_, 0.0f));
   out.pipeline_ms = ms(t0, t1);
   out.post_ms = ms(t1, t2);
   return out;

@@ -21,6 +21,7 @@ TEST_CASE("cycle models agree with the Verilated RTL", "[sc][rtl]") {
 #else
 
 #include <algorithm>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <random>
@@ -403,9 +404,27 @@ class RtlGc : public Unit {
     ins_ = {{"in", &in}};
     out_ = &out;
   }
+  /// A new frame configuration every frame: frame f uses plan[f mod n] (the epipolar steps of
+  /// plan[0]); the frame configuration is presented until frm_take_o and each frame's row
+  /// offsets are written (one row per cycle) while the frame before it runs. The samples are
+  /// checked against sm::frame_samples of each configuration.
+  void use_frames(std::vector<sm::FrameConfig> plan) {
+    plan_ = std::move(plan);
+    for (const sm::FrameConfig& fc : plan_) {
+      expect_.push_back(sm::frame_samples(data_.table(), data_.codes(), fc));
+    }
+    for (int c = 1; c < N_; ++c) {
+      const sm::EpiStep e = plan_.front().step(c);
+      put(m_->cfg_step_i, 32 * (c - 1), 16, std::uint16_t(e.ex));
+      put(m_->cfg_step_i, 32 * (c - 1) + 16, 16, std::uint16_t(e.ey));
+    }
+    queue_offsets(0);
+    frame_dims(0);
+  }
   void tick(std::uint64_t) override {
     const bool valid = in.Valid();
     const bool oready = out.Ready();
+    if (!plan_.empty()) drive_frame();
     if (valid) {
       const Beat& b = in.Peek();
       // codes beat: one marker pair above the codes of every camera (sm::beats::joint_bits)
@@ -421,8 +440,10 @@ class RtlGc : public Unit {
     const bool fire_in = valid && m_->codes_ready_o;
     if (m_->gc_valid_o && oready) out.PushNB(take());
     if (fire_in) in.Pop();
+    const bool take_cfg = !plan_.empty() && m_->frm_take_o;
     m_->clk_i = 1;
     m_->eval();
+    if (take_cfg) queue_offsets(++takes_);  // the next frame's offsets, while this one runs
     mark(fire_in, valid && !fire_in);
   }
   ~RtlGc() override { m_->final(); }
@@ -442,11 +463,15 @@ class RtlGc : public Unit {
     b.sof = static_cast<std::uint8_t>(m.sof);
     b.eol = static_cast<std::uint8_t>(m.eol);
     b.eop = static_cast<std::uint8_t>(m.eop);
-    if (get(p, S, kSamp) != data_.base_sample(x_, y_)) ++bad;
+    const auto* ex = plan_.empty() ? nullptr : &expect_[frame_ % expect_.size()];
+    const auto base = ex ? (*ex)[0][0].at(x_, y_) : data_.base_sample(x_, y_);
+    if (get(p, S, kSamp) != base) ++bad;
     for (int l = 0; l < P_; ++l) {
       const int d = g_ * P_ + l;
       for (int c = 1; c < N_; ++c) {
-        const std::uint64_t want = d < D_ ? data_.sample(c, d, x_, y_) : 0;
+        std::uint64_t want = 0;
+        if (d < D_)
+          want = ex ? (*ex)[std::size_t(c)][std::size_t(d)].at(x_, y_) : data_.sample(c, d, x_, y_);
         if (get(p, kSamp * (l * (N_ - 1) + c - 1), kSamp) != want) ++bad;
       }
     }
@@ -454,11 +479,44 @@ class RtlGc : public Unit {
       g_ = 0;
       if (++x_ == W_) {
         x_ = 0;
-        if (++y_ == H_) y_ = 0, ++frame_;
+        if (++y_ == H_) {
+          y_ = 0, ++frame_;
+          if (!plan_.empty()) frame_dims(frame_);
+        }
       }
     }
     return b;
   }
+  /// The output stream's size of frame f.
+  void frame_dims(std::uint32_t f) {
+    const sm::FrameConfig& fc = plan_[f % plan_.size()];
+    W_ = fc.width, H_ = fc.height, D_ = fc.planes, G_ = (D_ + P_ - 1) / P_;
+  }
+  /// Rows of frame f's offsets, written one per cycle from the next.
+  void queue_offsets(std::uint32_t f) {
+    const sm::FrameConfig& fc = plan_[f % plan_.size()];
+    for (int y = 0; y < data_.height(); ++y) writes_.push_back({y, fc.offset16(y)});
+  }
+  /// The configuration of the next frame to be taken and one offset write.
+  void drive_frame() {
+    const sm::FrameConfig& fc = plan_[takes_ % plan_.size()];
+    m_->frm_x0_i = static_cast<std::uint16_t>(fc.x0);
+    m_->frm_y0_i = static_cast<std::uint16_t>(fc.y0);
+    m_->frm_width_i = static_cast<std::uint16_t>(fc.width);
+    m_->frm_height_i = static_cast<std::uint16_t>(fc.height);
+    m_->frm_first_i = static_cast<std::uint16_t>(fc.first);
+    m_->frm_planes_i = static_cast<std::uint16_t>(fc.planes);
+    m_->roff_wr_en_i = !writes_.empty();
+    if (!writes_.empty()) {
+      m_->roff_wr_row_i = static_cast<std::uint16_t>(writes_.front().first);
+      m_->roff_wr_data_i = static_cast<std::uint16_t>(writes_.front().second);
+      writes_.pop_front();
+    }
+  }
+  std::vector<sm::FrameConfig> plan_;
+  std::vector<std::vector<std::vector<sm::GreyImage> > > expect_;
+  std::deque<std::pair<int, std::int32_t> > writes_;
+  std::uint32_t takes_ = 0;
   const FrameData& data_;
   int P_, N_, W_, H_, D_, G_;
   std::unique_ptr<VerilatedContext> ctx_;
@@ -501,35 +559,110 @@ void gc_agree(const Board& b, const Slot& s, const FrameData& data, std::unique_
 
 }  // namespace
 
+/// One of the four Verilated sm_gc models (set 0..3: (cameras, lanes) = (2, 1), (6, 1), (3, 3),
+/// (6, 8)) on 13 x 9 px, 12 disparities, a random frame with sub-pixel baselines on both axes.
+struct GcCase {
+  int cams, lanes;
+  Board b;
+  Slot s;
+  FrameData data;
+  GcCase(int set, std::uint32_t salt)
+      : cams(set == 0   ? 2
+             : set == 1 ? 6
+             : set == 2 ? 3
+                        : 6),
+        lanes(set == 0   ? 1
+              : set == 1 ? 1
+              : set == 2 ? 3
+                         : 8),
+        b(unit_board(cams, 13, 9, 12, 1)),
+        s(gc_slot(lanes, 12, 9, false)),
+        data(random_frame(
+            b, Catch::rngSeed() + salt,
+            [](std::mt19937& gen) { return static_cast<std::uint8_t>(gen() & 255); },
+            [](int c) {
+              return sm::lut::Baseline{0.37 * c, c % 2 ? 0.21 : -0.13};
+            })) {}
+  /// The Verilated model of the set, `setup` applied to it; `bad` points to its mismatch count.
+  template <typename Setup>
+  std::unique_ptr<Unit> rtl(int set, const std::string& tag, const int*& bad, Setup setup) const {
+    std::unique_ptr<Unit> u;
+    auto make = [&](auto* r) {
+      setup(*r);
+      bad = &r->bad;
+      u.reset(r);
+    };
+    if (set == 0) make(new RtlGc<Vsm_gc_n2_p1>(data, lanes, tag));
+    if (set == 1) make(new RtlGc<Vsm_gc_n6_p1>(data, lanes, tag));
+    if (set == 2) make(new RtlGc<Vsm_gc_n3_p3>(data, lanes, tag));
+    if (set == 3) make(new RtlGc<Vsm_gc_n6_p8>(data, lanes, tag));
+    return u;
+  }
+};
+
 TEST_CASE("geometry-compensation model agrees with the Verilated sm_gc", "[sc][rtl]") {
   const int set = GENERATE(0, 1, 2, 3);
   const double p_go = GENERATE(1.0, 0.6);
-  const int cams = set == 0 ? 2 : set == 1 ? 6 : set == 2 ? 3 : 6;
-  const int lanes = set == 0 ? 1 : set == 1 ? 1 : set == 2 ? 3 : 8;
-  const int W = 13, H = 9, D = 12, frames = 3;
-  INFO("cameras " << cams << ", lanes " << lanes << ", p_go " << p_go);
-  const Board b = unit_board(cams, W, H, D, 1);
-  const Slot s = gc_slot(lanes, D, H, false);
-  // sub-pixel baselines, both axes
-  const FrameData data = random_frame(
-      b, Catch::rngSeed() + 11,
-      [](std::mt19937& gen) { return static_cast<std::uint8_t>(gen() & 255); },
-      [](int c) {
-        return sm::lut::Baseline{0.37 * c, c % 2 ? 0.21 : -0.13};
-      });
+  const GcCase g(set, 11);
+  INFO("cameras " << g.cams << ", lanes " << g.lanes << ", p_go " << p_go);
   const std::uint32_t seed = Catch::rngSeed() * 13 + static_cast<std::uint32_t>(set);
-  std::unique_ptr<Unit> rtl_unit;
-  RtlGc<Vsm_gc_n2_p1>* r0 = nullptr;
-  RtlGc<Vsm_gc_n6_p1>* r1 = nullptr;
-  RtlGc<Vsm_gc_n3_p3>* r2 = nullptr;
-  RtlGc<Vsm_gc_n6_p8>* r3 = nullptr;
-  const std::string tag = std::to_string(set);
-  if (set == 0) rtl_unit.reset(r0 = new RtlGc<Vsm_gc_n2_p1>(data, lanes, tag));
-  if (set == 1) rtl_unit.reset(r1 = new RtlGc<Vsm_gc_n6_p1>(data, lanes, tag));
-  if (set == 2) rtl_unit.reset(r2 = new RtlGc<Vsm_gc_n3_p3>(data, lanes, tag));
-  if (set == 3) rtl_unit.reset(r3 = new RtlGc<Vsm_gc_n6_p8>(data, lanes, tag));
-  const int* bad = r0 ? &r0->bad : r1 ? &r1->bad : r2 ? &r2->bad : &r3->bad;
-  gc_agree(b, s, data, std::move(rtl_unit), bad, frames, seed, p_go);
+  const int* bad = nullptr;
+  std::unique_ptr<Unit> rtl_unit = g.rtl(set, std::to_string(set), bad, [](auto&) {});
+  gc_agree(g.b, g.s, g.data, std::move(rtl_unit), bad, 3, seed, p_go);
+}
+
+// A new frame configuration every frame (region, plane range, row offsets along sub-pixel
+// epipolar steps) on GcModel (its FramePlan) and on sm_gc (frm_* ports, the row-offset memory
+// written while the previous frame runs), under random back-pressure: the same beats in the same
+// cycles, every sample equal to sm::frame_samples of its frame's configuration.
+TEST_CASE("gc model agrees with the Verilated sm_gc under a new configuration every frame",
+          "[sc][rtl][schedule]") {
+  const int set = GENERATE(0, 1, 2, 3);
+  const double p_go = GENERATE(1.0, 0.6);
+  const GcCase g(set, 17);
+  const int W = 13, H = 9, D = 12, frames = 6, cams = g.cams, lanes = g.lanes;
+  INFO("cameras " << cams << ", lanes " << lanes << ", p_go " << p_go);
+  std::mt19937 gen(Catch::rngSeed() * 7 + static_cast<std::uint32_t>(set));
+  auto pick = [&gen](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(gen); };
+  std::vector<sm::FrameConfig> plan;
+  std::vector<sm::EpiStep> steps;
+  for (int c = 1; c < cams; ++c) {
+    steps.push_back({static_cast<std::int16_t>(pick(-9000, 9000)),
+                     static_cast<std::int16_t>(pick(-5000, 5000))});
+  }
+  while (static_cast<int>(plan.size()) < frames) {
+    sm::FrameConfig fc = sm::FrameConfig::whole(W, H, D);
+    if (!plan.empty()) {  // frame 0 whole; the others any region and range of >= H + 2 beats
+      fc.x0 = pick(0, W - 1), fc.y0 = pick(0, H - 1);
+      fc.width = pick(1, W - fc.x0), fc.height = pick(1, H - fc.y0);
+      fc.first = pick(0, D - 1), fc.planes = pick(1, D - fc.first);
+      if (fc.width * fc.height * ((fc.planes + lanes - 1) / lanes) < H + 2) continue;
+    }
+    for (int y = 0; y < H; ++y) fc.row_offset16.push_back(pick(0, 16 * 8));
+    fc.steps = steps;
+    plan.push_back(fc);
+  }
+  FramePlan fp;
+  std::size_t want = 0;
+  for (const sm::FrameConfig& fc : plan) {
+    fp.entries.push_back({fc.width, fc.height, fc.planes, &g.data});
+    want += std::size_t(fc.width) * fc.height * std::size_t((fc.planes + lanes - 1) / lanes);
+  }
+  const std::vector<Beat> beats = pixel_beats(frames, W, H, cams, [&](int c, int x, int y) {
+    return g.data.codes()[static_cast<std::size_t>(c)].at(x, y);
+  });
+  const int* bad = nullptr;
+  std::unique_ptr<Unit> rtl_unit =
+      g.rtl(set, "f" + std::to_string(set), bad, [&](auto& r) { r.use_frames(plan); });
+  auto model_unit = std::make_unique<GcModel>("gc", g.b, g.s, nullptr);
+  model_unit->set_plan(&fp);
+  const std::uint32_t seed = Catch::rngSeed() * 13 + static_cast<std::uint32_t>(set);
+  sm::chan::Kernel k;
+  Chain model = chain(k, std::move(model_unit), beats, seed, p_go, p_go);
+  Chain rtl = chain(k, std::move(rtl_unit), beats, seed, p_go, p_go);
+  run_until(k, model, rtl, want, 400000);
+  CHECK(*bad == 0);
+  require_same_beats(model, rtl, want, same_position);
 }
 
 #if __has_include("Vsm_gc_compact_n3_p4.h")

@@ -317,3 +317,56 @@ TEST_CASE("profile detector: the true height of an obstacle on a climb", "[road]
   REQUIRE_THROWS_WITH(sm::obstacle::detect_profile(disp, conf, g, bad, opt),
                       Catch::Contains("row 100 =") && Catch::Contains("must not decrease"));
 }
+
+TEST_CASE("row offsets on the rectified table equal the table built for them", "[road][sw]") {
+  // The hardware's row-offset memory (each camera moved along its baseline's Q4.12 step) gives
+  // the min-finder output of a table whose row y has plane k at offset(y) / 16 + k px, for the
+  // line and the L rig (integer baselines), and a region and plane range cut from it.
+  auto g = sm::test::rng(1512);
+  for (const auto shape : {sm::highway::RigShape::kLine, sm::highway::RigShape::kL}) {
+    sm::highway::SceneSpec s = small_scene();
+    s.rig.shape = shape;
+    const sm::highway::Frame fr = sm::highway::render_frame(s, 0);
+    sm::highway::MachineSpec ms;
+    ms.disparities = 24;
+    sm::highway::Machine m(s.rig, ms);
+    std::vector<std::int32_t> off;
+    std::uniform_int_distribution<int> pick(0, 16 * 30);
+    for (int y = 0; y < s.rig.height; ++y) off.push_back(pick(g));
+    m.program_rows(off);
+    const sm::highway::Processed p = m.process(fr.views.images, {}, {}, "rows");
+    const sm::highway::RoadTable t =
+        sm::highway::row_offset_table(s.rig.width, s.rig.height, s.rig.baselines(), 24, off);
+    const sm::PipelineConfig cfg = sm::PipelineConfig::make(m.config().params, t.table);
+    const sm::Image<sm::MinFindOut> expect = sm::run_pipeline(cfg, fr.views.images);
+    REQUIRE(p.mf.same_size(expect));
+    CHECK(p.mf.pixels() == expect.pixels());
+    CHECK(m.row_base16() == off);
+    // a region and a plane range: the region's pixels of the frame matched on those planes
+    sm::FrameConfig fc = m.frame();
+    fc.x0 = 30, fc.y0 = 50, fc.width = 70, fc.height = 40, fc.first = 5, fc.planes = 11;
+    m.program_frame(fc);
+    const sm::highway::Processed q = m.process(fr.views.images, {}, {}, "rows");
+    REQUIRE(q.mf.same_size(70, 40));
+    REQUIRE(q.disparity.same_size(s.rig.width, s.rig.height));
+    CHECK(q.disparity.at(0, 0) == sm::obstacle::kNoDisparity);
+    CHECK(m.row_base16()[60] == off[60] + 16 * 5);
+    std::vector<std::int32_t> off5(off);
+    for (auto& v : off5) v += 16 * 5;
+    const sm::highway::RoadTable t5 =
+        sm::highway::row_offset_table(s.rig.width, s.rig.height, s.rig.baselines(), 11, off5);
+    sm::PipelineParams p11 = m.config().params;
+    p11.disparities = 11;
+    const sm::Image<sm::MinFindOut> whole5 =
+        sm::match_frame(p11, sm::FullTableSource(&t5.table), [&] {
+          sm::PipelineTrace tr;
+          (void)sm::run_pipeline(sm::PipelineConfig::make(p11, t5.table), fr.views.images, &tr);
+          return tr.codes;
+        }(), [&] {
+          sm::FrameConfig r = sm::FrameConfig::whole(s.rig.width, s.rig.height, 11);
+          r.x0 = 30, r.y0 = 50, r.width = 70, r.height = 40;
+          return r;
+        }());
+    CHECK(q.mf.pixels() == whole5.pixels());
+  }
+}

@@ -103,6 +103,12 @@ Image<MinFindOut> match_frame(const PipelineParams& full, const GcSource& source
                               const std::vector<GreyImage>& codes, const FrameConfig& fc,
                               int threads = 1);
 
+/// The whole pipeline for one frame under its configuration: the front end on the whole camera
+/// images, then match_frame (the region's min-finder output).
+Image<MinFindOut> run_pipeline(const PipelineConfig& config, const GcSource& source,
+                               const std::vector<RgbImage>& cameras, const FrameConfig& fc,
+                               int threads = 1, PipelineTrace* trace = nullptr);
+
 /// The textbook samples of one frame: out[camera][k] is the region image of camera `camera` at
 /// plane k (camera 0: its single plane, k = 0 only), each sample gc_sample of the table entry
 /// moved by the camera's shift (docs/pipeline.md "Per-frame configuration").

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sm/golden/frame_config.hpp"
 #include "sm/golden/pipeline.hpp"
 #include "sm/sw/confidence.hpp"
 #include "sm/sw/lut.hpp"
@@ -195,6 +196,9 @@ struct Processed {
   obstacle::Detection detection;
   /// method "profile": the frame's road profile the detector used (the DSP's loop reuses it).
   std::optional<road::Profile> profile;
+  /// A tracking frame: how far the road of the last whole frame was moved to this one (px of
+  /// disparity; none when no row of the region could measure it).
+  std::optional<double> road_shift_px;
   double pipeline_ms = 0.0;  ///< golden pipeline (the machine)
   double post_ms = 0.0;      ///< sub-pixel + confidence (combined) + detection (the DSP)
 };
@@ -209,28 +213,45 @@ class Machine {
   Machine(int width, int height, const std::vector<lut::Baseline>& baselines,
           const obstacle::Geometry& geometry, const MachineSpec& spec, int min_disparity = 0);
   const MachineSpec& spec() const { return spec_; }
+  /// The disparity of plane 0 at every row, 1/16 px: the table's own row base, plus the
+  /// frame's row offset and 16 x its first plane.
   const std::vector<std::int32_t>& row_base16() const { return row_base16_; }
   const PipelineConfig& config() const { return config_; }
   const obstacle::Geometry& geometry() const { return geometry_; }
   const std::vector<lut::Baseline>& baselines() const { return baselines_; }
   confidence::Options confidence_options() const;
   /// Writes the row-offset memory for the next frame (the DSP between frames): one offset per
-  /// row, 1/16 px, each 0..16 (2048 - disparities); rebuilds the table as row_offset_table.
+  /// row, 1/16 px, each 0..16 (2048 - disparities). Needs the rectified table from disparity 0
+  /// (its planes then search row_base16[y] / 16 + k px at row y, as row_offset_table); the
+  /// offsets move each camera along its baseline (program_frame). Keeps region and planes.
   void program_rows(std::vector<std::int32_t> row_base16);
+  /// Programs the next frame's configuration (docs/pipeline.md "Per-frame configuration"):
+  /// region, plane range and row offsets on top of the table's own rows; the epipolar steps
+  /// are the baselines' (fc.steps is replaced). Throws std::invalid_argument naming the field.
+  void program_frame(FrameConfig fc);
+  const FrameConfig& frame() const { return frame_; }
   /// Runs the pipeline on the camera images (base first) and post-processes with `method`
   /// ("plane" or "rows").
   /// `geometry` (optional) replaces the rig's for the detector (a pitch-corrected horizon).
+  /// `tracking_road` (a tracking frame, sm::track): the road disparity of every row from the last
+  /// whole frame; the region is searched with detect_profile over it, the frame is marked
+  /// tracking (no free space) and the road region's sight is not required.
   Processed process(const std::vector<RgbImage>& cameras, const obstacle::DetectOptions& plane_opt,
                     const obstacle::RowOptions& row_opt, const std::string& method,
-                    const obstacle::Geometry* geometry = nullptr) const;
+                    const obstacle::Geometry* geometry = nullptr,
+                    const std::vector<double>* tracking_road = nullptr) const;
 
  private:
   MachineSpec spec_;
   obstacle::Geometry geometry_;
   std::vector<lut::Baseline> baselines_;
   PipelineConfig config_;
-  std::vector<std::int32_t> row_base16_;
+  std::vector<std::int32_t> table_base16_;  ///< the table's own plane-0 disparity per row
+  std::vector<std::int32_t> row_base16_;    ///< with the frame's offsets and first plane
+  FrameConfig frame_;
   int width_ = 0, height_ = 0;
+  int min_disparity_ = 0;
+  TableKind table_kind_ = TableKind::kRoadPlane;
 };
 
 /// \brief Detections of one frame against its ground truth, strictly: a detection meets a true

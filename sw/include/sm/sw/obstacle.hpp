@@ -137,8 +137,12 @@ struct Detection {
   /// Why the frame is blind (the ground was not found, too little of the road was seen); empty
   /// when it is not. A blind frame vouches for no free space.
   std::string blind_reason;
+  /// A tracking frame (sm::track): only a region around a tracked obstacle was matched; its
+  /// detections stand, but it vouches for no free space (no free range, no free-space pixel).
+  bool tracking = false;
   bool blind() const { return !blind_reason.empty(); }
-  std::string status() const { return blind() ? "blind" : "ok"; }  ///< "ok" or "blind"
+  /// "blind", "tracking" or "ok".
+  std::string status() const { return blind() ? "blind" : tracking ? "tracking" : "ok"; }
 };
 
 /// Williamson's detector. Checks inputs (empty disparity, confidence of another size, bad options)
