@@ -441,7 +441,7 @@ struct Totals {
 
 /// The frame's score into its JSON (with each detection's class) and the totals.
 void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s, json& fj,
-               Totals& t) {
+               Totals& t, bool whole) {
   json truth = json::array();
   for (const auto& o : frame.obstacles) truth.push_back(obstacle_json(o));
   fj["truth"] = truth;
@@ -463,7 +463,7 @@ void add_score(const sm::highway::Frame& frame, const sm::highway::FrameScore& s
   t.false_obstacles += s.false_obstacles;
   t.structure += s.structure;
   t.duplicates += s.duplicates;
-  t.clear += !s.blind && s.false_obstacles == 0;
+  t.clear += whole && !s.blind && s.false_obstacles == 0;  // a tracking frame saw a region only
   for (double e : s.range_error) {
     t.abs_range_error += std::abs(e);
     t.max_range_error = std::max(t.max_range_error, std::abs(e));
@@ -586,7 +586,7 @@ json run_frame(const DetectCliOptions& o, const Setup& s, sm::highway::Machine& 
                    {"confidence", stem + "_confidence.png"},
                    {"disparity_color", stem + "_disparity_color.png"},
                    {"free_space", stem + "_free_space.png"}};
-  if (s.use_scene) add_score(frame, sc, fj, t);
+  if (s.use_scene) add_score(frame, sc, fj, t, !tracking);
   t.blind += det.blind();
   std::printf("  frame %d: %s, road seen %.0f %%, %zu detections", f, det.status().c_str(),
               100 * det.road_seen, det.obstacles.size());
@@ -636,7 +636,7 @@ json summary(const Setup& s, const Totals& t) {
   }
   std::printf(
       "false obstacles %.2f / frame, roadside structure %.2f / frame, duplicates %.2f / frame, "
-      "%d of %d frames clear of false obstacles (blind frames are not)",
+      "%d of %d frames clear of false obstacles (blind and tracking frames are not)",
       t.false_obstacles / frames, t.structure / frames, t.duplicates / frames, t.clear, s.frames);
   if (t.detected > 0) {
     std::printf(", mean |range error| %.2f %%", 100 * t.abs_range_error / t.detected);

@@ -81,7 +81,7 @@ std::string unit_model(const Board& b, const Slot& s, SlotCost& c, Params& p) {
       const std::uint64_t out_bits = std::uint64_t(beat_bits(Stream::Gc, N, P, false));
       c.table_bytes = gc_table_bytes(b, s);
       add_memory(c, s.compact ? 11 : 6, out_bits);     // output FIFO, GcFifoDepth (+ Extra)
-      add_memory(c, 2ULL * std::uint64_t(H), 15);       // row-offset memory, two banks
+      add_memory(c, 2ULL * std::uint64_t(H), 15);      // row-offset memory, two banks
       if (s.memory && s.memory->kind == "external") {  // the table is off chip
       } else if (s.compact) {
         const compact::CompactTable t = compact_geometry(b, s);

@@ -357,12 +357,14 @@ TEST_CASE("row offsets on the rectified table equal the table built for them", "
         sm::highway::row_offset_table(s.rig.width, s.rig.height, s.rig.baselines(), 11, off5);
     sm::PipelineParams p11 = m.config().params;
     p11.disparities = 11;
-    const sm::Image<sm::MinFindOut> whole5 =
-        sm::match_frame(p11, sm::FullTableSource(&t5.table), [&] {
+    const sm::Image<sm::MinFindOut> whole5 = sm::match_frame(
+        p11, sm::FullTableSource(&t5.table),
+        [&] {
           sm::PipelineTrace tr;
           (void)sm::run_pipeline(sm::PipelineConfig::make(p11, t5.table), fr.views.images, &tr);
           return tr.codes;
-        }(), [&] {
+        }(),
+        [&] {
           sm::FrameConfig r = sm::FrameConfig::whole(s.rig.width, s.rig.height, 11);
           r.x0 = 30, r.y0 = 50, r.width = 70, r.height = 40;
           return r;
