@@ -50,12 +50,15 @@ nlohmann::json run(const std::string& file, const sm::cli::BoardMachine& m,
   for (const sm::board::FrameTime& t : r.per_frame) {
     per.push_back(t.fps ? nlohmann::json(*t.fps) : nlohmann::json(nullptr));
   }
-  return {{"board", b.name},
-          {"board_file", file},
-          {"clock_mhz", b.clock_mhz},
-          {"fps_per_frame", per},
-          {"mean_fps", r.fps ? nlohmann::json(*r.fps) : nlohmann::json(nullptr)},
-          {"limit", r.limit},
+  // the run's frames are no periodic schedule: the mean over frames 1 .. F-1
+  nlohmann::json mean = nullptr;
+  const std::size_t F = r.per_frame.size();
+  if (F >= 2) {
+    const double span = double(r.per_frame[F - 1].done_cycle - r.per_frame[0].done_cycle);
+    mean = b.clock_mhz * 1e6 * double(F - 1) / span;
+  }
+  return {{"board", b.name},         {"board_file", file}, {"clock_mhz", b.clock_mhz},
+          {"fps_per_frame", per},    {"mean_fps", mean},   {"limit", r.limit},
           {"bit_exact", r.bit_exact}};
 }
 

@@ -355,8 +355,15 @@ Analytic analytic_frame(const Board& b) {
       [](const AnalyticTerm& x, const AnalyticTerm& y) { return x.cycles < y.cycles; });
   a.largest_term = top->cycles;
   a.limit = top->name;
+  const int f0 = steady_first_frame(b, b.frames);
+  if (f0 < 0) {
+    throw std::invalid_argument("board.frames = " + std::to_string(b.frames) +
+                                ": a rate over a schedule of " + std::to_string(b.schedule.size()) +
+                                " frames needs at least " + std::to_string(b.schedule.size() + 1) +
+                                " frames");
+  }
   const std::vector<u64> ends = analytic_frame_ends(b, b.frames);
-  a.cycles_per_frame = double(ends.back() - ends.front()) / double(b.frames - 1);
+  a.cycles_per_frame = double(ends.back() - ends[std::size_t(f0)]) / double(b.frames - 1 - f0);
   if (a.cycles_per_frame < double(a.largest_term) && !a.not_modelled.empty()) {
     a.cycles_per_frame = double(a.largest_term);
   } else if (a.cycles_per_frame > double(a.largest_term)) {

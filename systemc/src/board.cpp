@@ -499,7 +499,8 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
   r.limit = r.bounds.lowest().name;
   r.bound_fps = r.bounds.lowest().fps;
   r.scheduled = !b.schedule.empty();
-  double pd_after_first = 0;  // point-disparities of frames 1 .. F-1
+  const int f0 = steady_first_frame(b, F);
+  double pd_window = 0;  // point-disparities of the steady-state window's frames
   for (int f = 0; f < F; ++f) {
     FrameTime t;
     t.frame = f;
@@ -513,17 +514,24 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
     if (f > 0) {
       t.cycles = double(t.done_cycle - sink_->frame_done(f - 1));
       t.fps = clk / *t.cycles;
-      pd_after_first += double(fc.width) * fc.height * fc.planes;
+      if (f0 >= 0 && f > f0) pd_window += double(fc.width) * fc.height * fc.planes;
     }
     r.per_frame.push_back(t);
   }
-  if (F >= 2) {
-    const double span = double(sink_->frame_done(F - 1) - sink_->frame_done(0));
-    const double cpf = span / double(F - 1);
+  if (f0 >= 0) {
+    const double span = double(sink_->frame_done(F - 1) - sink_->frame_done(f0));
+    const double cpf = span / double(F - 1 - f0);
     r.cycles_per_frame = cpf;
     r.fps = clk / cpf;
-    r.mpds = pd_after_first * clk / span / 1e6;
+    r.mpds = pd_window * clk / span / 1e6;
     r.ratio = *r.fps / r.bound_fps;
+    r.steady_from = f0;
+  } else {
+    r.steady_note = F < 2 ? "not measured: a frame rate needs at least 2 frames"
+                          : "not measured: a rate over a schedule of " +
+                                std::to_string(b.schedule.size()) + " frames needs at least " +
+                                std::to_string(b.schedule.size() + 1) +
+                                " frames (a whole period after the first frame)";
   }
   if (F >= 1) {
     r.latency_cycles = double(sink_->frame_done(0) - dig_->frame_start(0) + 1);
@@ -638,7 +646,8 @@ nlohmann::json Report::to_json() const {
          {"bit_exact", bit_exact},
          {"mismatches", mismatches},
          {"simulation", {{"wall_s", wall_s}, {"cycles_per_s", cycles_per_s}}}};
-  if (!fps) j["steady_state"] = "not measured: a frame rate needs at least 2 frames";
+  if (!fps) j["steady_state"] = steady_note;
+  if (fps && scheduled) j["steady_from_frame"] = steady_from;
   json pf = json::array();
   for (const FrameTime& t : per_frame) {
     pf.push_back({{"frame", t.frame},
@@ -697,11 +706,18 @@ void summary_lines(const Report& r, std::ostringstream& os) {
   std::snprintf(line, sizeof line, "  frames %d (dropped %d), %llu cycles\n", r.frames,
                 r.frames_dropped, static_cast<unsigned long long>(r.cycles));
   os << line;
-  if (r.fps) {
+  if (r.fps && r.scheduled) {
+    std::snprintf(line, sizeof line,
+                  "  cycles/frame %.0f   frame rate %.2f frames/s   %.1f Mpds/s (steady state, "
+                  "frames %d to %d: whole periods of the schedule)\n",
+                  *r.cycles_per_frame, *r.fps, *r.mpds, r.steady_from, r.frames - 1);
+  } else if (r.fps) {
     std::snprintf(line, sizeof line,
                   "  cycles/frame %.0f   frame rate %.2f frames/s   %.1f Mpds/s (steady state, "
                   "first to last frame)\n",
                   *r.cycles_per_frame, *r.fps, *r.mpds);
+  } else if (r.frames >= 2) {
+    std::snprintf(line, sizeof line, "  frame rate: %s; run more frames\n", r.steady_note.c_str());
   } else {
     std::snprintf(line, sizeof line,
                   "  frame rate: not measured -- a rate needs at least 2 frames (the time of one "

@@ -63,6 +63,14 @@ bool Board::split() const {
 
 int lane_groups(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
 
+int steady_first_frame(const Board& b, int frames) {
+  if (frames < 2) return -1;
+  if (b.schedule.empty()) return 0;
+  const int n = static_cast<int>(b.schedule.size());
+  const int k = (frames - 1) / n;
+  return k == 0 ? -1 : frames - 1 - k * n;
+}
+
 std::pair<int, int> matching_span(const Board& b, const Slot& s) {
   const int r = window_radius(b);
   return {std::max(0, s.y0 - r), std::min(b.height, s.y1 + r)};

@@ -87,7 +87,8 @@ TEST_CASE("schedule: every frame bit-exact and its time equal to the analytic re
 
 TEST_CASE("schedule: whole frames run as the board without a schedule", "[board][schedule]") {
   for (int lanes : {1, 3, 8}) {
-    const std::string plain = test::small_board(40, 24, 16, lanes);
+    std::string plain = test::small_board(40, 24, 16, lanes);
+    plain.replace(plain.find("frames: 2"), 9, "frames: 5");  // two whole periods of the schedule
     const std::string whole = plain + "schedule:\n  - {}\n  - {region: [0, 0, 40, 24]}\n";
     const Board a = parse_board(plain), b = parse_board(whole);
     const Report ra = BoardSim(a, builtin_frame_data(a)).run_direct();
@@ -98,7 +99,37 @@ TEST_CASE("schedule: whole frames run as the board without a schedule", "[board]
     for (std::size_t f = 0; f < ra.per_frame.size(); ++f) {
       CHECK(ra.per_frame[f].done_cycle == rb.per_frame[f].done_cycle);
     }
+    REQUIRE(rb.cycles_per_frame);
     CHECK(*ra.cycles_per_frame == *rb.cycles_per_frame);
+  }
+}
+
+TEST_CASE("schedule: the steady state is whole periods of the schedule", "[board][schedule]") {
+  // Frames of very different work: the first intervals after a long frame are short (its
+  // successors were buffered meanwhile), so only whole periods measure a rate; fewer frames
+  // than a period and the first frame give none.
+  std::string t = test::small_board(40, 24, 16, 4);
+  t += "schedule:\n  - {}\n  - {region: [0, 0, 4, 3], planes: [0, 1]}\n  - {region: [5, 5, 9, "
+       "9]}\n";
+  for (int frames : {2, 3, 4, 5, 7, 8}) {
+    std::string tf = t;
+    tf.replace(tf.find("frames: 2"), 9, "frames: " + std::to_string(frames));
+    const Board b = parse_board(tf);
+    const Report r = BoardSim(b, builtin_frame_data(b)).run_direct();
+    INFO("frames " << frames);
+    REQUIRE(r.bit_exact);
+    const int k = (frames - 1) / 3;
+    REQUIRE(r.cycles_per_frame.has_value() == (k > 0));
+    if (k == 0) {
+      CHECK(r.steady_note.find("needs at least 4 frames") != std::string::npos);
+      CHECK(r.to_json()["steady_state"] == r.steady_note);
+      continue;
+    }
+    const int f0 = frames - 1 - 3 * k;
+    CHECK(r.steady_from == f0);
+    const double span = double(r.per_frame.back().done_cycle - r.per_frame[f0].done_cycle);
+    CHECK(*r.cycles_per_frame == span / (3 * k));
+    CHECK(analytic_frame(b).cycles_per_frame == *r.cycles_per_frame);
   }
 }
 

@@ -72,12 +72,16 @@ struct Report {
   std::string board, source, engine;
   int frames = 0, frames_dropped = 0;
   std::uint64_t cycles = 0;
-  /// Steady state: from the first to the last frame's end over frames - 1; none with one frame
-  /// (the time of a single frame is its latency, not a rate).
+  /// Steady state: from the first to the last frame's end over frames - 1 (with a schedule: over
+  /// its last whole periods, steady_first_frame); none with one frame (the time of a single
+  /// frame is its latency, not a rate).
   std::optional<double> cycles_per_frame, fps, mpds, ratio;
   double latency_cycles = 0, latency_first_cycles = 0;
   std::vector<FrameTime> per_frame;
   bool scheduled = false;  ///< the board ran a per-frame schedule
+  /// The steady-state window starts at this frame (steady_first_frame); why there is no rate.
+  int steady_from = 0;
+  std::string steady_note;
   Bounds bounds;
   std::string limit;     ///< name of the lowest bound
   double bound_fps = 0;  ///< the lowest bound; ratio = fps / bound_fps

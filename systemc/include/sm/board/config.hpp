@@ -125,6 +125,12 @@ struct Board {
   }
 };
 
+/// The first frame of the steady-state window of a run of `frames` frames (docs/board.md "The
+/// report"): 0 without a schedule (first to last frame); with a schedule of n entries the last
+/// k n frame intervals, k = (frames - 1) / n whole periods of it; -1 when there is none (fewer
+/// than n + 1 frames, or fewer than 2).
+int steady_first_frame(const Board& b, int frames);
+
 /// The SSAD window's radius r = window / 2: the overlap rows a stripe reads above and below.
 inline int window_radius(const Board& b) { return b.params.window / 2; }
 /// Disparity groups per pixel of a matching slot: ceil((d1 - d0) / lanes).
