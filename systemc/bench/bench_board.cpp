@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -277,9 +279,32 @@ void bench_chain_boards() {
 }
 #endif
 
+/// `--chains N [frames]`: only the scaled board with N chains, once, in this process: its wall
+/// and CPU speed (for profiling, e.g. under perf record).
+int bench_one(int chains, int frames) {
+  std::ifstream f(std::string(SM_CONFIGS) + "/scaled.yaml");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  Board b = parse_board(apply_overrides(text, {{"matching.chains", std::to_string(chains)},
+                                               {"board.frames", std::to_string(frames)}}));
+  auto sim = make(b);
+  const std::clock_t c0 = std::clock();
+  const Report r = sim->run_direct();
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  std::printf(
+      "  board 'scaled', %d chains, %d frames, %llu cycles, bit-exact %s: %.2f M cycles/s "
+      "wall, %.2f M cycles/s CPU\n",
+      chains, frames, static_cast<unsigned long long>(r.cycles), r.bit_exact ? "yes" : "NO",
+      r.cycles_per_s / 1e6, double(r.cycles) / cpu / 1e6);
+  if (std::getenv("SM_BENCH_TABLE") != nullptr) std::printf("%s", r.to_table().c_str());
+  return r.bit_exact ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 2 && std::string(argv[1]) == "--chains") {
+    return bench_one(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 6);
+  }
   const std::string cfg = argc > 1 ? argv[1] : std::string(SM_CONFIGS) + "/default.yaml";
   install_rtl_units();
   std::printf("bench_board: simulated cycles per wall-clock second (2-core machine, shared)\n");

@@ -269,8 +269,14 @@ BoardSim::BoardSim(const Board& board, std::shared_ptr<FrameData> data)
   }
   prepare_subranges(b, *data_);
   build_plan();
-  for (auto& u : units_) kernel_.add(u.get());
-  for (auto& c : buffers_) kernel_.add(c.get());
+  for (auto& u : units_) {
+    kernel_.add(u.get());
+    ticks_.add(u.get());
+  }
+  for (auto& c : buffers_) {
+    kernel_.add(c.get());
+    fifos_.push_back(c.get());
+  }
   kernel_.add(&gate_);
   const std::uint64_t period = dig_->frame_cycles();
   watchdog_limit_ =
@@ -333,12 +339,7 @@ void BoardSim::stalled(std::uint64_t now) const {
 Report BoardSim::run_direct(const std::function<void(std::uint64_t, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
-    // kernel_.step() with the channels' commits called directly (the same modules and channels)
-    const std::uint64_t t = kernel_.now();
-    for (const auto& u : units_) u->tick(t);
-    for (const auto& b : buffers_) b->BeatBuffer::commit(t);
-    gate_.commit(t);
-    kernel_.advance();
+    step();
     if (after_edge()) break;
     const std::uint64_t now = kernel_.now();
     if (progress && (now & 65535) == 0) progress(now, sink_->frames_done());

@@ -340,9 +340,9 @@ void GcModel::tick(std::uint64_t now) {
   // output FIFO: push the beat leaving S3, pop the head
   if (s3.v) {
     if (fcnt_ == depth) throw chan::ChannelError("gc '" + name() + "': output FIFO overflow");
-    fifo_[static_cast<std::size_t>((frd_ + fcnt_) % 16)] = s3.b;
+    fifo_[static_cast<std::size_t>((frd_ + fcnt_) & 15)] = s3.b;
   }
-  if (out_pop) frd_ = (frd_ + 1) % 16;
+  if (out_pop) frd_ = (frd_ + 1) & 15;
   fcnt_ += int(s3.v) - int(out_pop);
   cnt_ += int(issue) - int(out_pop);
   // shift: S3's slot becomes the new S0
@@ -375,6 +375,7 @@ RegStage::RegStage(const std::string& name, Kind kind) : Unit(name, kind) {
 }
 
 void RegStage::tick(std::uint64_t) {
+  if (reg_.cnt == 0 && !in.Valid()) return mark_idle();  // nothing to move, nothing changes
   const bool out_fire = reg_.cnt > 0 && out.Ready();
   if (out_fire) out.PushNB(reg_.head());
   const bool valid = in.Valid();
@@ -408,12 +409,14 @@ SsadModel::SsadModel(const std::string& name, const Board& b, const Slot& s, int
 std::uint64_t SsadModel::frame_cycles() const { return full_cycles_; }
 
 void SsadModel::tick(std::uint64_t) {
+  const bool needs_input = start_ || (y_ < H_ && x_ < W_);
+  const bool valid = in.Valid();
+  // waiting for input with its stage and register empty: nothing changes
+  if (reg_.cnt == 0 && !v1_ && needs_input && !valid) return mark_idle();
   const bool out_fire = reg_.cnt > 0 && out.Ready();
   if (out_fire) out.PushNB(reg_.head());
   const bool ff_ready = !reg_.full();
   const bool en = !(v1_ && out1_) || ff_ready;
-  const bool needs_input = start_ || (y_ < H_ && x_ < W_);
-  const bool valid = in.Valid();
   const bool fire = en && (!needs_input || valid);
   const bool push = v1_ && out1_ && ff_ready;
   reg_.apply(out_fire, push, b1_);  // b1_ as it is before this edge
@@ -475,6 +478,7 @@ MinFindModel::MinFindModel(const std::string& name, const Board& b, const Slot& 
 }
 
 void MinFindModel::tick(std::uint64_t) {
+  if (reg_.cnt == 0 && !v1_ && !in.Valid()) return mark_idle();  // nothing changes
   const bool out_fire = reg_.cnt > 0 && out.Ready();
   if (out_fire) out.PushNB(reg_.head());
   const bool ff_ready = !reg_.full();

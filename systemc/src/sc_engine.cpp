@@ -110,11 +110,8 @@ class FusedWrap : public sc_core::sc_module {
       return;
     }
     try {
-      chan::Kernel& k = sim_->kernel();
       for (unsigned i = 0; i < quantum_; ++i) {
-        const std::uint64_t now = k.now();
-        for (const auto& u : sim_->units()) u->tick(now);
-        k.commit();
+        sim_->step();
         if (sim_->after_edge()) {
           sc_core::sc_stop();
           return;

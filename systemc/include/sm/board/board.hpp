@@ -154,6 +154,15 @@ class BoardSim {
   void start_trace(const std::string& path) { trace_ = std::make_unique<WaveTrace>(path, *this); }
   /// Flushes and closes the waveform file (also done when the BoardSim is destroyed).
   void stop_trace() { trace_.reset(); }
+  /// One clock cycle of the plain loop: every unit ticked (by model class, TickLists), every
+  /// channel committed by a direct call. The same modules and channels as kernel().step().
+  void step() {
+    const std::uint64_t t = kernel_.now();
+    ticks_.tick(t);
+    for (BeatBuffer* b : fifos_) b->BeatBuffer::commit(t);
+    gate_.commit(t);
+    kernel_.advance();
+  }
   /// Runs on the plain clock loop (the fast engine); progress(cycle, frames_done) is called
   /// every 64 K cycles.
   Report run_direct(const std::function<void(std::uint64_t, int)>& progress = {});
@@ -177,6 +186,8 @@ class BoardSim {
   FrameGate gate_;
   std::vector<std::unique_ptr<Unit>> units_;
   std::vector<std::unique_ptr<BeatBuffer>> buffers_;
+  ModelTicks ticks_;                ///< units_ by model class, for step()
+  std::vector<BeatBuffer*> fifos_;  ///< buffers_, for step()
   std::vector<int> buffer_bits_;
   std::vector<std::string> buffer_from_;
   DigitizerModel* dig_ = nullptr;

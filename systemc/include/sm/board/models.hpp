@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "sm/board/config.hpp"
@@ -89,6 +90,11 @@ class Unit : public chan::Clocked {
       state_ = 0;
     }
   }
+  /// mark(false, false): a cycle of a unit with nothing to do (its early exit).
+  void mark_idle() {
+    ++act_.idle;
+    state_ = 0;
+  }
   Kind kind_;
   int state_ = 0;
   Activity act_;
@@ -158,7 +164,7 @@ struct FrameGate : chan::Channel {
 /// \brief Cameras in lock step and the digitizer (sm_digitizer: 1-cycle stream register). Pixel
 /// (x, y) of a frame started at cycle S arrives at S + floor((y (W + hb) + x) clk / pixclk).
 /// The camera cannot wait: a pixel that finds the output register full is an overflow (thrown).
-class DigitizerModel : public Unit {
+class DigitizerModel final : public Unit {
  public:
   DigitizerModel(const std::string& name, const Board& b, const FrameData& data, FrameGate* gate);
   void tick(std::uint64_t now) override;
@@ -192,7 +198,7 @@ class DigitizerModel : public Unit {
 /// 2-beat register. Without stalls output (x, y) leaves 9 cycles after input
 /// (min(x+R, W-1), min(y+R, H-1)) arrived, one beat per cycle; the vertical flush of a frame
 /// overlaps the next frame's first rows. Compared with the Verilated sm_front in tests/sc.
-class FrontModel : public Unit {
+class FrontModel final : public Unit {
  public:
   FrontModel(const std::string& name, const Board& b, const FrameData& data);
   void tick(std::uint64_t now) override;
@@ -221,7 +227,7 @@ class FrontModel : public Unit {
 /// against a credit counter of its 6-beat output FIFO, a buffer freed 3 cycles after its last
 /// beat is issued. Extension (not in the RTL): table_ports limits the table reads per cycle
 /// (1 + P (N - 1) per beat), and a stripe issues only its rows plus the SSAD window overlap.
-class GcModel : public Unit {
+class GcModel final : public Unit {
  public:
   GcModel(const std::string& name, const Board& b, const Slot& s, FrameGate* gate);
   void tick(std::uint64_t now) override;
@@ -288,7 +294,7 @@ class RegStage : public Unit {
 };
 
 /// \brief SAD (sm_sad): combinational sum into a 2-beat register; latency 1, 1 beat/cycle.
-class SadModel : public RegStage {
+class SadModel final : public RegStage {
  public:
   SadModel(const std::string& name, const Board& b, const Slot& s);
   std::uint64_t frame_cycles() const override { return beats_; }
@@ -299,7 +305,7 @@ class SadModel : public RegStage {
 
 /// \brief SSAD (sm_ssad), cycle for cycle: a sequencer over W h + r (W + h) slots per group
 /// (flush slots consume no input), one stage of read-modify-write, a 2-beat output register.
-class SsadModel : public Unit {
+class SsadModel final : public Unit {
  public:
   /// rows: the rows the module sees (its stripe with the window overlap), y_offset: first row.
   SsadModel(const std::string& name, const Board& b, const Slot& s, int rows, int y_offset);
@@ -324,7 +330,7 @@ class SsadModel : public Unit {
 /// \brief Min-finder (sm_min_find), cycle for cycle: a beat-summary register, the merge with the
 /// running state, a 2-beat output register; latency 2, 1 input beat/cycle. Sends MfExt (the
 /// sub-range values the merge needs; the RTL sends only its MinFindOut part, docs/board.md).
-class MinFindModel : public Unit {
+class MinFindModel final : public Unit {
  public:
   MinFindModel(const std::string& name, const Board& b, const Slot& s, const FrameData& data);
   void tick(std::uint64_t now) override;
@@ -350,7 +356,7 @@ class MinFindModel : public Unit {
 /// stripes share the output line by line (a grant holds until eol, like sm_stream_xbar), a stripe
 /// being granted only when its inputs hold a whole line (the board gives each input of a striped
 /// merge a line buffer: FIFO depth >= W + 2).
-class MergeModel : public Unit {
+class MergeModel final : public Unit {
  public:
   struct Input {
     std::string port;
@@ -382,7 +388,7 @@ class MergeModel : public Unit {
 
 /// \brief The DSP link: records what the host receives, frame by frame, and checks it against the
 /// golden model. Optional host bandwidth (MB/s) and a host that stops reading (stall_after).
-class DspLinkModel : public Unit {
+class DspLinkModel final : public Unit {
  public:
   DspLinkModel(const std::string& name, const Board& b, const Slot& s, const FrameData& data);
   void tick(std::uint64_t now) override;
@@ -419,5 +425,38 @@ class DspLinkModel : public Unit {
   int first_x_ = -1, first_y_ = -1;
   std::vector<std::uint64_t> done_, first_;
 };
+
+/// \brief The units of a board grouped by model class, so that a cycle ticks each class in a
+/// loop of direct (inlined) calls instead of one virtual call per unit; units of other classes
+/// (the Verilated wrappers) tick through their virtual tick(). Every unit reads only registered
+/// state, so the order of the ticks within a cycle does not matter (chan.hpp).
+template <typename... Model>
+class TickLists {
+ public:
+  void add(Unit* u) {
+    if (!(take<Model>(u) || ...)) other_.push_back(u);
+  }
+  void tick(std::uint64_t now) {
+    (tick_all<Model>(now), ...);
+    for (Unit* u : other_) u->tick(now);
+  }
+
+ private:
+  template <typename M>
+  bool take(Unit* u) {
+    auto* m = dynamic_cast<M*>(u);
+    if (m != nullptr) std::get<std::vector<M*>>(lists_).push_back(m);
+    return m != nullptr;
+  }
+  template <typename M>
+  void tick_all(std::uint64_t now) {
+    for (M* m : std::get<std::vector<M*>>(lists_)) m->tick(now);  // M is final: a direct call
+  }
+  std::tuple<std::vector<Model*>...> lists_;
+  std::vector<Unit*> other_;
+};
+/// Every model class of this file.
+using ModelTicks = TickLists<DigitizerModel, FrontModel, GcModel, SadModel, SsadModel, MinFindModel,
+                             MergeModel, DspLinkModel>;
 
 }  // namespace sm::board

@@ -51,13 +51,15 @@ class Clocked {
 
 /// \brief FIFO channel of `capacity` beats; a beat pushed in cycle t can be popped from cycle
 /// t + latency on (latency >= 1: 1 is a plain registered FIFO, more models link registers).
+/// The registered tests (Full, Valid) read one counter each: the beats stored and the beats
+/// visible (stored for at least `latency` cycles), both updated at the edge.
 template <typename T>
 class Buffer : public Channel {
  public:
   Buffer(std::string name, unsigned capacity, unsigned latency = 1)
-      : name_(std::move(name)),
-        cap_(capacity),
+      : cap_(capacity),
         latency_(latency),
+        name_(std::move(name)),
         mem_(capacity),
         ready_(capacity) {
     if (capacity < 1) throw std::invalid_argument("buffer '" + name_ + "': capacity must be >= 1");
@@ -76,7 +78,9 @@ class Buffer : public Channel {
   std::uint64_t full_cycles() const { return full_cycles_; }
   /// Every push committed also increments *counter (shared by several buffers: a board's count
   /// of moved beats, read by its watchdog every cycle).
-  void count_pushes_in(std::uint64_t* counter) { moves_ = counter; }
+  void count_pushes_in(std::uint64_t* counter) {
+    moves_ = counter != nullptr ? counter : &own_moves_;
+  }
   /// "is full (depth N beats)": the one depth printed everywhere (the capacity).
   std::string full_text() const { return "is full (depth " + std::to_string(cap_) + " beats)"; }
 
@@ -101,7 +105,7 @@ class Buffer : public Channel {
 
   // ---- consumer side
   /// A beat is available (registered test, including the link latency).
-  bool Valid() const { return cnt_ != 0 && ready_[rptr_] <= now_; }
+  bool Valid() const { return vis_ != 0; }
   const T& Peek() const { return mem_[rptr_]; }
   bool PopNB(T& beat) {
     if (!Valid()) return false;
@@ -125,41 +129,54 @@ class Buffer : public Channel {
     return mem_[rptr_];
   }
   void Reset() {
-    rptr_ = wptr_ = cnt_ = 0;
+    rptr_ = wptr_ = cnt_ = vis_ = 0;
     pushed_ = popped_ = false;
   }
 
   void commit(std::uint64_t now) final {
-    if (cnt_ == cap_) ++full_cycles_;
-    if (pushed_) {
-      wptr_ = wptr_ + 1 == cap_ ? 0 : wptr_ + 1;
-      ++cnt_;
-      ++pushes_;
-      if (moves_ != nullptr) ++*moves_;
-    }
-    if (popped_) {
-      rptr_ = rptr_ + 1 == cap_ ? 0 : rptr_ + 1;
-      --cnt_;
-      ++pops_;
-    }
-    if (cnt_ > hwm_) hwm_ = cnt_;
-    pushed_ = popped_ = false;
+    full_cycles_ += cnt_ == cap_;
     now_ = now + 1;
+    if (pushed_ || popped_) {  // an untouched buffer keeps its state
+      if (pushed_) {
+        wptr_ = wptr_ + 1 == cap_ ? 0 : wptr_ + 1;
+        ++cnt_;
+        ++pushes_;
+        ++*moves_;
+      }
+      if (popped_) {
+        rptr_ = rptr_ + 1 == cap_ ? 0 : rptr_ + 1;
+        --cnt_;
+        --vis_;
+        ++pops_;
+      }
+      if (cnt_ > hwm_) hwm_ = cnt_;
+      pushed_ = popped_ = false;
+    }
+    // the oldest beat not yet visible becomes visible at its time (pushes are at most one per
+    // cycle, so at most one beat per edge)
+    if (vis_ != cnt_) {
+      const unsigned i = rptr_ + vis_ < cap_ ? rptr_ + vis_ : rptr_ + vis_ - cap_;
+      if (ready_[i] <= now_) ++vis_;
+    }
   }
   /// Sets the cycle counter (before the first cycle).
   void start(std::uint64_t now) { now_ = now; }
 
  private:
-  std::string name_;
+  // the registered state the ports test every cycle first, together
+  unsigned cnt_ = 0, vis_ = 0;  ///< beats stored; of those, beats visible to the consumer
+  unsigned rptr_ = 0, wptr_ = 0;
   unsigned cap_;
   unsigned latency_;
-  std::vector<T> mem_;
-  std::vector<std::uint64_t> ready_;
-  unsigned rptr_ = 0, wptr_ = 0, cnt_ = 0, hwm_ = 0;
   bool pushed_ = false, popped_ = false;
+  unsigned hwm_ = 0;
   std::uint64_t now_ = 0;
   std::uint64_t pushes_ = 0, pops_ = 0, full_cycles_ = 0;
-  std::uint64_t* moves_ = nullptr;
+  std::uint64_t own_moves_ = 0;  ///< where pushes are counted by default
+  std::uint64_t* moves_ = &own_moves_;
+  std::string name_;
+  std::vector<T> mem_;
+  std::vector<std::uint64_t> ready_;
 };
 
 /// \brief Consumer port: bound to one Buffer.
@@ -185,16 +202,21 @@ class In {
 template <typename T>
 class Out {
  public:
-  void bind(Buffer<T>* b) { bufs_.push_back(b); }
+  void bind(Buffer<T>* b) {
+    bufs_.push_back(b);
+    one_ = bufs_.size() == 1 ? b : nullptr;
+  }
   bool bound() const { return !bufs_.empty(); }
   /// Every destination has room (registered test).
   bool Ready() const {
+    if (one_ != nullptr) return !one_->Full();
     for (const Buffer<T>* b : bufs_) {
       if (b->Full()) return false;
     }
     return true;
   }
   bool PushNB(const T& beat) {
+    if (one_ != nullptr) return one_->PushNB(beat);
     if (!Ready()) return false;
     for (Buffer<T>* b : bufs_) b->PushNB(beat);
     return true;
@@ -213,6 +235,7 @@ class Out {
 
  private:
   std::vector<Buffer<T>*> bufs_;
+  Buffer<T>* one_ = nullptr;  ///< the destination when there is exactly one (the common case)
 };
 
 /// \brief The plain clock loop: tick every module, then commit every channel.
