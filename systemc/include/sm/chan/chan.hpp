@@ -15,6 +15,7 @@
 // buffer, two pushes or two pops in one cycle throw sm::chan::ChannelError naming the buffer.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -57,14 +58,14 @@ template <typename T>
 class Buffer : public Channel {
  public:
   Buffer(std::string name, unsigned capacity, unsigned latency = 1)
-      : cap_(capacity),
-        latency_(latency),
-        name_(std::move(name)),
-        mem_(capacity),
-        ready_(capacity) {
+      : cap_(capacity), latency_(latency), name_(std::move(name)), store_(capacity) {
     if (capacity < 1) throw std::invalid_argument("buffer '" + name_ + "': capacity must be >= 1");
     if (latency < 1) throw std::invalid_argument("buffer '" + name_ + "': latency must be >= 1");
+    mem_ = store_.data();
+    if (latency > 64) delay_.assign(latency - 1, 0);
   }
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
 
   const std::string& name() const { return name_; }
   unsigned capacity() const { return cap_; }
@@ -91,7 +92,6 @@ class Buffer : public Channel {
     if (Full()) return false;
     if (pushed_) throw ChannelError("buffer '" + name_ + "': two pushes in one cycle");
     mem_[wptr_] = beat;
-    ready_[wptr_] = now_ + latency_;
     pushed_ = true;
     return true;
   }
@@ -130,53 +130,57 @@ class Buffer : public Channel {
   }
   void Reset() {
     rptr_ = wptr_ = cnt_ = vis_ = 0;
+    pend_ = 0;
+    std::fill(delay_.begin(), delay_.end(), std::uint8_t{0});
     pushed_ = popped_ = false;
   }
 
-  void commit(std::uint64_t now) final {
-    full_cycles_ += cnt_ == cap_;
-    now_ = now + 1;
-    if (pushed_ || popped_) {  // an untouched buffer keeps its state
-      if (pushed_) {
-        wptr_ = wptr_ + 1 == cap_ ? 0 : wptr_ + 1;
-        ++cnt_;
-        ++pushes_;
-        ++*moves_;
-      }
-      if (popped_) {
-        rptr_ = rptr_ + 1 == cap_ ? 0 : rptr_ + 1;
-        --cnt_;
-        --vis_;
-        ++pops_;
-      }
-      if (cnt_ > hwm_) hwm_ = cnt_;
-      pushed_ = popped_ = false;
+  void commit(std::uint64_t /*now*/) final {
+    if (cnt_ == cap_) ++full_cycles_;
+    const bool pushed = pushed_;
+    if (pushed_) {
+      wptr_ = wptr_ + 1 == cap_ ? 0 : wptr_ + 1;
+      ++cnt_;
+      ++pushes_;
+      ++*moves_;
     }
-    // the oldest beat not yet visible becomes visible at its time (pushes are at most one per
-    // cycle, so at most one beat per edge)
-    if (vis_ != cnt_) {
-      const unsigned i = rptr_ + vis_ < cap_ ? rptr_ + vis_ : rptr_ + vis_ - cap_;
-      if (ready_[i] <= now_) ++vis_;
+    if (popped_) {
+      rptr_ = rptr_ + 1 == cap_ ? 0 : rptr_ + 1;
+      --cnt_;
+      --vis_;
+      ++pops_;
+    }
+    if (cnt_ > hwm_) hwm_ = cnt_;
+    pushed_ = popped_ = false;
+    // a beat pushed at edge t becomes visible at edge t + latency - 1: a delay line of pushes
+    if (delay_.empty()) {  // latency <= 64: bit k of pend_ is the push of k edges ago
+      pend_ = (pend_ << 1) | std::uint64_t(pushed);
+      vis_ += unsigned(pend_ >> (latency_ - 1)) & 1U;
+    } else {
+      const std::uint8_t out = delay_[dpos_];
+      delay_[dpos_] = pushed;
+      dpos_ = dpos_ + 1 == delay_.size() ? 0 : dpos_ + 1;
+      vis_ += out;
     }
   }
-  /// Sets the cycle counter (before the first cycle).
-  void start(std::uint64_t now) { now_ = now; }
 
  private:
-  // the registered state the ports test every cycle first, together
+  // the registered state the ports test and the edge updates every cycle, together
   unsigned cnt_ = 0, vis_ = 0;  ///< beats stored; of those, beats visible to the consumer
   unsigned rptr_ = 0, wptr_ = 0;
   unsigned cap_;
-  unsigned latency_;
   bool pushed_ = false, popped_ = false;
   unsigned hwm_ = 0;
-  std::uint64_t now_ = 0;
+  T* mem_ = nullptr;        ///< store_'s slots
+  std::uint64_t pend_ = 0;  ///< the pushes of the last 64 edges (latency <= 64)
   std::uint64_t pushes_ = 0, pops_ = 0, full_cycles_ = 0;
-  std::uint64_t own_moves_ = 0;  ///< where pushes are counted by default
   std::uint64_t* moves_ = &own_moves_;
+  unsigned latency_;
+  std::uint64_t own_moves_ = 0;      ///< where pushes are counted by default
+  std::vector<std::uint8_t> delay_;  ///< latency > 64: the pushes of the last latency - 1 edges
+  std::size_t dpos_ = 0;
   std::string name_;
-  std::vector<T> mem_;
-  std::vector<std::uint64_t> ready_;
+  std::vector<T> store_;
 };
 
 /// \brief Consumer port: bound to one Buffer.
