@@ -3,6 +3,8 @@
 // and the assertion that no beat is ever dropped.
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 #include "sm/chan/chan.hpp"
 
 using sm::chan::Buffer;
@@ -42,6 +44,29 @@ TEST_CASE("Buffer: link latency", "[sc][chan]") {
   CHECK_FALSE(b.Valid());
   b.commit(2);
   CHECK(b.Valid());
+}
+
+TEST_CASE("Buffer: every link latency, back-to-back beats, each visible on its own cycle",
+          "[sc][chan]") {
+  // latencies up to 64 keep the pushes in a bit mask, longer ones in a delay line
+  for (const unsigned lat : {1u, 2u, 5u, 63u, 64u, 65u, 66u, 200u}) {
+    CAPTURE(lat);
+    Buffer<int> b("l", 4, lat);
+    std::vector<std::uint64_t> seen;  // cycle at which each beat was popped
+    for (std::uint64_t t = 0; t < lat + 20; ++t) {
+      if (t < 3) REQUIRE(b.PushNB(int(t)));  // beats 0, 1, 2 pushed in cycles 0, 1, 2
+      if (b.Valid()) {
+        CHECK(b.Pop() == int(seen.size()));
+        seen.push_back(t);
+      }
+      b.commit(t);
+    }
+    REQUIRE(seen.size() == 3);
+    for (std::uint64_t k = 0; k < 3; ++k)
+      CHECK(seen[k] == k + lat);  // pushed at k, popped at k + lat
+    CHECK(b.pushes() == 3);
+    CHECK(b.pops() == 3);
+  }
 }
 
 TEST_CASE("Buffer: no beat is ever dropped (asserted)", "[sc][chan]") {
