@@ -146,10 +146,10 @@ void free_space(const Image<float>& disp, const Geometry& geo, double ground_ban
 /// Measures the processed share of the road region and adds the reason to det.blind_reason when
 /// it is below min_seen; a blind frame's free range is unknown in every column and its free-space
 /// mask empty.
-void judge_sight(const Geometry& geo, double min_range_m, double max_range_m, double min_seen,
-                 Detection& det) {
+void judge_sight(const RoadRegion& region, const Geometry& geo, double min_range_m,
+                 double max_range_m, double min_seen, Detection& det) {
   const int w = det.processed.width();
-  det.road = road_region(w, det.processed.height(), geo, min_range_m, max_range_m);
+  det.road = region;
   std::int64_t seen = 0;
   for (int y = det.road.first_row; y <= det.road.last_row; ++y) {
     const std::uint8_t* pr = det.processed.row(y);
@@ -274,6 +274,26 @@ void RowOptions::validate() const {
           "is out of range (0, 1]");
   require(min_height_m >= 0, "min_height_m", min_height_m, "must be >= 0");
   validate_common(*this);
+}
+
+RoadRegion profile_region(const std::vector<double>& road_disp, int width, const Geometry& geo,
+                          double min_range_m, double max_range_m) {
+  geo.validate();
+  const double d_far = geo.focal_px * geo.baseline_m / max_range_m;
+  const double d_near = geo.focal_px * geo.baseline_m / min_range_m;
+  RoadRegion r;
+  const int h = static_cast<int>(road_disp.size());
+  r.first_row = h;
+  r.last_row = -1;
+  for (int y = 0; y < h; ++y) {
+    const double d = road_disp[static_cast<std::size_t>(y)];
+    if (!(d >= d_far && d <= d_near)) continue;
+    r.first_row = std::min(r.first_row, y);
+    r.last_row = y;
+  }
+  if (r.last_row < r.first_row) r.first_row = r.last_row + 1;
+  r.pixels = static_cast<std::int64_t>(r.last_row - r.first_row + 1) * width;
+  return r;
 }
 
 RoadRegion road_region(int width, int height, const Geometry& geo, double min_range_m,
@@ -543,7 +563,8 @@ Detection detect(const Image<float>& disp, const Image<float>& conf, const Geome
   }
   components(mask, disp, conf, det.height_m, geo, opt.min_pixels, opt.max_lateral_m, det);
   free_space(disp, geo, opt.min_height_m, det);
-  judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
+  judge_sight(road_region(w, h, geo, opt.min_range_m, opt.max_range_m), geo, opt.min_range_m,
+              opt.max_range_m, opt.min_road_seen, det);
   return det;
 }
 
@@ -621,7 +642,8 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
   if (ground_rows == 0) det.blind_reason = "no row has a dominant (ground) disparity";
   components(mask, disp, conf, det.height_m, geo, opt.min_pixels, opt.max_lateral_m, det);
   free_space(disp, geo, std::max(opt.min_height_m, 0.05), det);
-  judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
+  judge_sight(road_region(w, h, geo, opt.min_range_m, opt.max_range_m), geo, opt.min_range_m,
+              opt.max_range_m, opt.min_road_seen, det);
   return det;
 }
 
@@ -692,7 +714,8 @@ Detection detect_profile(const Image<float>& disp, const Image<float>& conf, con
   }
   components(mask, disp, conf, det.height_m, geo, opt.min_pixels, opt.max_lateral_m, det);
   free_space(disp, geo, opt.min_height_m, det);
-  judge_sight(geo, opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
+  judge_sight(profile_region(road_disp, w, geo, opt.min_range_m, opt.max_range_m), geo,
+              opt.min_range_m, opt.max_range_m, opt.min_road_seen, det);
   return det;
 }
 

@@ -17,10 +17,15 @@ namespace {
 using text::num;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kBinPx = 0.25;        // histogram bin of a row's disparities
-constexpr double kClipPx = 1.0;        // a peak this close to the lowest plane is clipped
-constexpr double kInlierPx = 1.5;      // line fit: rows farther off are rejected
-constexpr int kFitRounds = 3;          // rejection rounds of the line fit
+constexpr double kBinPx = 0.25;    // histogram bin of a row's disparities
+constexpr double kClipPx = 1.0;    // a peak this close to the lowest plane is clipped
+constexpr double kInlierPx = 1.5;  // line fit: rows farther off are rejected
+constexpr int kFitRounds = 3;      // refits of the line as it grows
+constexpr int kBreakRows = 3;      // consecutive measured rows off the line end it
+/// Going up the image the road gets farther: a row's peak more than this nearer than the road
+/// below it is something standing on the road (kProfileStepPx of the profile detector: what is
+/// that much nearer than the road is an obstacle there).
+constexpr double kRisePx = 1.0;
 constexpr double kMaxShiftRows = 200;  // largest predicted horizon move per frame (4 deg at f 3500)
 
 void check_range(const std::string& field, double v, double lo, double hi) {
@@ -108,6 +113,96 @@ bool fit_line(const std::vector<double>& d, const std::vector<char>& use, double
   return true;
 }
 
+/// \brief The near-road line d = s y + c and the rows it was fitted to.
+struct NearLine {
+  double s = 0.0, c = 0.0;
+  int rows = 0;           ///< measured rows within kInlierPx of the line
+  int top = 0;            ///< the highest of them
+  std::vector<char> use;  ///< per row: one of them
+};
+
+/// The near-road line grown up from the bottom: fitted to the lowest `seed` measured rows, then
+/// to every measured row from the bottom up to the first kBreakRows consecutive measured rows off
+/// the line by more than kInlierPx (a grade change bends the profile away), refitted until the
+/// rows no longer change (at most kFitRounds + 1 fits after the seed). On a level road it takes
+/// every measured row; on a vertical curve the rows where one line holds.
+NearLine near_line(const std::vector<double>& d, int seed) {
+  NearLine l;
+  const int h = static_cast<int>(d.size());
+  l.use.assign(d.size(), 0);
+  int n = 0;
+  for (int y = h - 1; y >= 0 && n < seed; --y) {
+    if (std::isnan(d[static_cast<std::size_t>(y)])) continue;
+    l.use[static_cast<std::size_t>(y)] = 1;
+    ++n;
+  }
+  if (n < 2) return l;
+  for (int round = 0; round <= kFitRounds + 1; ++round) {
+    if (!fit_line(d, l.use, l.s, l.c)) return NearLine{};
+    std::vector<char> use(d.size(), 0);
+    int off = 0;
+    for (int y = h - 1; y >= 0 && off < kBreakRows; --y) {
+      const double v = d[static_cast<std::size_t>(y)];
+      if (std::isnan(v)) continue;
+      const bool in = std::abs(v - (l.s * y + l.c)) <= kInlierPx;
+      use[static_cast<std::size_t>(y)] = in;
+      off = in ? 0 : off + 1;
+    }
+    if (use == l.use) break;
+    l.use = std::move(use);
+  }
+  l.rows = static_cast<int>(std::count(l.use.begin(), l.use.end(), 1));
+  l.top = static_cast<int>(std::find(l.use.begin(), l.use.end(), 1) - l.use.begin());
+  return l;
+}
+
+/// The road above the near line, followed up row by row: a measured row is road when it is at
+/// most kRisePx nearer than the road below it (farther is a grade: a sag's far side, the road
+/// beyond a crest); a nearer peak is something standing on the road and is skipped. Rows between
+/// road rows are joined linearly; above the highest road row the road carries on along the near
+/// line's slope. Sets p.residual (the profile minus the near line) on every row.
+void follow_up(Profile& p, const NearLine& line) {
+  const int h = static_cast<int>(p.disp.size());
+  auto at_line = [&](int y) { return line.s * y + line.c; };
+  std::vector<double> road(p.disp.size(), kNaN);
+  int bottom = h - 1;  // below the near line's lowest row the line carries on
+  while (bottom > 0 && !line.use[static_cast<std::size_t>(bottom)]) --bottom;
+  for (int y = bottom; y >= line.top; --y) {
+    const auto i = static_cast<std::size_t>(y);
+    road[i] = line.use[i] ? p.disp[i] : kNaN;
+  }
+  for (int y = bottom + 1; y < h; ++y) road[static_cast<std::size_t>(y)] = at_line(y);
+  // the road above the line's top row is no nearer than the line there (the smoothed top row may
+  // hold some of a wall standing on the road just above it)
+  double last = std::min(p.disp[static_cast<std::size_t>(line.top)], at_line(line.top));
+  road[static_cast<std::size_t>(line.top)] = last;
+  int top = line.top;
+  for (int y = line.top - 1; y >= 0; --y) {
+    const double v = p.disp[static_cast<std::size_t>(y)];
+    if (std::isnan(v) || v > last + kRisePx) continue;
+    road[static_cast<std::size_t>(y)] = last = v;
+    top = y;
+  }
+  int below = h;  // the nearest road row below the current one
+  for (int y = h - 1; y >= top; --y) {
+    const auto i = static_cast<std::size_t>(y);
+    if (!std::isnan(road[i])) {
+      below = y;
+      continue;
+    }
+    int above = y - 1;
+    while (std::isnan(road[static_cast<std::size_t>(above)])) --above;
+    const double a = road[static_cast<std::size_t>(above)],
+                 b = road[static_cast<std::size_t>(below)];
+    road[i] = a + (b - a) * (y - above) / double(below - above);
+  }
+  p.top_row = top;
+  for (int y = 0; y < h; ++y) {
+    const auto i = static_cast<std::size_t>(y);
+    p.residual[i] =
+        y >= top ? road[i] - at_line(y) : road[static_cast<std::size_t>(top)] - at_line(top);
+  }
+}
 }  // namespace
 
 void ProfileOptions::validate() const {
@@ -154,34 +249,23 @@ Profile estimate(const Image<float>& disp, const Image<float>& conf,
     p.disp[y] = d;
   }
   p.disp = median_rows(p.disp, opt.smooth_rows);
-  std::vector<char> use(h, 0);
-  for (std::size_t y = 0; y < h; ++y) use[y] = !std::isnan(p.disp[y]);
-  double s = 0.0, c = 0.0;
-  for (int round = 0; round <= kFitRounds; ++round) {
-    if (!fit_line(p.disp, use, s, c)) break;
-    if (round == kFitRounds) break;
-    for (std::size_t y = 0; y < h; ++y) {
-      use[y] = !std::isnan(p.disp[y]) && std::abs(p.disp[y] - (s * y + c)) <= kInlierPx;
-    }
-  }
-  p.rows_measured = static_cast<int>(std::count(use.begin(), use.end(), 1));
+  const NearLine line = near_line(p.disp, opt.min_rows);
+  p.rows_measured = line.rows;
   if (p.rows_measured < opt.min_rows) {
     p.reason = "road profile not found: " + std::to_string(p.rows_measured) +
                " rows measured on one line (" + std::to_string(opt.min_rows) + " needed), " +
                std::to_string(p.rows_clipped) + " rows on the lowest plane";
     return p;
   }
-  if (!(s > 0)) {
-    p.reason =
-        "road profile not found: its disparity falls toward the bottom (" + num(s) + " px per row)";
+  if (!(line.s > 0)) {
+    p.reason = "road profile not found: its disparity falls toward the bottom (" + num(line.s) +
+               " px per row)";
     return p;
   }
   p.found = true;
-  p.slope = s;
-  p.horizon_row = -c / s;
-  for (std::size_t y = 0; y < h; ++y) {
-    if (!std::isnan(p.disp[y])) p.residual[y] = p.disp[y] - (s * y + c);
-  }
+  p.slope = line.s;
+  p.horizon_row = -line.c / line.s;
+  follow_up(p, line);
   return p;
 }
 

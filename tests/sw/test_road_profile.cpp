@@ -357,16 +357,101 @@ TEST_CASE("row offsets on the rectified table equal the table built for them", "
         sm::highway::row_offset_table(s.rig.width, s.rig.height, s.rig.baselines(), 11, off5);
     sm::PipelineParams p11 = m.config().params;
     p11.disparities = 11;
-    const sm::Image<sm::MinFindOut> whole5 =
-        sm::match_frame(p11, sm::FullTableSource(&t5.table), [&] {
+    const sm::Image<sm::MinFindOut> whole5 = sm::match_frame(
+        p11, sm::FullTableSource(&t5.table),
+        [&] {
           sm::PipelineTrace tr;
           (void)sm::run_pipeline(sm::PipelineConfig::make(p11, t5.table), fr.views.images, &tr);
           return tr.codes;
-        }(), [&] {
+        }(),
+        [&] {
           sm::FrameConfig r = sm::FrameConfig::whole(s.rig.width, s.rig.height, 11);
           r.x0 = 30, r.y0 = 50, r.width = 70, r.height = 40;
           return r;
         }());
     CHECK(q.mf.pixels() == whole5.pixels());
+  }
+}
+
+namespace {
+
+/// The ground-truth disparity of a rendered frame (kNoDisparity where the sky is seen).
+sm::Image<float> true_disparity(const sm::highway::Frame& f) {
+  sm::Image<float> disp(f.views.gt16.width(), f.views.gt16.height(), sm::obstacle::kNoDisparity);
+  for (int y = 0; y < disp.height(); ++y) {
+    for (int x = 0; x < disp.width(); ++x) {
+      if (f.views.gt16.at(x, y) != 0) disp.at(x, y) = f.views.gt16.at(x, y) / 16.0f;
+    }
+  }
+  return disp;
+}
+
+}  // namespace
+
+TEST_CASE("road profile: a sag on vertical curves is followed up from the bottom",
+          "[road][obstacle][sw]") {
+  // -4 % from 40 m and +4 % from 120 m, vertical curves of 40 m: the whole road from 20 m on is
+  // bent, so no one line holds many rows; the far climb lies farther than the level road at the
+  // same rows (up to 16 px of disparity at row 80). The profile follows it, the road region of
+  // the sight test is the rows of the profile's road between 5 and 150 m, and a 0.3 m box at 70 m
+  // on the descent stands 0.3 m above it.
+  sm::highway::SceneSpec s = small_scene();
+  s.grades = {{40, -4}, {120, 4}};
+  s.grade_transition_m = 40;
+  s.lane_markings = false;
+  s.obstacles = {{sm::highway::ObstacleKind::kBox, 70.0, 0.3, 1.0, 0.0}};
+  const sm::highway::Frame f = sm::highway::render_frame(s, 0);
+  const sm::Image<float> disp = true_disparity(f);
+  const sm::Image<float> conf(160, 120, 1.0f);
+  sm::road::ProfileOptions po;
+  po.min_rows = 12;  // a quarter of the 480-row default: 120 rows, and the curve starts at 20 m
+  const sm::road::Profile p =
+      sm::road::estimate(disp, conf, std::vector<std::int32_t>(120, 0), 64, po);
+  INFO(p.reason);
+  REQUIRE(p.found);
+  const std::vector<double> road = p.road_disparity();
+  int checked = 0, far = 0;
+  for (int y = 0; y < 120; ++y) {
+    const double gt = f.views.gt16.at(20, y) / 16.0;  // column 20: road, no box
+    if (!(gt >= 875.0 / 150)) continue;
+    INFO("row " << y << " true road " << gt);
+    CHECK(road[static_cast<std::size_t>(y)] == Approx(gt).margin(0.5));
+    ++checked;
+    far += 0.5 * (y - 59.5) - gt > 4;  // rows the sag takes far beyond the level road
+  }
+  CHECK(checked >= 30);
+  CHECK(far >= 10);
+  sm::obstacle::Geometry g = geometry(160, 120, 875);
+  const sm::obstacle::RoadRegion region = sm::obstacle::profile_region(road, 160, g, 5, 150);
+  CHECK(region.last_row == 119);
+  // the first row: the highest whose true road is nearer than 150 m
+  int first = 0;
+  while (!(f.views.gt16.at(20, first) / 16.0 >= 875.0 / 150)) ++first;
+  CHECK(region.first_row == Approx(first).margin(1));
+  CHECK(sm::obstacle::road_region(160, 120, g, 5, 150).first_row < first - 5);
+  sm::obstacle::DetectOptions opt;
+  const sm::obstacle::Detection det = sm::obstacle::detect_profile(disp, conf, g, road, opt);
+  INFO(det.blind_reason);
+  REQUIRE_FALSE(det.blind());
+  REQUIRE(det.obstacles.size() == 1);
+  CHECK(det.obstacles[0].range_m == Approx(70.0).margin(2.0));
+  CHECK(det.obstacles[0].height_m == Approx(0.3).margin(0.06));
+}
+
+TEST_CASE("road profile: a row nearer than the road below it is not road", "[road][sw]") {
+  // Rows 70..79 are filled by something 3 px nearer than the road (a truck's back across the
+  // image): the profile steps over them and joins the road above and below linearly.
+  auto g = sm::test::rng(14);
+  Road r(160, 120, 50.0, 0.1, g);
+  for (int y = 70; y < 80; ++y) {
+    for (int x = 0; x < 160; ++x) r.disp.at(x, y) = static_cast<float>(0.5 * (80 - 50) + 3);
+  }
+  const sm::road::Profile p =
+      sm::road::estimate(r.disp, r.conf, std::vector<std::int32_t>(120, 0), 64, {});
+  REQUIRE(p.found);
+  const std::vector<double> road = p.road_disparity();
+  for (int y : {60, 65, 72, 75, 78, 85, 110}) {
+    INFO("row " << y);
+    CHECK(road[static_cast<std::size_t>(y)] == Approx(0.5 * (y - 50)).margin(0.3));
   }
 }

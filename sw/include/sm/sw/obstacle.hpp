@@ -117,6 +117,11 @@ struct RoadRegion {
 };
 RoadRegion road_region(int width, int height, const Geometry& geo, double min_range_m,
                        double max_range_m);
+/// The rows where a road profile (road disparity per row, non-decreasing down the image, NaN
+/// where there is no road) lies between the processed ranges: on any grade the rows that see
+/// the road from min_range_m to max_range_m (empty: first > last).
+RoadRegion profile_region(const std::vector<double>& road_disp, int width, const Geometry& geo,
+                          double min_range_m, double max_range_m);
 
 /// \brief Everything a detector produces for one frame.
 struct Detection {
@@ -181,8 +186,10 @@ Detection detect_rows(const Image<float>& disp, const Image<float>& conf, const 
 /// this is the plane detector's h (1 - dp / d); on a climb it stays the true height where
 /// h (1 - dp / d) shrinks. Pixels within [min_height_m, max_height_m] and at least 1 px nearer
 /// than the road at their row (above its sub-pixel noise) are obstacle pixels, then
-/// components, free space and sight as detect; opt.hough is unused. Blind when road_disp has no
-/// road row or less than min_road_seen of the road region is processed.
+/// components and free space as detect; the road region of the sight test is the profile's own
+/// (profile_region: the rows where road_disp lies between the processed ranges), not the level
+/// road's; opt.hough is unused. Blind when road_disp has no road row or less than min_road_seen
+/// of that region is processed.
 Detection detect_profile(const Image<float>& disp, const Image<float>& conf, const Geometry& geo,
                          const std::vector<double>& road_disp, const DetectOptions& opt);
 

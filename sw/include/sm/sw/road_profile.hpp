@@ -32,24 +32,29 @@ struct Profile {
   bool found = false;
   std::string reason;        ///< why not found (empty when found)
   std::vector<double> disp;  ///< per row: measured road disparity, px; NaN where not measured
-  int rows_measured = 0;     ///< rows with a disparity
+  int rows_measured = 0;     ///< rows on the near-road line
   int rows_clipped = 0;      ///< rows whose peak lies on the lowest plane searched
   double slope = 0.0;        ///< fitted near-road line d = slope (y - horizon), px per row
   double horizon_row = 0.0;  ///< where that line reaches disparity 0
-  /// disp minus the line where measured (the grades), 0 elsewhere.
+  int top_row = 0;           ///< the highest row the road was followed to (found only)
+  /// The road followed up from the near line minus the line (the grades), on every row: 0 below
+  /// the line's rows, joined linearly between road rows, constant above top_row.
   std::vector<double> residual;
-  /// The road disparity of every row for obstacle::detect_profile: the line plus the residual,
-  /// made non-decreasing down the image (a running maximum), NaN where it is not above 0 (above
-  /// the horizon); all NaN when not found.
+  /// The road disparity of every row for obstacle::detect_profile: the line plus the residual
+  /// (the followed road), made non-decreasing down the image (a running maximum), NaN where it is
+  /// not above 0 (above the horizon); all NaN when not found.
   std::vector<double> road_disparity() const;
 };
 
 /// The profile of one frame from its disparity (px, obstacle::kNoDisparity where none) and
 /// confidence. `row_base16` and `planes` are the frame's search range (row offsets in 1/16 px and
 /// the plane count): a row whose peak is on its lowest plane is clipped (the road may be below it)
-/// and is not used. The near-road line is fitted by least squares to the measured rows with
-/// 3 rounds of rejecting rows more than 1.5 px off. Throws std::invalid_argument on sizes that
-/// differ or bad options.
+/// and is not used. The near-road line is grown up from the bottom: fitted by least squares to
+/// the lowest min_rows measured rows, then to every measured row up to where 3 consecutive ones
+/// lie more than 1.5 px off it. Above it the road is followed row by row: a row is road when its
+/// peak is at most 1 px nearer than the road below it (a row nearer than that holds something
+/// standing on the road), rows between are joined linearly (docs/postprocessing.md "Adaptive row
+/// offsets"). Throws std::invalid_argument on sizes that differ or bad options.
 Profile estimate(const Image<float>& disp, const Image<float>& conf,
                  const std::vector<std::int32_t>& row_base16, int planes,
                  const ProfileOptions& opt);
