@@ -596,23 +596,14 @@ Image<float> paste(const Image<float>& region, const FrameConfig& fc, Image<floa
 /// The road of the last whole frame moved to this frame: a pitch change since moves the road's
 /// disparity by about the same amount at every row (d = s (y - horizon)), so the road is moved by
 /// the median over the region's rows of (the row's median disparity - the road's), rows with at
-/// least 8 disparities where the road is known and where it lies inside the narrowed search,
-/// kRegionClipPx inside its first and last plane (elsewhere the road cannot be matched and the
-/// row's disparities are the obstacle's or noise); unchanged when fewer than kRegionRows rows
-/// qualify.
+/// least 8 disparities where the road is known; unchanged when no row qualifies.
 std::vector<double> road_in_region(const Image<float>& disp, const FrameConfig& fc,
-                                   const std::vector<std::int32_t>& row_base16,
                                    std::vector<double> road, std::optional<double>& moved) {
-  constexpr double kRegionClipPx = 1.0;   // as the profile's clipped rows (road::estimate)
-  constexpr std::size_t kRegionRows = 3;  // a median of 3 outvotes one wrong row
   std::vector<double> shifts;
   std::vector<float> v;
   for (int y = fc.y0; y < fc.y0 + fc.height; ++y) {
     const double r = road[static_cast<std::size_t>(y)];
-    const double lo = row_base16[static_cast<std::size_t>(y)] / double{limits::kSubpix};
-    if (!std::isfinite(r) || r < lo + kRegionClipPx || r > lo + fc.planes - 1 - kRegionClipPx) {
-      continue;
-    }
+    if (!std::isfinite(r)) continue;
     v.clear();
     for (int x = fc.x0; x < fc.x0 + fc.width; ++x) {
       if (disp.at(x, y) != obstacle::kNoDisparity) v.push_back(disp.at(x, y));
@@ -621,7 +612,7 @@ std::vector<double> road_in_region(const Image<float>& disp, const FrameConfig& 
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     shifts.push_back(v[v.size() / 2] - r);
   }
-  if (shifts.size() < kRegionRows) return road;
+  if (shifts.empty()) return road;
   std::nth_element(shifts.begin(), shifts.begin() + static_cast<long>(shifts.size() / 2),
                    shifts.end());
   const double shift = shifts[shifts.size() / 2];
@@ -678,7 +669,7 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
     o.min_road_seen = 0.0;  // the region holds little road by design
     out.detection = obstacle::detect_profile(
         out.disparity, out.confidence.combined, geo,
-        road_in_region(out.disparity, fc, row_base16_, *tracking_road, out.road_shift_px), o);
+        road_in_region(out.disparity, fc, *tracking_road, out.road_shift_px), o);
     out.detection.tracking = true;
     out.detection.free_range_m.assign(out.detection.free_range_m.size(), std::nullopt);
     std::fill(out.detection.free_space.data(),

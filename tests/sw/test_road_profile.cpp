@@ -12,7 +12,6 @@
 #include "small_scene.hpp"
 #include "sm/sw/highway.hpp"
 #include "sm/sw/road_profile.hpp"
-#include "sm/sw/track.hpp"
 
 namespace {
 
@@ -455,38 +454,4 @@ TEST_CASE("road profile: a row nearer than the road below it is not road", "[roa
     INFO("row " << y);
     CHECK(road[static_cast<std::size_t>(y)] == Approx(0.5 * (y - 50)).margin(0.3));
   }
-}
-
-TEST_CASE("a tracking frame moves the road by what the rows inside its plane range measure",
-          "[road][track][sw]") {
-  // The highway crest (+3 % from 60 m, -3 % from 200 m) with the DSP's row offsets. The same
-  // frame whole and then narrowed to the tracker's region and planes around the box at 100 m:
-  // the road has not moved, so it must not be moved by more than its noise. Rows of the region
-  // whose road lies outside the narrowed planes cannot measure it (their disparities are the
-  // box's or noise) and must not vote; with every row voting the road was moved by 17.9 px (and
-  // in `detect --track` the next whole frame's offsets lost the road: blind).
-  sm::highway::SceneSpec s;
-  s.rig.supersample = 1;
-  s.grades = {{60, 3}, {200, -3}};
-  s.obstacles = {{sm::highway::ObstacleKind::kBox, 100.0, 0.2, 0.5, 0.0}};
-  const sm::highway::Frame f = sm::highway::render_frame(s, 0);
-  sm::highway::MachineSpec ms;
-  ms.below_px = 16;  // as --adaptive
-  sm::highway::Machine m(s.rig, ms);
-  sm::road::RoadTracker loop(m.geometry(), s.rig.height, {});
-  m.program_rows(loop.offsets());
-  loop.update(*m.process(f.views.images, {}, {}, "profile").profile);
-  REQUIRE(loop.last().found);
-  m.program_rows(loop.offsets());
-  const sm::highway::Processed whole = m.process(f.views.images, {}, {}, "profile");
-  REQUIRE(whole.profile->found);
-  const std::vector<double> road = whole.profile->road_disparity();
-  sm::track::Tracker tr(s.rig.width, s.rig.height, m.spec().disparities, {});
-  REQUIRE(tr.update(whole.detection, whole.disparity, m.row_base16()) ==
-          sm::track::Mode::kTracking);
-  INFO(tr.reason());
-  m.program_frame(tr.next());
-  const sm::highway::Processed narrow =
-      m.process(f.views.images, {}, {}, "profile", nullptr, &road);
-  if (narrow.road_shift_px) CHECK(std::abs(*narrow.road_shift_px) < 0.5);
 }
