@@ -61,8 +61,8 @@ void FrameConfig::validate(int image_width, int image_height, int disparities, i
 bool FrameConfig::is_whole(int image_width, int image_height, int disparities) const {
   const bool no_offset =
       std::all_of(row_offset16.begin(), row_offset16.end(), [](std::int32_t v) { return v == 0; });
-  return x0 == 0 && y0 == 0 && width == image_width && height == image_height && first == 0 &&
-         planes == disparities && no_offset;
+  return whole_region(image_width, image_height) && first == 0 && planes == disparities &&
+         no_offset;
 }
 
 std::string FrameConfig::key() const {
@@ -91,6 +91,7 @@ GcRow FrameSource::row(int camera, int d, int y, GcScratch& scratch) const {
     r.y16 -= sy;
     return r;
   }
+  if (fc_.x0 == 0 && sx == 0 && sy == 0) return r;  // the source's own entries
   // Explicit entries moved and clamped into the image (the sampler clamps again: idempotent).
   const std::int32_t xmax = (src_.width() - 1) * limits::kSubpix;
   const std::int32_t ymax = (src_.height() - 1) * limits::kSubpix;
@@ -190,21 +191,13 @@ Image<MinFindOut> match_frame_reference(const PipelineParams& full, const GcSour
                                         const FrameConfig& fc) {
   check_frame_inputs(full, source, codes, fc);
   const auto s = frame_samples(source, codes, fc);
-  std::vector<Image<std::uint32_t>> planes;
+  std::vector<std::vector<GreyImage>> others(static_cast<std::size_t>(fc.planes));
   for (int k = 0; k < fc.planes; ++k) {
-    std::vector<GreyImage> others;
-    for (int c = 1; c < full.num_cameras; ++c) others.push_back(s[static_cast<std::size_t>(c)][k]);
-    planes.push_back(ssad(sad(s[0][0], others), full.window));
-  }
-  Image<MinFindOut> out(fc.width, fc.height);
-  std::vector<std::uint32_t> v(static_cast<std::size_t>(fc.planes));
-  for (int j = 0; j < fc.height; ++j) {
-    for (int i = 0; i < fc.width; ++i) {
-      for (int k = 0; k < fc.planes; ++k) v[static_cast<std::size_t>(k)] = planes[k].at(i, j);
-      out.at(i, j) = min_find(v.data(), fc.planes);
+    for (int c = 1; c < full.num_cameras; ++c) {
+      others[static_cast<std::size_t>(k)].push_back(s[static_cast<std::size_t>(c)][k]);
     }
   }
-  return out;
+  return compose_match(s[0][0], others, full.window);
 }
 
 }  // namespace sm

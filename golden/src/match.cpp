@@ -376,6 +376,21 @@ Image<MinFindOut> match(const PipelineParams& p, const GcSource& source,
   return match_sampled(p, source, samplers, threads);
 }
 
+Image<MinFindOut> compose_match(const GreyImage& base,
+                                const std::vector<std::vector<GreyImage>>& others, int window) {
+  std::vector<Image<std::uint32_t>> planes;
+  for (const std::vector<GreyImage>& o : others) planes.push_back(ssad(sad(base, o), window));
+  Image<MinFindOut> out(base.width(), base.height());
+  std::vector<std::uint32_t> v(planes.size());
+  for (int y = 0; y < base.height(); ++y) {
+    for (int x = 0; x < base.width(); ++x) {
+      for (std::size_t k = 0; k < planes.size(); ++k) v[k] = planes[k].at(x, y);
+      out.at(x, y) = min_find(v.data(), static_cast<int>(v.size()));
+    }
+  }
+  return out;
+}
+
 Image<MinFindOut> match(const PipelineConfig& config, const std::vector<GreyImage>& codes) {
   return match(config.params, FullTableSource(&config.table), codes, 1);
 }

@@ -574,8 +574,9 @@ confidence::Options Machine::confidence_options() const {
 
 namespace {
 
-/// The region fc of `img`.
+/// The region fc of `img` (img itself when the region is the whole image).
 Image<float> crop(const Image<float>& img, const FrameConfig& fc) {
+  if (fc.whole_region(img.width(), img.height())) return img;
   Image<float> out(fc.width, fc.height);
   for (int j = 0; j < fc.height; ++j) {
     const float* src = img.row(fc.y0 + j) + fc.x0;
@@ -584,9 +585,10 @@ Image<float> crop(const Image<float>& img, const FrameConfig& fc) {
   return out;
 }
 
-/// `region` (fc.width x fc.height) written into `into` at (fc.x0, fc.y0).
-Image<float> paste(const Image<float>& region, const FrameConfig& fc, Image<float> into) {
-  if (region.same_size(into)) return region;
+/// `region` (fc.width x fc.height) in a width x height image at (fc.x0, fc.y0), `fill` around it.
+Image<float> paste(Image<float> region, const FrameConfig& fc, int width, int height, float fill) {
+  if (fc.whole_region(width, height)) return region;
+  Image<float> into(width, height, fill);
   for (int j = 0; j < fc.height; ++j) {
     std::copy(region.row(j), region.row(j) + fc.width, into.row(fc.y0 + j) + fc.x0);
   }
@@ -639,30 +641,25 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
   PipelineTrace trace;
   const auto t0 = Clock::now();
   const FrameConfig& fc = frame_;
-  const bool whole = fc.x0 == 0 && fc.y0 == 0 && fc.width == width_ && fc.height == height_;
   out.mf = run_pipeline(config_, FullTableSource(&config_.table), cameras, fc, 1, &trace);
   const auto t1 = Clock::now();
   out.base = std::move(trace.grey[0]);
   const confidence::Options co = confidence_options();
   out.confidence.texture = confidence::texture(out.base, co);
-  if (whole) {
-    out.disparity = obstacle::disparity_px(out.mf, row_base16_, spec_.subpixel);
-    out.confidence.combined = confidence::combined(out.mf, out.confidence.texture, co);
-  } else {  // the region's results in the whole image; outside it nothing is matched
-    const std::vector<std::int32_t> rows(row_base16_.begin() + fc.y0,
-                                         row_base16_.begin() + fc.y0 + fc.height);
-    Image<float> d = obstacle::disparity_px(out.mf, rows, spec_.subpixel);
-    if (fc.planes < spec_.disparities) {  // a narrowed range: a minimum on its first or last
-      for (std::size_t i = 0; i < d.pixels().size(); ++i) {  // plane may lie beyond the range
-        const int k = out.mf.data()[i].disp;
-        if (k == 0 || k == fc.planes - 1) d.data()[i] = obstacle::kNoDisparity;
-      }
+  // the region's results in the whole image; outside it nothing is matched
+  const std::vector<std::int32_t> rows(row_base16_.begin() + fc.y0,
+                                       row_base16_.begin() + fc.y0 + fc.height);
+  Image<float> d = obstacle::disparity_px(out.mf, rows, spec_.subpixel);
+  if (fc.planes < spec_.disparities) {  // a narrowed range: a minimum on its first or last
+    for (std::size_t i = 0; i < d.pixels().size(); ++i) {  // plane may lie beyond the range
+      const int k = out.mf.data()[i].disp;
+      if (k == 0 || k == fc.planes - 1) d.data()[i] = obstacle::kNoDisparity;
     }
-    out.disparity = paste(d, fc, Image<float>(width_, height_, obstacle::kNoDisparity));
-    out.confidence.combined =
-        paste(confidence::combined(out.mf, crop(out.confidence.texture, fc), co), fc,
-              Image<float>(width_, height_, 0.0f));
   }
+  out.disparity = paste(std::move(d), fc, width_, height_, obstacle::kNoDisparity);
+  out.confidence.combined =
+      paste(confidence::combined(out.mf, crop(out.confidence.texture, fc), co), fc, width_, height_,
+            0.0f);
   const obstacle::Geometry& geo = geometry != nullptr ? *geometry : geometry_;
   if (tracking_road != nullptr) {
     obstacle::DetectOptions o = plane_opt;
@@ -689,10 +686,8 @@ Processed Machine::process(const std::vector<RgbImage>& cameras,
             : obstacle::detect_rows(out.disparity, out.confidence.combined, geo, row_opt);
   }
   const auto t2 = Clock::now();
-  out.confidence.sharpness =
-      paste(confidence::sharpness(out.mf), fc, Image<float>(width_, height_, 0.0f));
-  out.confidence.peak_ratio =
-      paste(confidence::peak_ratio(out.mf), fc, Image<float>(width_, height_, 0.0f));
+  out.confidence.sharpness = paste(confidence::sharpness(out.mf), fc, width_, height_, 0.0f);
+  out.confidence.peak_ratio = paste(confidence::peak_ratio(out.mf), fc, width_, height_, 0.0f);
   out.pipeline_ms = ms(t0, t1);
   out.post_ms = ms(t1, t2);
   return out;

@@ -29,9 +29,7 @@ Tracker::Tracker(int width, int height, int planes, const Options& opt)
 }
 
 void Tracker::go_full(const std::string& why) {
-  const std::vector<std::int32_t> offsets = next_.row_offset16;
   next_ = FrameConfig::whole(w_, h_, planes_);
-  next_.row_offset16 = offsets;
   mode_ = Mode::kFull;
   frames_since_full_ = 0;
   reason_ = why;

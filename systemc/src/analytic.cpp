@@ -76,7 +76,7 @@ std::vector<ChainModel> chain_models(const Board& b, const FrameConfig* fc = nul
     ChainModel c;
     c.W = u64(fc != nullptr ? fc->width : b.width);
     c.rows = u64(fc != nullptr ? fc->height : matching_rows(b, s));
-    c.G = u64(fc != nullptr ? (fc->planes + s.lanes - 1) / s.lanes : lane_groups(s));
+    c.G = u64(fc != nullptr ? lane_groups(fc->planes, s.lanes) : lane_groups(s));
     c.r = u64(window_radius(b));
     c.beats = c.W * c.rows * c.G;
     c.slots = c.G * (c.W * c.rows + c.r * (c.W + c.rows));
@@ -285,7 +285,7 @@ std::vector<AnalyticTerm> analytic_terms(const Board& b, std::vector<std::string
     if (s.kind == Kind::Ssad && !b.schedule.empty()) {  // one chain: the schedule's mean
       u64 sum = 0;
       for (const FrameConfig& fc : b.schedule) {
-        const u64 g = u64((fc.planes + s.lanes - 1) / s.lanes), w = u64(fc.width);
+        const u64 g = u64(lane_groups(fc.planes, s.lanes)), w = u64(fc.width);
         const u64 h = u64(fc.height);
         sum += g * (w * h + r * (w + h));
       }

@@ -375,7 +375,7 @@ ChainWork schedule_work(const Board& b, const Slot& s) {
   ChainWork w;
   const double r = window_radius(b), n = double(b.schedule.size());
   for (const FrameConfig& fc : b.schedule) {
-    const double G = (fc.planes + s.lanes - 1) / s.lanes, px = double(fc.width) * fc.height;
+    const double G = lane_groups(fc.planes, s.lanes), px = double(fc.width) * fc.height;
     w.beats += G * px / n;
     w.slots += G * (px + r * (fc.width + fc.height)) / n;
     w.point_disparities += px * fc.planes / n;
@@ -502,11 +502,11 @@ Report BoardSim::report(const std::string& engine, double wall_s) const {
   r.scheduled = !b.schedule.empty();
   const int f0 = steady_first_frame(b, F);
   double pd_window = 0;  // point-disparities of the steady-state window's frames
+  const FrameConfig whole = FrameConfig::whole(b.width, b.height, b.params.disparities);
   for (int f = 0; f < F; ++f) {
     FrameTime t;
     t.frame = f;
     t.entry = r.scheduled ? f % static_cast<int>(b.schedule.size()) : 0;
-    const FrameConfig whole = FrameConfig::whole(b.width, b.height, b.params.disparities);
     const FrameConfig& fc = r.scheduled ? b.schedule[static_cast<std::size_t>(t.entry)] : whole;
     t.width = fc.width;
     t.height = fc.height;

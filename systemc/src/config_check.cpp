@@ -61,7 +61,7 @@ bool Board::split() const {
   return n > 1;
 }
 
-int lane_groups(const Slot& s) { return (s.d1 - s.d0 + s.lanes - 1) / s.lanes; }
+int lane_groups(const Slot& s) { return lane_groups(s.d1 - s.d0, s.lanes); }
 
 int steady_first_frame(const Board& b, int frames) {
   if (frames < 2) return -1;

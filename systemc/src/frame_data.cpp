@@ -40,25 +40,6 @@ MinFindOut merge_subranges(const std::vector<const MfExt*>& p, const std::vector
 
 namespace {
 
-/// Disparities [d0, d0 + n) of another source, as planes 0..n-1.
-class SubrangeSource : public GcSource {
- public:
-  SubrangeSource(const GcSource& s, int d0, int n) : s_(s), d0_(d0), n_(n) {}
-  int width() const override { return s_.width(); }
-  int height() const override { return s_.height(); }
-  int num_cameras() const override { return s_.num_cameras(); }
-  int disparities() const override { return n_; }
-  GcRow row(int camera, int d, int y, GcScratch& scratch) const override {
-    return s_.row(camera, d0_ + d, y, scratch);
-  }
-  std::uint64_t bytes() const override { return 0; }
-  void validate() const override {}
-
- private:
-  const GcSource& s_;
-  int d0_, n_;
-};
-
 /// One plane of samples: row y of (camera, d) through the source, sampled as gc_sample does.
 GreyImage remap(const GcSource& src, const GreyImage& codes, int camera, int d) {
   const RowSampler sampler(codes);
@@ -74,13 +55,18 @@ GreyImage remap(const GcSource& src, const GreyImage& codes, int camera, int d) 
 
 FrameData::FrameData(const PipelineConfig& config, std::shared_ptr<const GcSource> table,
                      const std::vector<GreyImage>& grey)
-    : config_(config), table_(std::move(table)), grey_(grey) {
+    : config_(config),
+      table_(std::move(table)),
+      full_params_(config.params),
+      grey_(std::make_shared<const std::vector<GreyImage>>(grey)) {
   config_.table = GcTable();
   init();
 }
 
 FrameData::FrameData(PipelineConfig config, const std::vector<GreyImage>& grey)
-    : config_(std::move(config)), grey_(grey) {
+    : config_(std::move(config)),
+      full_params_(config_.params),
+      grey_(std::make_shared<const std::vector<GreyImage>>(grey)) {
   table_ = std::make_shared<const FullTableSource>(&config_.table);  // borrowed: not copyable
   init();
 }
@@ -89,9 +75,9 @@ void FrameData::init() {
   // The golden frame on every core (the result does not depend on the thread count).
   threads_ = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
   PipelineTrace trace;
-  golden_ = run_pipeline(config_, *table_, grey_, threads_, &trace);
-  codes_ = trace.codes;
-  base_ = remap(*table_, codes_[0], 0, 0);
+  golden_ = run_pipeline(config_, *table_, *grey_, threads_, &trace);
+  codes_ = std::make_shared<const std::vector<GreyImage>>(std::move(trace.codes));
+  base_ = remap(*table_, codes()[0], 0, 0);
   const std::size_t P = static_cast<std::size_t>(width()) * static_cast<std::size_t>(height());
   if (P * static_cast<std::size_t>(disparities()) <= (std::size_t{1} << 22)) keep_volumes();
 }
@@ -109,19 +95,15 @@ FrameData::FrameData(const FrameData& full, const FrameConfig& fc)
   config_.params.height = fc.height;
   config_.params.disparities = fc.planes;
   if (frame_->steps.empty()) frame_->steps = epi_steps_;
-  golden_ = match_frame(full_params_, *table_, codes_, *frame_, threads_);
+  golden_ = match_frame(full_params_, *table_, codes(), *frame_, threads_);
 }
 
 Image<MinFindOut> FrameData::run_range(int first, int count) const {
-  if (frame_) {
-    FrameConfig fc = *frame_;
-    fc.first += first;
-    fc.planes = count;
-    return match_frame(full_params_, *table_, codes_, fc, threads_);
-  }
-  PipelineParams p = config_.params;
-  p.disparities = count;
-  return match(p, SubrangeSource(*table_, first, count), codes_, threads_);
+  FrameConfig fc =
+      frame_ ? *frame_ : FrameConfig::whole(width(), height(), config_.params.disparities);
+  fc.first += first;
+  fc.planes = count;
+  return match_frame(full_params_, *table_, codes(), fc, threads_);
 }
 
 void FrameData::want_subrange(int d0, int d1) {
@@ -162,7 +144,7 @@ void FrameData::keep_volumes() {
   const int D = disparities(), N = cameras(), window = config_.params.window;
   for (int d = 0; d < D; ++d) {
     std::vector<GreyImage> samples;
-    for (int c = 1; c < N; ++c) samples.push_back(remap(*table_, codes_[std::size_t(c)], c, d));
+    for (int c = 1; c < N; ++c) samples.push_back(remap(*table_, codes()[std::size_t(c)], c, d));
     const Image<std::uint16_t> sp = sm::sad(base_, samples);
     sad_.push_back(sp);
     ssad_.push_back(sm::ssad(sp, window));

@@ -260,7 +260,7 @@ void GcModel::load_frame() {
   IW_ = e.width;
   ye0_ = 0;
   ye1_ = e.height;
-  G_ = (e.planes + lanes_ - 1) / lanes_;
+  G_ = lane_groups(e.planes, lanes_);
 }
 
 void GcModel::issue_stage(Stage& s0, std::uint64_t now, bool last, bool eol, bool eop) {
@@ -429,7 +429,7 @@ void SsadModel::tick(std::uint64_t) {
         const FramePlan::Entry& e = plan_->of(frame_no_);
         W_ = e.width;
         H_ = e.height;
-        G_ = (e.planes + lanes_ - 1) / lanes_;
+        G_ = lane_groups(e.planes, lanes_);
       }
     }
     const bool last_grp = g_ == G_ - 1;
@@ -670,6 +670,7 @@ void DspLinkModel::tick(std::uint64_t now) {
       }
       it = open_.emplace(b.frame, std::move(spare_.back())).first;
       spare_.pop_back();
+      it->second.golden = &(plan_ != nullptr ? *plan_->of(b.frame).data : data_).golden();
       first_.push_back(now);
     }
     Partial& p = it->second;
@@ -681,8 +682,7 @@ void DspLinkModel::tick(std::uint64_t now) {
     }
     p.seen[i] = 1;
     p.img.at(b.x, b.y) = b.mf->mf;
-    const FrameData& gold = plan_ != nullptr ? *plan_->of(b.frame).data : data_;
-    if (b.mf->mf != gold.golden().at(b.x, b.y)) {
+    if (b.mf->mf != p.golden->at(b.x, b.y)) {
       if (mismatches_ == 0) first_x_ = b.x, first_y_ = b.y;
       ++mismatches_;
     }

@@ -25,24 +25,14 @@ inline sm::Image<sm::MinFindOut> match_by_units(const sm::PipelineParams& p,
                                                 const sm::GcTable& table,
                                                 const std::vector<sm::GreyImage>& codes) {
   const sm::GreyImage base = sm::gc_remap(codes[0], table, 0, 0);
-  std::vector<sm::Image<std::uint32_t>> planes;
+  std::vector<std::vector<sm::GreyImage>> others(static_cast<std::size_t>(p.disparities));
   for (int d = 0; d < p.disparities; ++d) {
-    std::vector<sm::GreyImage> samples;
     for (int c = 1; c < p.num_cameras; ++c) {
-      samples.push_back(sm::gc_remap(codes[static_cast<std::size_t>(c)], table, c, d));
-    }
-    planes.push_back(sm::ssad(sm::sad(base, samples), p.window));
-  }
-  sm::Image<sm::MinFindOut> out(p.width, p.height);
-  std::vector<std::uint32_t> v(static_cast<std::size_t>(p.disparities));
-  for (int y = 0; y < p.height; ++y) {
-    for (int x = 0; x < p.width; ++x) {
-      for (int d = 0; d < p.disparities; ++d)
-        v[static_cast<std::size_t>(d)] = planes[static_cast<std::size_t>(d)].at(x, y);
-      out.at(x, y) = sm::min_find(v.data(), p.disparities);
+      others[static_cast<std::size_t>(d)].push_back(
+          sm::gc_remap(codes[static_cast<std::size_t>(c)], table, c, d));
     }
   }
-  return out;
+  return sm::compose_match(base, others, p.window);
 }
 
 inline void require_equal(const sm::Image<sm::MinFindOut>& expect,

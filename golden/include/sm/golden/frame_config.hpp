@@ -61,6 +61,10 @@ struct FrameConfig {
   /// image of width x height, a table of `disparities` planes and `cameras` cameras.
   void validate(int image_width, int image_height, int disparities, int cameras) const;
   bool is_whole(int image_width, int image_height, int disparities) const;
+  /// The region is the whole image (whatever the planes and offsets).
+  bool whole_region(int image_width, int image_height) const {
+    return x0 == 0 && y0 == 0 && width == image_width && height == image_height;
+  }
   std::int32_t offset16(int y) const {
     return row_offset16.empty() ? 0 : row_offset16[static_cast<std::size_t>(y)];
   }

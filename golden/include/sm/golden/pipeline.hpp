@@ -166,6 +166,11 @@ struct MinFindOut {
 };
 /// Min-finder over the SSAD values of one pixel for d = 0..count-1 (count >= 1), by definition.
 MinFindOut min_find(const std::uint32_t* ssad_by_disparity, int count);
+/// The match stage composed of the unit functions on given samples: plane k's SAD of `base` and
+/// others[k] (the samples of cameras 1..N-1 at plane k), its SSAD over `window`, then min_find
+/// per pixel over the planes. The textbook form the fast paths are tested against.
+Image<MinFindOut> compose_match(const GreyImage& base,
+                                const std::vector<std::vector<GreyImage>>& others, int window);
 
 /// \brief The streaming form of the min-finder, one disparity at a time in ascending order, as the
 /// hardware computes it; finish() equals min_find() over the same values (a test proves it).

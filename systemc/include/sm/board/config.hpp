@@ -135,6 +135,8 @@ int steady_first_frame(const Board& b, int frames);
 inline int window_radius(const Board& b) { return b.params.window / 2; }
 /// Disparity groups per pixel of a matching slot: ceil((d1 - d0) / lanes).
 int lane_groups(const Slot& s);
+/// Disparity groups of `planes` planes at `lanes` per beat: ceil(planes / lanes).
+inline int lane_groups(int planes, int lanes) { return (planes + lanes - 1) / lanes; }
 /// The rows [first, end) a matching module of slot s sees: its stripe with the SSAD window
 /// overlap window_radius above and below, clipped to the image.
 std::pair<int, int> matching_span(const Board& b, const Slot& s);

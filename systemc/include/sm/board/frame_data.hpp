@@ -86,7 +86,7 @@ class FrameData {
   FrameData(PipelineConfig config, const std::vector<GreyImage>& grey);
   /// One frame's configuration on the same input (docs/pipeline.md "Per-frame configuration"):
   /// the region's golden data (width() x height(), disparities() = fc.planes), matched from the
-  /// full-size codes of `full` through its table; codes() and grey() stay the whole images. No
+  /// full-size codes of `full` through its table; codes() and grey() are full's (shared). No
   /// volumes (the Verilated wrappers do not run a schedule).
   FrameData(const FrameData& full, const FrameConfig& fc);
   FrameData(const FrameData&) = delete;
@@ -98,12 +98,12 @@ class FrameData {
   int height() const { return config_.params.height; }
   int cameras() const { return config_.params.num_cameras; }
   int disparities() const { return config_.params.disparities; }
-  const std::vector<GreyImage>& grey() const { return grey_; }
+  const std::vector<GreyImage>& grey() const { return *grey_; }
   /// The epipolar step of every camera c >= 1 (at c - 1) a frame configuration's row offsets move
   /// along (make_frame_data: from the rig's baselines); empty: offsets move nothing.
   const std::vector<EpiStep>& epi_steps() const { return epi_steps_; }
   void set_epi_steps(std::vector<EpiStep> steps) { epi_steps_ = std::move(steps); }
-  const std::vector<GreyImage>& codes() const { return codes_; }
+  const std::vector<GreyImage>& codes() const { return *codes_; }
   /// The full-range golden result (run_pipeline on the same input).
   const Image<MinFindOut>& golden() const { return golden_; }
 
@@ -138,14 +138,13 @@ class FrameData {
 
   PipelineConfig config_;
   std::shared_ptr<const GcSource> table_;
-  /// A frame configuration's data: the configuration and the whole image's parameters.
-  std::optional<FrameConfig> frame_;
-  PipelineParams full_params_;
+  std::optional<FrameConfig> frame_;  ///< a frame configuration's data: its configuration
+  PipelineParams full_params_;        ///< the whole image's parameters (the table's shape)
   std::vector<EpiStep> epi_steps_;
   int threads_ = 1;
   mutable std::mutex mutex_;  ///< guards wanted_ and sub_
-  std::vector<GreyImage> grey_;
-  std::vector<GreyImage> codes_;
+  /// The whole images and their codes, shared with the frame configurations' data made from it.
+  std::shared_ptr<const std::vector<GreyImage>> grey_, codes_;
   Image<MinFindOut> golden_;
   GreyImage base_;
   std::vector<std::pair<int, int>> wanted_;

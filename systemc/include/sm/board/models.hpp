@@ -417,6 +417,7 @@ class DspLinkModel final : public Unit {
     Image<MinFindOut> img;
     std::vector<std::uint8_t> seen;
     std::uint64_t count = 0;
+    const Image<MinFindOut>* golden = nullptr;  ///< what the frame must equal (set when opened)
   };
   std::map<std::uint32_t, Partial> open_;  // frames being received (stripes may interleave them)
   std::vector<Partial> spare_;             // finished frames' storage, reused
